@@ -1,0 +1,37 @@
+# bondcontact: make setup | reproduce | smoke | test
+# Only python3 (>= 3.11) and network access to PyPI are needed.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+LOCK   ?= requirements.lock
+CORES  ?= 2
+SNAKEMAKE := $(BIN)/snakemake --cores $(CORES) --rerun-incomplete --printshellcmds
+
+.PHONY: setup reproduce smoke test lock clean
+
+setup: $(STAMP)
+
+$(STAMP): $(LOCK) pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "bondcontact needs Python >= 3.11, found " + sys.version.split()[0])'
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+reproduce: setup
+	$(SNAKEMAKE) --configfile config/config.yaml
+
+smoke: setup
+	$(SNAKEMAKE) --configfile config/smoke.yaml --directory results/smoke-run --snakefile Snakefile
+
+test: setup
+	$(BIN)/python -m pytest
+
+# Regenerate the lock files (needs uv in the venv: `.venv/bin/pip install uv`).
+lock:
+	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --python-version 3.11 --universal --generate-hashes -o requirements.lock -q
+	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --extra slurm --python-version 3.11 --universal --generate-hashes -o requirements-slurm.lock -q
+
+clean:
+	rm -rf results logs .snakemake paper/build

@@ -1,0 +1,13 @@
+"""bondcontact: normal stiffness of two elastic spheres joined by a cement bond.
+
+Modules, one idea each:
+
+- :mod:`bondcontact.case`: the parameters of one case and their allowed ranges
+- :mod:`bondcontact.analytical`: the paper's closed-form bond models (Eqs. 4-14) and reference curves
+- :mod:`bondcontact.geometry`: parametric gmsh meshes of the axisymmetric half model
+- :mod:`bondcontact.axisymmetric`: the axisymmetric finite-element solver (scikit-fem)
+- :mod:`bondcontact.solid3d`: the paper's 3D quarter (here one-eighth) model
+- :mod:`bondcontact.fe`: one entry point choosing the cheapest model a case needs
+"""
+
+__version__ = "0.1.0"

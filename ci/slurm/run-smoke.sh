@@ -1,0 +1,300 @@
+#!/usr/bin/env bash
+# Bring up a throwaway one-node SLURM cluster on this machine (Debian's
+# slurmctld, slurmd, slurm-client and munge, localhost only), prove that
+# Snakemake's SLURM executor works against it, run the smoke workflow once
+# locally and once through profiles/slurm, and check that both give the same
+# results.  Every daemon it starts is stopped again by process id on exit,
+# also on failure, and its temporary directory is removed.
+#
+# Usage: bash ci/slurm/run-smoke.sh [--cluster-only]
+#   --cluster-only   bring SLURM up, run the self-test and the failure check,
+#                    skip the smoke-workflow comparison.
+# Environment:
+#   KEEP_TMP=1            keep the temporary directory (logs, both runs)
+#   SMOKE_TIMEOUT=SECONDS hard limit for each Snakemake run (default 900)
+#
+# Needs root (it installs Debian packages and runs the daemons as root).
+set -euo pipefail
+
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+PY="$REPO/.venv/bin/python"
+SMK="$REPO/.venv/bin/snakemake"
+SMOKE_TIMEOUT=${SMOKE_TIMEOUT:-900}
+CLUSTER_ONLY=0
+[ "${1:-}" = "--cluster-only" ] && CLUSTER_ONLY=1
+
+say()  { printf '[run-smoke %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
+fail() { printf '[run-smoke] FAILED: %s\n' "$*" >&2; exit 1; }
+now()  { date +%s.%N; }
+secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
+
+[ "$(id -u)" = 0 ] || fail "must run as root (installs packages, runs slurmd)"
+
+T0=$(now)
+
+# ---------------------------------------------------------------- install
+need_apt=0
+for b in slurmctld slurmd sbatch srun squeue sinfo scontrol munged mungekey; do
+    command -v "$b" >/dev/null 2>&1 || need_apt=1
+done
+if [ "$need_apt" = 1 ]; then
+    say "installing slurmctld slurmd slurm-client munge (apt-get)"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq >/dev/null
+    apt-get install -y -qq --no-install-recommends \
+        slurmctld slurmd slurm-client munge >/dev/null
+fi
+# Debian's packages start no daemons in a container without systemd, but make
+# sure none of theirs is left running on the default ports or socket.
+for b in slurmctld slurmd munged sbatch; do
+    command -v "$b" >/dev/null || fail "$b still missing after apt-get install"
+done
+
+if [ ! -x "$PY" ]; then
+    say "no .venv yet: make setup"
+    make -C "$REPO" setup >/dev/null
+fi
+if ! "$PY" -c 'import snakemake_executor_plugin_slurm' 2>/dev/null; then
+    say "installing the SLURM executor plugin from requirements-slurm.lock"
+    "$PY" -m pip install --quiet --require-hashes --no-deps \
+        -r "$REPO/requirements-slurm.lock" 2>&1 | grep -v '^WARNING: Location' || true
+    "$PY" -c 'import snakemake_executor_plugin_slurm' \
+        || fail "snakemake-executor-plugin-slurm did not install"
+fi
+T_INSTALLED=$(now)
+
+# ---------------------------------------------------------------- temp dir, cleanup
+TMP=$(mktemp -d /tmp/bondcontact-slurm.XXXXXX)
+chmod 755 "$TMP"      # munged wants the socket's directories traversable
+mkdir -p "$TMP"/{munge,state,spool,log,bin,run}
+PIDS=()               # daemons started here, in start order
+export SLURM_CONF="$TMP/slurm.conf"
+
+show_logs() {
+    for f in "$TMP"/log/*; do
+        [ -s "$f" ] || continue
+        echo "----- last lines of $f"
+        tail -n 15 "$f"
+    done
+}
+
+cleanup() {
+    local rc=$?
+    trap - EXIT INT TERM
+    set +e
+    if [ "$rc" != 0 ]; then
+        say "exit status $rc: daemon logs follow"
+        show_logs >&2
+    fi
+    if [ -f "$SLURM_CONF" ] && [ "${#PIDS[@]}" -gt 1 ]; then
+        # Cancel whatever is still queued or running on this test cluster.
+        timeout 10 scancel --quiet --user=root >/dev/null 2>&1
+        sleep 1
+    fi
+    local i pid
+    for (( i=${#PIDS[@]}-1; i>=0; i-- )); do      # reverse start order
+        pid=${PIDS[$i]}
+        kill -TERM "$pid" 2>/dev/null || continue
+        for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+        kill -0 "$pid" 2>/dev/null && kill -KILL "$pid" 2>/dev/null
+        wait "$pid" 2>/dev/null
+    done
+    [ "${#PIDS[@]}" -gt 0 ] && say "stopped daemons (pids ${PIDS[*]})"
+    if [ "${KEEP_TMP:-0}" = 1 ]; then
+        say "kept $TMP"
+    else
+        rm -rf "$TMP"
+    fi
+    exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+# ---------------------------------------------------------------- munge
+mungekey -c -k "$TMP/munge/munge.key" >/dev/null 2>&1 \
+    || dd if=/dev/urandom of="$TMP/munge/munge.key" bs=1024 count=1 status=none
+chmod 600 "$TMP/munge/munge.key"
+munged --foreground --force \
+    --socket="$TMP/munge/munge.sock" --key-file="$TMP/munge/munge.key" \
+    --pid-file="$TMP/munge/munged.pid" --seed-file="$TMP/munge/munged.seed" \
+    --log-file="$TMP/log/munged.log" >"$TMP/log/munged.out" 2>&1 &
+PIDS+=($!)
+for _ in $(seq 50); do [ -S "$TMP/munge/munge.sock" ] && break; sleep 0.1; done
+munge -S "$TMP/munge/munge.sock" -n | unmunge -S "$TMP/munge/munge.sock" >/dev/null \
+    || fail "munged does not answer on $TMP/munge/munge.sock"
+
+# ---------------------------------------------------------------- slurm.conf
+HOST=$(hostname)
+read -r CTLD_PORT SLURMD_PORT < <("$PY" - <<'EOF'
+import socket
+socks = [socket.socket() for _ in range(2)]
+for s in socks:
+    s.bind(("127.0.0.1", 0))
+print(*(s.getsockname()[1] for s in socks))
+EOF
+)
+# e.g. "NodeName=vm CPUs=2 Boards=1 SocketsPerBoard=1 CoresPerSocket=2 ThreadsPerCore=1 RealMemory=24105"
+NODE_LINE=$(slurmd -C | head -n 1)
+NCPUS=$(sed -n 's/.* CPUs=\([0-9]*\).*/\1/p' <<<"$NODE_LINE")
+case "$NODE_LINE" in NodeName=*RealMemory=*) ;; *) fail "unexpected 'slurmd -C': $NODE_LINE";; esac
+cat >"$SLURM_CONF" <<EOF
+# One-node test cluster written by ci/slurm/run-smoke.sh; lives in $TMP only.
+ClusterName=bondcontact-ci
+SlurmctldHost=$HOST(127.0.0.1)
+SlurmctldPort=$CTLD_PORT
+SlurmdPort=$SLURMD_PORT
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$TMP/munge/munge.sock
+SlurmUser=root
+SlurmdUser=root
+StateSaveLocation=$TMP/state
+SlurmdSpoolDir=$TMP/spool
+SlurmctldPidFile=$TMP/run/slurmctld.pid
+SlurmdPidFile=$TMP/run/slurmd.pid
+SlurmctldLogFile=$TMP/log/slurmctld.log
+SlurmdLogFile=$TMP/log/slurmd.log
+MailProg=/bin/true
+# No cgroups: they are not usable in this kind of container.
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+# No slurmdbd, so sacct has nothing to ask: the profile uses squeue, which
+# sees finished jobs for MinJobAge seconds (must be >= 3x the plugin's
+# --slurm-init-seconds-before-status-checks, or it falls back to sacct).
+AccountingStorageType=accounting_storage/none
+MinJobAge=300
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+SchedulerType=sched/backfill
+MpiDefault=none
+ReturnToService=2
+SlurmctldTimeout=30
+SlurmdTimeout=30
+InactiveLimit=0
+KillWait=5
+$NODE_LINE NodeAddr=127.0.0.1 State=UNKNOWN
+PartitionName=ci Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
+EOF
+
+# The jobstep executor strips SLURM_* (so also SLURM_CONF) before its inner
+# `srun`, which then looks for /etc/slurm/slurm.conf.  Rather than writing
+# into /etc, jobs get an srun on PATH that points at this cluster's config.
+cat >"$TMP/bin/srun" <<EOF
+#!/bin/sh
+SLURM_CONF="$SLURM_CONF" exec $(command -v srun) "\$@"
+EOF
+chmod +x "$TMP/bin/srun"
+export PATH="$TMP/bin:$PATH"
+
+# ---------------------------------------------------------------- daemons
+slurmctld -D -i -f "$SLURM_CONF" >"$TMP/log/slurmctld.out" 2>&1 &
+PIDS+=($!)
+slurmd -D -f "$SLURM_CONF" >"$TMP/log/slurmd.out" 2>&1 &
+PIDS+=($!)
+state=""
+for _ in $(seq 120); do
+    state=$(timeout 5 sinfo --noheader --nodes="$HOST" --format=%T 2>/dev/null || true)
+    [ "$state" = idle ] && break
+    for pid in "${PIDS[@]}"; do kill -0 "$pid" 2>/dev/null || fail "a daemon (pid $pid) died"; done
+    sleep 0.5
+done
+[ "$state" = idle ] || fail "node $HOST not idle after 60 s (state: '${state:-none}')"
+T_UP=$(now)
+say "SLURM up: node $HOST idle with $NCPUS CPUs (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s)"
+
+# ---------------------------------------------------------------- test jobs
+out=$(timeout 60 srun --nodes=1 --ntasks=1 hostname) || fail "srun test job failed"
+[ "$out" = "$HOST" ] || fail "srun ran on '$out', expected '$HOST'"
+jid=$(timeout 30 sbatch --parsable --output="$TMP/log/sbatch-test.out" \
+    --wrap='echo "job $SLURM_JOB_ID on $(hostname)"; env -u SLURM_CONF srun -n1 true && echo step-ok') \
+    || fail "sbatch refused the test job"
+jstate=""
+for _ in $(seq 240); do      # sbatch --wait polls too slowly (seconds)
+    jstate=$(squeue --noheader --states=all --jobs="$jid" --format=%T 2>/dev/null || true)
+    case "$jstate" in COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY) break;; esac
+    sleep 0.25
+done
+[ "$jstate" = COMPLETED ] \
+    || fail "sbatch test job $jid ended as '${jstate:-unknown}': $(cat "$TMP/log/sbatch-test.out" 2>/dev/null)"
+grep -q step-ok "$TMP/log/sbatch-test.out" || fail "sbatch job step did not run"
+say "srun and sbatch (with a job step) work"
+
+# Snakemake's SLURM executor, through profiles/slurm, on a tiny workflow:
+# three jobs, one of which fails on purpose for case "c"; then a rerun
+# without the failure must redo only that case.
+SMK_SLURM=(timeout -s KILL "$SMOKE_TIMEOUT" "$SMK" --profile "$REPO/profiles/slurm"
+           --slurm-init-seconds-before-status-checks 2 --retries 0)
+ST="$TMP/selftest"
+mkdir -p "$ST"
+cat >"$ST/Snakefile" <<'EOF'
+# A case fails while a file fail.<case> exists in the working directory (not
+# an input, so removing it does not by itself make Snakemake rerun anything).
+rule all:
+    input: expand("out/{case}.txt", case=["a", "b", "c"])
+
+rule solve:
+    output: "out/{case}.txt"
+    log: "logs/solve/{case}.log"
+    threads: 1
+    resources: mem_mb=200, runtime=5
+    shell:
+        "if [ -e fail.{wildcards.case} ]; then"
+        " echo 'case {wildcards.case}: deliberate failure' >{log}; exit 3; fi;"
+        " echo {wildcards.case} $SLURM_JOB_ID $(hostname) >{output} 2>{log}"
+EOF
+touch "$ST/fail.c"
+t=$(now)
+if "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
+        >"$TMP/log/selftest-1.txt" 2>&1; then
+    fail "self-test: the deliberately failing job was not reported as failed"
+fi
+# The error block of the failed job must name the case and the SLURM log.
+err=$(sed -n '/^Error in rule solve:/,/external_jobid/p' "$TMP/log/selftest-1.txt")
+[ -n "$err" ] || fail "self-test: no 'Error in rule solve' reported"
+grep -q "out/c.txt" <<<"$err" || fail "self-test: failing case not named in the error report"
+slog=$(grep -Eo "[^ ,]*slurm_logs/rule_solve/c/[0-9]+\.log" <<<"$err" | head -n 1)
+[ -n "$slog" ] && [ -f "$slog" ] || fail "self-test: SLURM log of the failing job not reported or missing"
+grep -q "deliberate failure" "$ST/logs/solve/c.log" || fail "self-test: rule log of the failing case missing"
+for c in a b; do
+    grep -q "^$c [0-9]* $HOST\$" "$ST/out/$c.txt" || fail "self-test: out/$c.txt not made by a SLURM job"
+done
+rm "$ST/fail.c"
+"${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
+    >"$TMP/log/selftest-2.txt" 2>&1 || fail "self-test: rerun failed"
+n=$(grep -c "^rule solve:" "$TMP/log/selftest-2.txt" || true)
+[ "$n" = 1 ] && grep -q "wildcards: case=c" "$TMP/log/selftest-2.txt" \
+    || fail "self-test: rerun ran $n solve jobs instead of only case c"
+say "executor self-test: 3 jobs through profiles/slurm in $(secs "$t" "$(now)") s;" \
+    "failing case reported with its output and SLURM log; rerun redid only that case"
+
+[ "$CLUSTER_ONLY" = 1 ] && { say "cluster-only: done"; exit 0; }
+
+# ---------------------------------------------------------------- smoke: local vs SLURM
+[ -f "$REPO/Snakefile" ] || fail "no Snakefile in $REPO"
+[ -f "$REPO/config/smoke.yaml" ] || fail "no config/smoke.yaml in $REPO"
+COMMON=(--snakefile "$REPO/Snakefile" --configfile "$REPO/config/smoke.yaml")
+
+say "smoke workflow, local (profiles/local)"
+t=$(now)
+timeout -s KILL "$SMOKE_TIMEOUT" "$SMK" "${COMMON[@]}" --directory "$TMP/local" \
+    --profile "$REPO/profiles/local" >"$TMP/log/smoke-local.txt" 2>&1 \
+    || { tail -n 40 "$TMP/log/smoke-local.txt" >&2; fail "local smoke run failed"; }
+T_LOCAL=$(secs "$t" "$(now)")
+
+say "smoke workflow, SLURM (profiles/slurm)"
+t=$(now)
+"${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" \
+    >"$TMP/log/smoke-slurm.txt" 2>&1 \
+    || { tail -n 60 "$TMP/log/smoke-slurm.txt" >&2; fail "SLURM smoke run failed (or hit the ${SMOKE_TIMEOUT}s limit)"; }
+T_SLURM=$(secs "$t" "$(now)")
+NJOBS=$(grep -c "has been submitted with SLURM jobid" "$TMP/log/smoke-slurm.txt" || true)
+
+"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/slurm" \
+    || fail "outputs of the local and the SLURM run differ"
+
+say "set-up $(secs "$T0" "$T_UP") s (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s);" \
+    "smoke local ${T_LOCAL} s, SLURM ${T_SLURM} s ($NJOBS SLURM jobs)," \
+    "overhead $(awk -v a="$T_LOCAL" -v b="$T_SLURM" 'BEGIN { printf "%.1f", b - a }') s"
+say "OK: the SLURM run's outputs equal the local run's"

@@ -1,0 +1,30 @@
+# The paper's case: Pilkavicius, Kacianauskas & Norkus (2012), Sects. 3-4.
+# Every field, its unit and its allowed range: workflow/schemas/config.schema.yaml.
+
+case:
+  particle_radius: 7.5e-3    # Rp [m], "average radius of real granite particles" (Sect. 3)
+  # Ep [Pa]. The paper gives only ratios Ep/Eb; 60 GPa is a granite-like value.
+  # Every force is linear in Ep, so the normalised outputs do not depend on it.
+  particle_modulus: 6.0e+10
+  poisson: 0.25              # nu of the particles (Sect. 4.1)
+  poisson_bond: 0.25         # nu of the bond (Sect. 4.1: nu_i = nu_j = nu_b)
+  gap_ratio: 0.07            # Lc/Rp (Sect. 3)
+  overlap_ratio: 0.04        # h/Rp, i.e. u = 0.02 Rp per sphere (Sects. 3, 4.1)
+
+analytical:
+  alpha: 4.0                 # k = alpha E R, full 3D sphere (Eq. 10)
+  modulus_ratios: [0.2, 0.5, 1.0, 2.0, 5.0]    # Ep/Eb, Fig. 6a-e
+  bond_radius_ratio_grid: {start: 0.01, stop: 1.0, num: 100}   # Rb/Rp = 0.01, 0.02, ..., 1.0
+
+fe:
+  bond_radius_ratios: [0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]   # Fig. 12
+  modulus_ratios: [2.0, 5.0]                                                          # Fig. 12a-b
+  rtol: 1.0e-3
+  loaded_section: [free, clamped]
+  model: auto
+  # h/Rp of the force-displacement curves (Figs. 9-10); the origin h = 0 is not solved.
+  overlap_ratios_curve: [0.004, 0.008, 0.012, 0.016, 0.02, 0.024, 0.028, 0.032, 0.036, 0.04]
+
+plot:
+  dpi: 300
+  formats: [pdf, png]

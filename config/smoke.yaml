@@ -1,0 +1,26 @@
+# Coarse grid for CI and `make smoke`: the paper's case (config/config.yaml) on few points.
+
+case:
+  particle_radius: 7.5e-3
+  particle_modulus: 6.0e+10
+  poisson: 0.25
+  poisson_bond: 0.25
+  gap_ratio: 0.07
+  overlap_ratio: 0.04
+
+analytical:
+  alpha: 4.0
+  modulus_ratios: [0.2, 5.0]
+  bond_radius_ratio_grid: {start: 0.1, stop: 1.0, num: 10}
+
+fe:
+  bond_radius_ratios: [0.2, 0.6, 1.0]
+  modulus_ratios: [2.0]
+  rtol: 1.0e-2
+  loaded_section: [free]
+  model: auto
+  overlap_ratios_curve: [0.02, 0.04]
+
+plot:
+  dpi: 100
+  formats: [pdf, png]

@@ -1,0 +1,65 @@
+"""Where each of :data:`bondcontact.case.PARAMETERS` appears in the workflow config.
+
+``workflow/schemas/config.schema.yaml`` checks types, required keys and ranges
+before any job runs; JSON Schema cannot say "finite", so :func:`check_values`
+then rejects NaN and infinities (and re-checks every range against
+``PARAMETERS``, so a drifted schema cannot let a bad value through).
+``tests/test_config.py`` checks that the schema's ranges equal ``PARAMETERS``
+at every path listed in :data:`CONFIG_PARAMETERS`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+
+from .case import ParameterError, check
+
+__all__ = ["CONFIG_PARAMETERS", "lookup", "check_values"]
+
+#: config path (keys joined by "/", "*" for every item of a list) -> name in PARAMETERS.
+CONFIG_PARAMETERS: dict[str, str] = {
+    "case/particle_radius": "particle_radius",
+    "case/particle_modulus": "particle_modulus",
+    "case/poisson": "poisson",
+    "case/poisson_bond": "poisson_bond",
+    "case/gap_ratio": "gap_ratio",
+    "case/overlap_ratio": "overlap_ratio",
+    "analytical/alpha": "alpha",
+    "analytical/modulus_ratios/*": "modulus_ratio",
+    "analytical/bond_radius_ratio_grid/start": "bond_radius_ratio",
+    "analytical/bond_radius_ratio_grid/stop": "bond_radius_ratio",
+    "fe/bond_radius_ratios/*": "bond_radius_ratio",
+    "fe/modulus_ratios/*": "modulus_ratio",
+    "fe/rtol": "rtol",
+    "fe/overlap_ratios_curve/*": "overlap_ratio",
+}
+
+
+def lookup(config: Mapping, path: str) -> Iterator[tuple[str, object]]:
+    """Yield ``(where, value)`` for every value at ``path`` ("*" expands a list); nothing if absent."""
+    nodes: list[tuple[str, object]] = [("", config)]
+    for key in path.split("/"):
+        expanded = []
+        for where, node in nodes:
+            if key == "*" and isinstance(node, list):
+                expanded += [(f"{where}[{i}]", item) for i, item in enumerate(node)]
+            elif isinstance(node, Mapping) and key in node:
+                expanded.append((f"{where}/{key}" if where else key, node[key]))
+        nodes = expanded
+    yield from nodes
+
+
+def check_values(config: Mapping) -> None:
+    """Raise :class:`~bondcontact.case.ParameterError` naming the first non-finite or out-of-range value."""
+    for path, name in CONFIG_PARAMETERS.items():
+        for where, value in lookup(config, path):
+            try:
+                check(name, value)
+            except ParameterError as exc:
+                raise ParameterError(f"config field {where}: {exc}") from None
+    grid = config.get("analytical", {}).get("bond_radius_ratio_grid", {})
+    if "start" in grid and "stop" in grid and not grid["start"] < grid["stop"]:
+        raise ParameterError(
+            f"config field analytical/bond_radius_ratio_grid: start ({grid['start']!r}) must be below stop "
+            f"({grid['stop']!r})"
+        )

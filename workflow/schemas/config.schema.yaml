@@ -1,0 +1,169 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  Configuration of the bondcontact workflow (config/config.yaml). Every numeric
+  range equals the one in bondcontact.case.PARAMETERS (tests/test_config.py
+  checks this); common.smk also rejects NaN and infinities, which JSON Schema
+  cannot express.
+type: object
+additionalProperties: false
+required: [case, analytical, fe, plot]
+properties:
+  case:
+    description: The fixed scene of the paper (two equal spheres, Fig. 5, Sect. 3).
+    type: object
+    additionalProperties: false
+    required: [particle_radius, particle_modulus, poisson, poisson_bond, gap_ratio, overlap_ratio]
+    properties:
+      particle_radius:
+        description: Particle radius Rp, unit m.
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 10.0
+      particle_modulus:
+        description: >-
+          Particle Young's modulus Ep, unit Pa. Sets the scale of dimensional
+          outputs only; every force is linear in Ep.
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0e+13
+      poisson:
+        description: Poisson's ratio of the particles, unit 1 (dimensionless).
+        type: number
+        minimum: 0.0
+        maximum: 0.49
+      poisson_bond:
+        description: Poisson's ratio of the bond, unit 1 (dimensionless).
+        type: number
+        minimum: 0.0
+        maximum: 0.49
+      gap_ratio:
+        description: Gap between the sphere surfaces on the axis over particle radius, Lc/Rp, unit 1.
+        type: number
+        minimum: 0.0
+        maximum: 1.0
+      overlap_ratio:
+        description: Overlap h = u_i + u_j over particle radius, h/Rp, unit 1 (Eq. 5).
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.2
+
+  analytical:
+    description: Sweep of the analytical models (Fig. 6).
+    type: object
+    additionalProperties: false
+    required: [alpha, modulus_ratios, bond_radius_ratio_grid]
+    properties:
+      alpha:
+        description: Particle stiffness factor alpha in k = alpha*E*R (Eq. 10), unit 1; 4 for full 3D spheres.
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1000.0
+      modulus_ratios:
+        description: Particle over bond Young's modulus, Ep/Eb, unit 1; one panel of Fig. 6 each.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: Ep/Eb, unit 1.
+          type: number
+          minimum: 1.0e-4
+          maximum: 1.0e+4
+      bond_radius_ratio_grid:
+        description: Evenly spaced bond radius over particle radius, Rb/Rp (Eq. 4's lambda), unit 1.
+        type: object
+        additionalProperties: false
+        required: [start, stop, num]
+        properties:
+          start:
+            description: First Rb/Rp of the grid, unit 1; below stop.
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+          stop:
+            description: Last Rb/Rp of the grid, unit 1.
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+          num:
+            description: Number of grid points, unit 1.
+            type: integer
+            minimum: 2
+            maximum: 100000
+
+  fe:
+    description: Finite-element sweeps (Figs. 9, 10, 12).
+    type: object
+    additionalProperties: false
+    required: [bond_radius_ratios, modulus_ratios, rtol, loaded_section, model, overlap_ratios_curve]
+    properties:
+      bond_radius_ratios:
+        description: Bond radius over particle radius, Rb/Rp, solved by FE, unit 1.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: Rb/Rp, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 1.0
+      modulus_ratios:
+        description: Particle over bond Young's modulus, Ep/Eb, solved by FE, unit 1.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: Ep/Eb, unit 1.
+          type: number
+          minimum: 1.0e-4
+          maximum: 1.0e+4
+      rtol:
+        description: Target relative error of the finite-element force, unit 1.
+        type: number
+        minimum: 1.0e-6
+        maximum: 0.1
+      loaded_section:
+        description: >-
+          Radial displacement on the loaded central sections (unit: none, a
+          choice): free (the paper's symmetry conditions) or clamped.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: string
+          enum: [free, clamped]
+      model:
+        description: >-
+          Finite-element model (unit: none, a choice): auto picks the
+          axisymmetric model whenever the case is axisymmetric.
+        type: string
+        enum: [auto, axisymmetric, 3d]
+      overlap_ratios_curve:
+        description: Overlaps h/Rp of the force-displacement curves (Figs. 9-10), unit 1; h = 0 is the origin and is not solved.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: h/Rp, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 0.2
+
+  plot:
+    description: Figure settings only; changing them re-draws figures without recomputing datasets.
+    type: object
+    additionalProperties: false
+    required: [dpi, formats]
+    properties:
+      dpi:
+        description: Resolution of raster figures, unit dots per inch.
+        type: integer
+        minimum: 50
+        maximum: 1200
+      formats:
+        description: File formats written for every figure (unit none).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: string
+          enum: [pdf, png, svg]

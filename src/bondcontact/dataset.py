@@ -1,0 +1,163 @@
+"""Datasets that describe themselves, and a netCDF writer that never leaves a partial file.
+
+Every variable and coordinate carries the CF attributes ``long_name`` and
+``units`` (``"1"`` for ratios), so ``ds.force_paper_pc.plot()`` labels its own
+axes.  Sweep inputs are coordinates; model outputs are data variables named
+``<quantity>_<model>``, e.g. ``force_normalised_pkn`` (see :data:`QUANTITIES`
+and :data:`bondcontact.analytical.MODELS`).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .analytical import MODELS, equal_sphere_forces, force_quantities
+from .case import PARAMETERS, ParameterError, check
+
+__all__ = ["QUANTITIES", "PAPER_FORCE_COMMENT", "parameter_attrs", "set_cf_attrs", "missing_cf_attrs",
+           "analytical_dataset", "write_netcdf"]
+
+#: quantity -> (long name, units) of each view of a normal force (see analytical.force_quantities).
+QUANTITIES: dict[str, tuple[str, str]] = {
+    "normal_force": ("normal force Fn", "N"),
+    "stiffness": ("secant normal stiffness Fn/h", "N m-1"),
+    "force_normalised": ("normalised force Fn/(Ep Rp^2)", "1"),
+    "force_paper": ("force F = Fn/(Ep Rp 1e-3)", "m"),
+}
+
+PAPER_FORCE_COMMENT = (
+    "The paper's normalisation (Sect. 3, Figs. 6, 9, 10, 12), with Rp in m. Fn/(Ep Rp) is a length, so F is not "
+    "dimensionless: it carries units of m. F = Fn/(Ep Rp^2) * Rp/(1e-3 m); numerically it is Fn/(Ep Rp) in mm."
+)
+
+PAPER = ("Pilkavicius S., Kacianauskas R., Norkus A. (2012) Investigation of normal contact interaction "
+         "between two bonded spherical particles with interface layer. Mechanika 18(6). "
+         "doi:10.5755/j01.mech.18.6.3160")
+
+
+def parameter_attrs(*names: str) -> dict[str, tuple[str, str]]:
+    """``{name: (long_name, units)}`` for entries of :data:`bondcontact.case.PARAMETERS`."""
+    return {name: (PARAMETERS[name].description, PARAMETERS[name].unit) for name in names}
+
+
+def set_cf_attrs(ds: xr.Dataset, attrs: Mapping[str, tuple[str, str]]) -> xr.Dataset:
+    """Set ``long_name`` and ``units`` of each named variable or coordinate (in place); return ``ds``."""
+    for name, (long_name, units) in attrs.items():
+        ds[name].attrs.update(long_name=long_name, units=units)
+    return ds
+
+
+def missing_cf_attrs(ds: xr.Dataset) -> list[str]:
+    """Names of variables and coordinates lacking ``long_name`` or ``units``."""
+    return [str(name) for name, var in ds.variables.items() if not {"long_name", "units"} <= var.attrs.keys()]
+
+
+def _checked(name: str, values: Sequence[float] | float) -> np.ndarray:
+    a = np.atleast_1d(np.asarray(values, dtype=float))
+    for x in a:
+        check(name, float(x))
+    if a.size != np.unique(a).size:
+        raise ParameterError(f"{name} values must be distinct, got {a.tolist()}")
+    return a
+
+
+def analytical_dataset(modulus_ratios: Sequence[float], bond_radius_ratios: Sequence[float], *,
+                       particle_radius: float, particle_modulus: float, gap_ratio: float, overlap_ratio: float,
+                       poisson: float, poisson_bond: float | None = None, alpha: float = 4.0) -> xr.Dataset:
+    """Every analytical model on the grid ``modulus_ratio`` (Ep/Eb) x ``bond_radius_ratio`` (Rb/Rp).
+
+    Two equal spheres, the paper's Sect. 3.  For each model in
+    :data:`~bondcontact.analytical.MODELS` the variables ``normal_force_<m>``
+    (N), ``stiffness_<m>`` (N/m), ``force_normalised_<m>`` (Fn/(Ep Rp^2)) and
+    ``force_paper_<m>`` (F = Fn/(Ep Rp 1e-3), m).  ``poisson_bond`` (default
+    ``poisson``) does not enter the analytical models; it is recorded so the
+    dataset states the whole case.
+    """
+    scalars = {
+        "particle_radius": particle_radius, "particle_modulus": particle_modulus, "gap_ratio": gap_ratio,
+        "overlap_ratio": overlap_ratio, "poisson": poisson,
+        "poisson_bond": poisson if poisson_bond is None else poisson_bond, "alpha": alpha,
+    }
+    scalars = {name: check(name, value) for name, value in scalars.items()}
+    m = _checked("modulus_ratio", modulus_ratios)
+    lam = _checked("bond_radius_ratio", bond_radius_ratios)
+    Rp, Ep = scalars["particle_radius"], scalars["particle_modulus"]
+
+    forces = equal_sphere_forces(
+        modulus_ratio=m[:, None], bond_radius_ratio=lam[None, :],
+        **{k: scalars[k] for k in ("particle_radius", "particle_modulus", "gap_ratio", "overlap_ratio",
+                                   "poisson", "alpha")},
+    )
+    dims = ("modulus_ratio", "bond_radius_ratio")
+    data_vars = {}
+    for model, Fn in forces.items():
+        views = force_quantities(Fn, h=scalars["overlap_ratio"] * Rp, Ep=Ep, Rp=Rp)
+        for quantity, values in views.items():
+            long_name, units = QUANTITIES[quantity]
+            attrs = {"long_name": f"{long_name}, {MODELS[model]}", "units": units,
+                     "quantity": long_name, "model": model}
+            if quantity == "force_paper":
+                attrs["comment"] = PAPER_FORCE_COMMENT
+            data_vars[f"{quantity}_{model}"] = (dims, np.array(values), attrs)
+
+    ds = xr.Dataset(
+        data_vars,
+        coords={
+            "modulus_ratio": m, "bond_radius_ratio": lam,
+            "bond_modulus": ("modulus_ratio", Ep / m), "bond_radius": ("bond_radius_ratio", lam * Rp),
+            "gap": scalars["gap_ratio"] * Rp, "overlap": scalars["overlap_ratio"] * Rp,
+            **scalars,
+        },
+        attrs={
+            "title": "Analytical normal force of two equal spheres joined by a cement bond",
+            "references": PAPER,
+            "comment": ("Models pc, pkn and unbonded are the paper's (Eqs. 4-14); hertz and neck are reference "
+                        "curves NOT from the paper. Stiffness is the secant Fn/h."),
+            "Conventions": "CF-1.10",
+        },
+    )
+    set_cf_attrs(ds, parameter_attrs(*scalars))
+    set_cf_attrs(ds, {
+        "modulus_ratio": ("elasticity modulus ratio Ep/Eb", "1"),
+        "bond_radius_ratio": ("relative bond radius Rb/Rp", "1"),
+        "bond_modulus": ("bond Young's modulus Eb = Ep/(Ep/Eb)", "Pa"),
+        "bond_radius": ("bond radius Rb (Eq. 4)", "m"),
+        "gap": ("gap between the sphere surfaces on the axis Lc", "m"),
+        "overlap": ("overlap h = u_i + u_j (Eq. 5)", "m"),
+    })
+    return ds
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, complevel: int = 4) -> Path:
+    """Write ``ds`` to ``path`` atomically, numeric data variables zlib-compressed.
+
+    The file is written to a temporary name in the same directory and then
+    renamed over ``path`` (:func:`os.replace`), so a crash never leaves a
+    truncated file under the final name.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    encoding = {name: {"zlib": True, "complevel": complevel}
+                for name, var in ds.data_vars.items() if np.issubdtype(var.dtype, np.number)}
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; give it the usual permissions
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -1,0 +1,104 @@
+"""The paper's figures, drawn from datasets alone.
+
+Figures are built on :class:`matplotlib.figure.Figure` directly, never through
+``pyplot``, so no interactive backend is ever touched (rasters use Agg).  Axis
+labels come from the variables' CF attributes (``long_name``, ``units``).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import string
+from collections.abc import Iterable, Sequence
+
+__all__ = ["STYLES", "axis_label", "panel_grid", "fig6", "save"]
+
+#: how each model is drawn, by the names of :data:`bondcontact.analytical.MODELS`.
+STYLES: dict[str, dict] = {
+    "pc": {"label": "parallel bond, Potyondy & Cundall (Eqs. 7-11)", "color": "C0", "linestyle": "--"},
+    "pkn": {"label": "with interface layer (Eqs. 12-14)", "color": "C3", "linestyle": "-"},
+    "unbonded": {"label": "unbonded spheres (Eq. 9)", "color": "0.25", "linestyle": ":"},
+    "hertz": {"label": "Hertz, unbonded (reference, not in the paper)", "color": "C2", "linestyle": "-."},
+    "neck": {"label": "neck constriction (reference, not in the paper)", "color": "C4", "linestyle": (0, (5, 1, 1, 1))},
+}
+
+PANEL_WIDTH_IN = 2.35   # three panels across a 7-inch two-column page
+PANEL_HEIGHT_IN = 2.1
+LEGEND_HEIGHT_IN = 0.6
+NCOLS = 3
+FONT = {"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7.5}
+
+
+def axis_label(da, name_attr: str = "long_name") -> str:
+    """``"<name> [units]"`` from a DataArray's attributes (``units`` "1" shown as "[-]").
+
+    ``name_attr="quantity"`` labels by the quantity alone, without the model
+    that ``long_name`` also names (for axes shared by several models).
+    """
+    name = da.attrs.get(name_attr, da.name)
+    units = da.attrs.get("units", "")
+    return f"{name} [{'-' if units in ('1', '') else units}]"
+
+
+def panel_grid(n: int, ncols: int = 3, **fig_kw):
+    """A constrained-layout Figure with ``n`` panels, ``ncols`` across.
+
+    Returns ``(fig, axes, spare)``: the ``n`` axes in reading order and the
+    unused cells of the last row, blanked (a place for a legend).  With no
+    spare cell the figure is taller by :data:`LEGEND_HEIGHT_IN` for a legend below.
+    """
+    from matplotlib.figure import Figure
+
+    ncols = min(ncols, n)
+    nrows = math.ceil(n / ncols)
+    height = PANEL_HEIGHT_IN * nrows + (LEGEND_HEIGHT_IN if n % ncols == 0 else 0.0)
+    fig = Figure(figsize=(PANEL_WIDTH_IN * ncols, height), layout="constrained", **fig_kw)
+    cells = list(fig.subplots(nrows, ncols, squeeze=False).flat)
+    for ax in cells[n:]:
+        ax.axis("off")
+    return fig, cells[:n], cells[n:]
+
+
+def _legend(fig, axes, spare) -> None:
+    """One legend for the figure: in a blank cell if there is one, else below the panels."""
+    handles, labels = axes[0].get_legend_handles_labels()
+    if spare:
+        spare[0].legend(handles, labels, loc="center", frameon=False)
+    else:
+        fig.legend(handles, labels, loc="outside lower center", frameon=False)
+
+
+def fig6(ds, models: Sequence[str] = ("pc", "pkn", "unbonded"), quantity: str = "force_paper"):
+    """Fig. 6: force against ``Rb/Rp``, one panel per ``Ep/Eb``, one line per model.
+
+    ``ds`` needs the coordinates ``modulus_ratio`` and ``bond_radius_ratio``
+    and the variables ``<quantity>_<model>`` (as written by
+    :func:`bondcontact.dataset.analytical_dataset`).
+    """
+    from matplotlib import rc_context
+
+    ratios = ds["modulus_ratio"].values
+    x = ds["bond_radius_ratio"]
+    with rc_context(FONT):
+        fig, axes, spare = panel_grid(len(ratios), NCOLS)
+        y_label = axis_label(ds[f"{quantity}_{models[0]}"], name_attr="quantity")
+        for i, (letter, ratio, ax) in enumerate(zip(string.ascii_lowercase, ratios, axes)):
+            for model in models:
+                ax.plot(x, ds[f"{quantity}_{model}"].sel(modulus_ratio=ratio), **STYLES[model])
+            ax.set_title(f"{letter})  Ep/Eb = {ratio:g}", loc="left")
+            ax.set_xlim(0.0, 1.0)
+            ax.set_ylim(bottom=0.0)
+            ax.grid(alpha=0.3)
+            ax.set_xlabel(axis_label(x))
+            if i % NCOLS == 0:
+                ax.set_ylabel(y_label)
+        _legend(fig, axes, spare)
+    return fig
+
+
+def save(fig, paths: Iterable[str | os.PathLike], dpi: int = 300) -> None:
+    """Write ``fig`` to each path, the format taken from its suffix (pdf, png, svg)."""
+    for path in paths:
+        os.makedirs(os.path.dirname(os.fspath(path)) or ".", exist_ok=True)
+        fig.savefig(path, dpi=dpi)

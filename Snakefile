@@ -1,0 +1,19 @@
+# bondcontact: reproduce Pilkavicius, Kacianauskas & Norkus (2012).
+# Wiring only: the physics is in src/bondcontact, the helpers in workflow/rules/common.smk.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/analytical.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    input:
+        get_final_output(),
+    default_target: True

@@ -1,0 +1,68 @@
+"""``bondcontact analytical``: the JSON it prints and the exit status for bad values."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from bondcontact.analytical import MODELS
+from bondcontact.cli import EXIT_USAGE, main
+
+CASE = ["analytical", "--bond-radius-ratio", "0.5", "--modulus-ratio", "2"]
+
+
+def test_json_has_the_issue_keys_and_the_hand_numbers(capsys):
+    assert main([*CASE, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {"force_normalised_pc", "force_normalised_pkn", "force_normalised_unbonded"} <= out.keys()
+    assert all(f"{q}_{m}" in out for q in ("normal_force", "stiffness", "force_normalised", "force_paper")
+               for m in MODELS)
+    # Worked in tests/test_analytical.py::test_paper_case_normalised_by_hand (Ep/Eb = 2, Rb/Rp = 0.5,
+    # Lc/Rp = 0.07, h/Rp = 0.04, alpha = 4): 0.04 * (2 + pi/16), 0.04 * 1.677845, 0.04 * 2
+    assert out["force_normalised_pc"] == pytest.approx(0.0878540, rel=1e-6)
+    assert out["force_normalised_pkn"] == pytest.approx(0.0671138, rel=1e-6)
+    assert out["force_normalised_unbonded"] == pytest.approx(0.08)
+
+
+def test_options_reach_the_models(capsys):
+    # Lc = 0 makes the interface model the parallel-bond model (Eq. 13: kc -> inf, Eq. 12: Lb = 2R)
+    main([*CASE, "--gap-ratio", "0", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["force_normalised_pkn"] == pytest.approx(out["force_normalised_pc"], rel=1e-14)
+    # alpha = 2 halves the unbonded force: 0.04 * alpha/2 = 0.04
+    main([*CASE, "--alpha", "2", "--json"])
+    assert json.loads(capsys.readouterr().out)["force_normalised_unbonded"] == pytest.approx(0.04)
+
+
+def test_text_output_lists_every_key(capsys):
+    main(CASE)
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 4 * len(MODELS) and lines[0].split()[0] == "normal_force_pc"
+
+
+@pytest.mark.parametrize("option, value, expected", [
+    ("--bond-radius-ratio", "1.5", "(0, 1]"),
+    ("--bond-radius-ratio", "0", "(0, 1]"),
+    ("--bond-radius-ratio", "nan", "must be finite"),
+    ("--modulus-ratio", "inf", "must be finite"),
+    ("--modulus-ratio", "-inf", "must be finite"),
+    ("--gap-ratio", "-0.1", "[0, 1]"),
+    ("--overlap-ratio", "0.5", "(0, 0.2]"),
+    ("--alpha", "abc", "not a number"),
+])
+def test_bad_values_exit_2_naming_the_option_and_range(capsys, option, value, expected):
+    args = {"--bond-radius-ratio": "0.5", "--modulus-ratio": "2", option: value}
+    with pytest.raises(SystemExit) as info:  # "--opt=value" so that argparse takes "-inf" as a value
+        main(["analytical", *[f"{k}={v}" for k, v in args.items()], "--json"])
+    assert info.value.code == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert option in err and expected in err
+
+
+def test_console_entry_point_exit_status():
+    ok = subprocess.run([sys.executable, "-m", "bondcontact.cli", *CASE, "--json"], capture_output=True, text=True)
+    assert ok.returncode == 0 and "force_normalised_pkn" in json.loads(ok.stdout)
+    bad = subprocess.run([sys.executable, "-m", "bondcontact.cli", "analytical", "--bond-radius-ratio", "nan",
+                          "--modulus-ratio", "2"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--bond-radius-ratio" in bad.stderr

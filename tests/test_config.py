@@ -1,0 +1,176 @@
+"""The config schema: its ranges are PARAMETERS', and bad configs stop with a message naming the field."""
+
+import copy
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from snakemake.utils import validate
+from snakemake_interface_common.exceptions import WorkflowError
+
+from bondcontact import fe
+from bondcontact.case import PARAMETERS, ParameterError
+from bondcontact.config import CONFIG_PARAMETERS, check_values, lookup
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA_PATH = REPO / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA = yaml.safe_load(SCHEMA_PATH.read_text())
+CONFIGS = {name: yaml.safe_load((REPO / "config" / f"{name}.yaml").read_text()) for name in ("config", "smoke")}
+
+#: schema fields that are not in PARAMETERS: counts and figure settings.
+NOT_PARAMETERS = {"analytical/bond_radius_ratio_grid/num", "plot/dpi"}
+
+
+def schema_node(path: str) -> dict:
+    node = SCHEMA
+    for key in path.split("/"):
+        node = node["items"] if key == "*" else node["properties"][key]
+    return node
+
+
+def numeric_fields(node=SCHEMA, path=""):
+    """Paths of every number or integer in the schema ("*" for list items)."""
+    if node.get("type") in ("number", "integer"):
+        yield path
+    for key, sub in node.get("properties", {}).items():
+        yield from numeric_fields(sub, f"{path}/{key}" if path else key)
+    if "items" in node:
+        yield from numeric_fields(node["items"], f"{path}/*")
+
+
+def described_fields(node=SCHEMA, path=""):
+    yield path, node
+    for key, sub in node.get("properties", {}).items():
+        yield from described_fields(sub, f"{path}/{key}" if path else key)
+
+
+@pytest.mark.parametrize("path", sorted(CONFIG_PARAMETERS))
+def test_schema_range_is_the_parameters_range(path):
+    node, rng = schema_node(path), PARAMETERS[CONFIG_PARAMETERS[path]]
+    lo_key, hi_key = ("exclusiveMinimum" if rng.lo_open else "minimum"), ("exclusiveMaximum" if rng.hi_open else "maximum")
+    assert node[lo_key] == rng.lo and node[hi_key] == rng.hi
+    assert {"minimum", "exclusiveMinimum"} - {lo_key} <= {"minimum", "exclusiveMinimum"} - set(node)
+    assert {"maximum", "exclusiveMaximum"} - {hi_key} <= {"maximum", "exclusiveMaximum"} - set(node)
+    assert node["type"] == "number"
+    assert f"unit {rng.unit}" in node["description"]
+
+
+def test_every_numeric_field_is_accounted_for():
+    assert set(numeric_fields()) == set(CONFIG_PARAMETERS) | NOT_PARAMETERS
+
+
+def test_every_field_is_described_and_objects_are_closed():
+    for path, node in described_fields():
+        assert node.get("description"), f"{path or 'top level'} has no description"
+        if node.get("type") == "object":
+            assert node["additionalProperties"] is False and set(node["required"]) == set(node["properties"]), path
+
+
+def test_fe_choices_are_the_solvers():
+    assert schema_node("fe/model")["enum"] == list(fe.MODELS)
+    assert schema_node("fe/loaded_section/*")["enum"] == list(fe.LOADED_SECTION_BCS)
+
+
+@pytest.mark.parametrize("name", sorted(CONFIGS))
+def test_shipped_configs_are_valid(name):
+    config = copy.deepcopy(CONFIGS[name])
+    validate(config, schema=str(SCHEMA_PATH))
+    check_values(config)
+    assert config == CONFIGS[name], "validation must not fill in anything"
+
+
+def test_config_is_the_papers_case():
+    c = CONFIGS["config"]
+    assert c["case"] == {"particle_radius": 7.5e-3, "particle_modulus": 60e9, "poisson": 0.25,
+                         "poisson_bond": 0.25, "gap_ratio": 0.07, "overlap_ratio": 0.04}  # Sects. 3-4
+    assert c["analytical"]["modulus_ratios"] == [0.2, 0.5, 1.0, 2.0, 5.0]  # Fig. 6a-e
+    assert c["analytical"]["alpha"] == 4.0  # Eq. 10, full 3D sphere
+    assert c["fe"]["bond_radius_ratios"] == [0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+    assert c["fe"]["modulus_ratios"] == [2.0, 5.0]  # Fig. 12a-b
+
+
+def _with(config, path, value):
+    """A copy of ``config`` with ``path`` set to ``value`` (or removed if ``value`` is ``...``)."""
+    config = copy.deepcopy(config)
+    *parents, last = path.split("/")
+    node = config
+    for key in parents:
+        node = node[int(key)] if isinstance(node, list) else node[key]
+    if value is ...:
+        del node[last]
+    elif isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
+    return config
+
+
+SCHEMA_REJECTIONS = [
+    ("case/gap_ratio", ..., ["'gap_ratio' is a required property"]),
+    ("case/particle_radius", "7.5e-3 m", ["is not of type 'number'", "particle_radius"]),
+    ("case/particle_modulus", "60e9", ["is not of type 'number'", "particle_modulus"]),  # YAML 1.1 reads 60e9 as text
+    ("case/gap_ratio", 1.5, ["greater than the maximum of 1.0", "gap_ratio"]),
+    ("case/overlap_ratio", 0.0, ["less than or equal to the minimum of 0.0", "overlap_ratio"]),
+    ("analytical/modulus_ratios/1", 0.0, ["less than the minimum of 0.0001", "modulus_ratios"]),
+    ("analytical/modulus_ratios", [], ["should be non-empty", "modulus_ratios"]),
+    ("fe/model", "2d", ["is not one of", "model"]),
+    ("fe/loaded_section/0", "pinned", ["is not one of", "loaded_section"]),
+    ("plot/dpi", 72.5, ["is not of type 'integer'", "dpi"]),
+    ("case/poisson", True, ["is not of type 'number'", "poisson"]),
+    ("case/particle_radius", math.inf, ["greater than the maximum of 10.0", "particle_radius"]),
+    ("case/typo", 1.0, ["Additional properties are not allowed ('typo' was unexpected)"]),
+]
+
+
+@pytest.mark.parametrize("path, value, expected", SCHEMA_REJECTIONS)
+def test_schema_rejects_naming_the_field(path, value, expected):
+    with pytest.raises(WorkflowError) as info:
+        validate(_with(CONFIGS["config"], path, value), schema=str(SCHEMA_PATH))
+    for text in expected:
+        assert text in str(info.value)
+
+
+@pytest.mark.parametrize("path, field", [
+    ("case/gap_ratio", "case/gap_ratio"),
+    ("analytical/modulus_ratios/2", "analytical/modulus_ratios[2]"),
+    ("fe/overlap_ratios_curve/0", "fe/overlap_ratios_curve[0]"),
+])
+def test_nan_rejected_naming_the_field(path, field):
+    config = _with(CONFIGS["config"], path, math.nan)
+    validate(config, schema=str(SCHEMA_PATH))  # JSON Schema cannot see NaN (NaN < x is False) ...
+    with pytest.raises(ParameterError, match=rf"config field {re.escape(field)}: .* must be finite"):
+        check_values(config)  # ... check_values, which common.smk runs next, does
+
+
+def test_grid_must_run_upward():
+    config = _with(CONFIGS["config"], "analytical/bond_radius_ratio_grid/start", 1.0)
+    with pytest.raises(ParameterError, match="bond_radius_ratio_grid: start .* below stop"):
+        check_values(config)
+
+
+def test_lookup_expands_lists():
+    assert list(lookup({"a": {"b": [1, 2]}}, "a/b/*")) == [("a/b[0]", 1), ("a/b[1]", 2)]
+    assert list(lookup({"a": {}}, "a/b/*")) == []
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("path, value, expected", [
+    ("case/gap_ratio", 1.5, ["gap_ratio", "greater than the maximum of 1.0", "'minimum': 0.0"]),
+    ("fe/rtol", math.nan, ["config field fe/rtol", "rtol must be finite and in [1e-06, 0.1]"]),
+])
+def test_bad_config_stops_the_workflow_before_any_job(tmp_path, path, value, expected):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(_with(CONFIGS["config"], path, value)))
+    run = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--snakefile", str(REPO / "Snakefile"),
+         "--directory", str(tmp_path), "--configfile", str(bad)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert run.returncode != 0
+    for text in expected:
+        assert text in run.stderr + run.stdout
+    assert not (tmp_path / "results").exists() and not (tmp_path / "logs").exists()

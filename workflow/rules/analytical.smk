@@ -1,0 +1,16 @@
+rule analytical:
+    input:
+        package_module("analytical"),
+        package_module("dataset"),
+    output:
+        dataset="results/datasets/analytical.nc",
+    log:
+        "logs/analytical.log",
+    params:
+        case=lookup(dpath="case", within=config),
+        analytical=lookup(dpath="analytical", within=config),
+        bond_radius_ratios=analytical_bond_radius_ratios(),
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/analytical.py"

@@ -1,0 +1,328 @@
+r"""Parametric gmsh meshes of the axisymmetric half model.
+
+Coordinates are :math:`(r, z)` with :math:`z` along the line of centres and
+:math:`z = 0` the mid-plane of the gap.  The upper sphere has its centre at
+:math:`z_c = R_p + L_c/2`; by the mirror symmetry about the mid-plane only the
+half-sphere facing the gap (:math:`z \le z_c`) and the half of the bond with
+:math:`z \ge 0` are meshed.  The bond is the cylinder :math:`r \le R_b` between
+the mid-plane and the sphere surface
+
+.. math::  z_s(r) = z_c - \sqrt{R_p^2 - r^2},
+
+so its local (half) thickness is :math:`t(r) = z_s(r)`, equal to :math:`L_c/2`
+on the axis.  Points (units of :math:`R_p`)::
+
+    O (0, zc) ---------------- loaded ---------------- E (1, zc)
+    |                                                  /
+    axis          sphere                         free /
+    |                                                /
+    D (0, Lc/2) ~~~~~~~ interface ~~~~~~~ C (lambda, zs(lambda))
+    |            bond                     |
+    axis                                  bond_free
+    |                                     |
+    A (0, 0) ---------- midplane -------- B (lambda, 0)
+
+At :math:`\lambda = 1`, C coincides with E and the bond ends in a zero-angle
+sliver between the sphere and the cylinder wall.  C is a bimaterial corner
+(a stress singularity), so element sizes are graded toward it; in the bond and
+the sphere next to it sizes follow the local bond thickness, so thin gaps mesh
+with several elements across.
+
+Physical groups: surfaces ``sphere`` and ``bond``; curves ``loaded``,
+``midplane``, ``axis``, ``free`` (sphere surface outside the bond),
+``bond_free`` (the bond's lateral surface) and ``interface``.  The solver finds
+every boundary by these names and never tests coordinates.
+
+All sizes are in units of :math:`R_p` and scale with ``mesh_scale``; the floor
+at the corner scales with ``mesh_scale**2`` so that refinement also strengthens
+the grading (needed for the full convergence rate at a singular corner).
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .case import BondedPair, ParameterError
+
+__all__ = ["MeshSizes", "AxisymmetricMesh", "mesh_half_model", "gmsh_session", "MeshError"]
+
+#: Smallest gap and bond radius the meshes are verified on (tests/test_extremes.py).
+MIN_GAP_RATIO = 1e-4
+MIN_BOND_RADIUS_RATIO = 1e-3
+#: Coarsest mesh scale: at 4, P2 elements on the arcs invert near the equator.
+MAX_MESH_SCALE = 2.0
+
+
+class MeshError(RuntimeError):
+    """gmsh failed, or produced an element with a non-positive Jacobian."""
+
+
+@dataclass(frozen=True)
+class MeshSizes:
+    """Element sizes in units of Rp at ``mesh_scale = 1``.
+
+    ``far``: largest element; ``corner_gain`` and ``corner_exponent``: size
+    ``corner_gain * rho**corner_exponent`` at distance ``rho`` from the
+    bimaterial corner, never below ``corner_floor * mesh_scale``;
+    ``across_layer``: elements across the bond's local half-thickness;
+    ``across_radius``: elements across the bond radius (matters for small bonds);
+    ``layer_growth``: growth of the size with the distance from the bond.
+    """
+
+    far: float = 0.25
+    corner_gain: float = 0.35
+    corner_exponent: float = 0.5
+    corner_floor: float = 0.01
+    across_layer: float = 2.0
+    across_radius: float = 5.0
+    layer_growth: float = 0.35
+
+    def size(self, x: float, y: float, geo: "_Geometry", s: float) -> float:
+        """Target element size at the point (x, y) (units of Rp) for mesh scale ``s``.
+
+        Scalar and pure-Python on purpose: gmsh calls it tens of thousands of times.
+        """
+        ell = geo.corner_length
+        # a zero-angle cusp (lambda = 1) only gets sizes its sliver can hold: floor ~ s, not s**2
+        floor = self.corner_floor * ell * (s if geo.cusp else s * s)
+        gain = s * self.corner_gain * ell ** (1.0 - self.corner_exponent)
+        # grading toward the bimaterial corner C (and, when clamped, the loaded edge E)
+        rho = math.hypot(x - geo.cx, y - geo.cy)
+        h = min(self.far * s, max(gain * rho**self.corner_exponent, floor))
+        if geo.grade_loaded_edge:
+            rho_e = math.hypot(x - 1.0, y - geo.zc)
+            h = min(h, max(s * self.corner_gain * rho_e**self.corner_exponent, self.corner_floor * s * s))
+        # the bond layer: size follows the local half-thickness t(r), growing away from the bond
+        r = min(x, geo.lam)
+        thickness = geo.zc - math.sqrt(max(1.0 - r * r, 0.0))
+        local = min(thickness / self.across_layer, geo.lam / self.across_radius)
+        layer = s * (local + self.layer_growth * _distance_to_bond(x, y, geo))
+        return min(h, layer)
+
+
+def _distance_to_bond(x: float, y: float, geo: "_Geometry") -> float:
+    """Distance (units of Rp) from a point of the sphere to the bond region; 0 inside the bond."""
+    if x <= geo.lam and y <= geo.zc - math.sqrt(max(1.0 - x * x, 0.0)):
+        return 0.0
+    dy = y - geo.zc
+    dist_c = math.hypot(x, dy)
+    if dist_c > 0.0 and x / dist_c <= geo.lam:  # nearest point of the sphere surface lies on the interface
+        return max(1.0 - dist_c, 0.0)
+    return math.hypot(x - geo.cx, y - geo.cy)
+
+
+@dataclass(frozen=True)
+class _Geometry:
+    lam: float
+    gap: float
+    grade_loaded_edge: bool
+
+    @property
+    def zc(self) -> float:
+        return 1.0 + 0.5 * self.gap
+
+    @property
+    def cusp(self) -> bool:
+        """At lambda = 1 the bond ends in a zero-angle sliver at the equator."""
+        return self.lam >= 1.0
+
+    @property
+    def corner_length(self) -> float:
+        """Length scale of the corner's neighbourhood: the bond radius or the bond's thickness there."""
+        return min(1.0, 2.0 * self.lam, 4.0 * self.cy)
+
+    @property
+    def cx(self) -> float:
+        return self.lam
+
+    @property
+    def cy(self) -> float:
+        return self.zc - math.sqrt(max(1.0 - self.lam**2, 0.0))
+
+
+@dataclass
+class AxisymmetricMesh:
+    """A scikit-fem mesh with named subdomains and boundaries, in metres."""
+
+    mesh: object  # skfem MeshTri1 or MeshTri2
+    element_order: int
+    mesh_scale: float
+    min_scaled_jacobian: float
+    meshing_time_s: float
+    counts: dict = field(default_factory=dict)
+
+
+@contextmanager
+def gmsh_session():
+    """Initialise gmsh quietly and deterministically; always finalise."""
+    import gmsh
+
+    gmsh.initialize(interruptible=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.option.setNumber("General.NumThreads", 1)
+        gmsh.option.setNumber("Mesh.RandomSeed", 1)
+        yield gmsh
+    finally:
+        gmsh.finalize()
+
+
+def _check_geometry(case: BondedPair) -> None:
+    if case.gap_ratio < MIN_GAP_RATIO:
+        raise ParameterError(
+            f"gap_ratio = {case.gap_ratio:g}: the finite-element models need Lc/Rp >= {MIN_GAP_RATIO:g} "
+            "(at Lc = 0 the bond has zero thickness on the axis and the spheres touch at a point)"
+        )
+    if case.bond_radius_ratio < MIN_BOND_RADIUS_RATIO:
+        raise ParameterError(
+            f"bond_radius_ratio = {case.bond_radius_ratio:g}: the finite-element models need "
+            f"Rb/Rp >= {MIN_BOND_RADIUS_RATIO:g}"
+        )
+
+
+def mesh_half_model(
+    case: BondedPair,
+    mesh_scale: float = 1.0,
+    element_order: int = 2,
+    sizes: MeshSizes = MeshSizes(),
+    grade_loaded_edge: bool = False,
+) -> AxisymmetricMesh:
+    """Mesh the axisymmetric half model of ``case`` with gmsh (OCC kernel).
+
+    Deterministic: the same arguments give the same mesh.  Raises
+    :class:`MeshError` if gmsh fails or any element has a non-positive
+    Jacobian (gmsh's scaled Jacobian, sampled over the curved element).
+    """
+    import time
+
+    _check_geometry(case)
+    if element_order not in (1, 2):
+        raise ParameterError(f"element_order must be 1 or 2, got {element_order!r}")
+    if not (0.0 < mesh_scale <= MAX_MESH_SCALE):
+        raise ParameterError(f"mesh_scale must be in (0, {MAX_MESH_SCALE:g}], got {mesh_scale!r}")
+    geo = _Geometry(case.bond_radius_ratio, case.gap_ratio, grade_loaded_edge)
+    full = case.bond_radius_ratio >= 1.0
+    t0 = time.perf_counter()
+    try:
+        with gmsh_session() as gmsh:
+            occ = gmsh.model.occ
+            gmsh.model.add("half_model")
+            zc = geo.zc
+            A = occ.addPoint(0.0, 0.0, 0.0)
+            B = occ.addPoint(geo.lam, 0.0, 0.0)
+            C = occ.addPoint(geo.cx, geo.cy, 0.0) if not full else None
+            D = occ.addPoint(0.0, 0.5 * geo.gap, 0.0)
+            E = occ.addPoint(1.0, zc, 0.0)
+            O = occ.addPoint(0.0, zc, 0.0)
+            if full:
+                C = E
+            midplane = occ.addLine(A, B)
+            bond_free = occ.addLine(B, C)
+            interface = occ.addCircleArc(D, O, C)
+            axis_bond = occ.addLine(D, A)
+            loaded = occ.addLine(E, O)
+            axis_sphere = occ.addLine(O, D)
+            free = None if full else occ.addCircleArc(C, O, E)
+            bond_loop = occ.addCurveLoop([midplane, bond_free, -interface, axis_bond])
+            sphere_curves = [interface] + ([free] if free else []) + [loaded, axis_sphere]
+            sphere_loop = occ.addCurveLoop(sphere_curves)
+            bond = occ.addPlaneSurface([bond_loop])
+            sphere = occ.addPlaneSurface([sphere_loop])
+            occ.synchronize()
+
+            groups = {
+                (2, "sphere"): [sphere], (2, "bond"): [bond],
+                (1, "loaded"): [loaded], (1, "midplane"): [midplane],
+                (1, "axis"): [axis_bond, axis_sphere], (1, "interface"): [interface],
+                (1, "bond_free"): [bond_free],
+            }
+            if free:
+                groups[(1, "free")] = [free]
+            for (dim, name), tags in groups.items():
+                gmsh.model.addPhysicalGroup(dim, tags, name=name)
+
+            def size_callback(dim, tag, x, y, z, lc):
+                return sizes.size(x, y, geo, mesh_scale)
+
+            gmsh.model.mesh.setSizeCallback(size_callback)
+            gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+            gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+            gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
+            gmsh.option.setNumber("Mesh.Algorithm", 6)  # Frontal-Delaunay
+            gmsh.option.setNumber("Mesh.ElementOrder", element_order)
+            gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)  # mid-nodes on the arcs
+            gmsh.option.setNumber("Mesh.HighOrderOptimize", 0)
+            gmsh.model.mesh.generate(2)
+            mesh, quality = _to_skfem(gmsh, groups, element_order, case.particle_radius)
+    except ParameterError:
+        raise
+    except Exception as exc:  # gmsh raises plain Exceptions
+        raise MeshError(f"gmsh failed to mesh the half model for {case.label()}, mesh_scale={mesh_scale:g}: {exc}") from exc
+    if quality <= 0.0:
+        raise MeshError(
+            f"non-positive element Jacobian (min scaled Jacobian {quality:.3g}) for {case.label()}, "
+            f"mesh_scale={mesh_scale:g}"
+        )
+    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1])}
+    return AxisymmetricMesh(mesh, element_order, mesh_scale, quality, time.perf_counter() - t0, counts)
+
+
+def _to_skfem(gmsh, groups, order, scale):
+    """Build a scikit-fem mesh from gmsh's arrays, with vertices numbered first."""
+    from skfem import MeshTri1, MeshTri2
+
+    tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
+    line_type = 1 if order == 1 else 8
+    node_tags, coords, _ = gmsh.model.mesh.getNodes()
+    xyz = coords.reshape(-1, 3)[:, :2]
+    index_of = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
+
+    cells, subdomain_of, elem_tags = [], [], []
+    for (dim, name), tags in groups.items():
+        if dim != 2:
+            continue
+        for tag in tags:
+            etags, enodes = gmsh.model.mesh.getElementsByType(tri_type, tag)
+            cells.append(enodes.reshape(-1, 3 * order).astype(np.int64))
+            subdomain_of.append(np.full(len(etags), name, dtype=object))
+            elem_tags.append(etags)
+    cells = np.vstack(cells)
+    names = np.concatenate(subdomain_of)
+    quality = float(np.min(gmsh.model.mesh.getElementQualities(np.concatenate(elem_tags), "minSJ")))
+
+    vertex_tags = np.unique(cells[:, :3])
+    other_tags = np.setdiff1d(np.unique(cells), vertex_tags)
+    ordered = np.concatenate([vertex_tags, other_tags])
+    index_of[ordered] = np.arange(len(ordered))
+    pos = np.searchsorted(node_tags, ordered)
+    p = (xyz[pos] * scale).T
+    t = index_of[cells].T
+    cls = MeshTri1 if order == 1 else MeshTri2
+    mesh = cls(np.ascontiguousarray(p), np.ascontiguousarray(t))
+
+    nv = len(vertex_tags)
+    facets = mesh.facets
+    keys = facets[0].astype(np.int64) * nv + facets[1]
+    sorter = np.argsort(keys)
+    boundaries = {}
+    for (dim, name), tags in groups.items():
+        if dim != 1:
+            continue
+        found = []
+        for tag in tags:
+            _, lnodes = gmsh.model.mesh.getElementsByType(line_type, tag)
+            ends = index_of[lnodes.reshape(-1, 1 + order)[:, :2].astype(np.int64)]
+            ends.sort(axis=1)
+            k = ends[:, 0] * nv + ends[:, 1]
+            at = sorter[np.searchsorted(keys, k, sorter=sorter)]
+            if not np.array_equal(keys[at], k):
+                raise MeshError(f"boundary '{name}' does not match the mesh's facets")
+            found.append(at)
+        boundaries[name] = np.sort(np.concatenate(found)).astype(np.int32)
+    subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for name in ("sphere", "bond")}
+    mesh = mesh.with_boundaries(boundaries).with_subdomains(subdomains)
+    return mesh, quality

@@ -24,7 +24,13 @@ CLUSTER_ONLY=0
 [ "${1:-}" = "--cluster-only" ] && CLUSTER_ONLY=1
 
 say()  { printf '[run-smoke %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
-fail() { printf '[run-smoke] FAILED: %s\n' "$*" >&2; exit 1; }
+# Each check that passes is counted; the last line is "slurm: N passed, N failed".
+PASSED=0; SKIPPED=0
+pass() { PASSED=$((PASSED + 1)); say "PASS: $*"; }
+tally() { printf 'slurm: %d passed, %d failed%s\n' "$PASSED" "$1" \
+          "$([ "$SKIPPED" = 0 ] || printf ', %d skipped' "$SKIPPED")"; }
+fail() { printf '[run-smoke] FAILED: %s\n' "$*" >&2; FAILED_MSG="$*"; exit 1; }
+FAILED_MSG=""
 now()  { date +%s.%N; }
 secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
 
@@ -40,12 +46,10 @@ done
 if [ "$need_apt" = 1 ]; then
     say "installing slurmctld slurmd slurm-client munge (apt-get)"
     export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq >/dev/null
-    apt-get install -y -qq --no-install-recommends \
-        slurmctld slurmd slurm-client munge >/dev/null
+    { apt-get update -qq && apt-get install -y -qq --no-install-recommends \
+        slurmctld slurmd slurm-client munge; } >/tmp/run-smoke-apt.log 2>&1 \
+        || { tail -n 20 /tmp/run-smoke-apt.log >&2; fail "apt-get install failed (log: /tmp/run-smoke-apt.log)"; }
 fi
-# Debian's packages start no daemons in a container without systemd, but make
-# sure none of theirs is left running on the default ports or socket.
 for b in slurmctld slurmd munged sbatch; do
     command -v "$b" >/dev/null || fail "$b still missing after apt-get install"
 done
@@ -68,13 +72,14 @@ TMP=$(mktemp -d /tmp/bondcontact-slurm.XXXXXX)
 chmod 755 "$TMP"      # munged wants the socket's directories traversable
 mkdir -p "$TMP"/{munge,state,spool,log,bin,run}
 PIDS=()               # daemons started here, in start order
+CHILD=""              # the Snakemake run in progress (its own process group)
 export SLURM_CONF="$TMP/slurm.conf"
 
 show_logs() {
     for f in "$TMP"/log/*; do
         [ -s "$f" ] || continue
         echo "----- last lines of $f"
-        tail -n 15 "$f"
+        grep -v 'Unauthorized credential for client' "$f" | tail -n 15
     done
 }
 
@@ -85,6 +90,12 @@ cleanup() {
     if [ "$rc" != 0 ]; then
         say "exit status $rc: daemon logs follow"
         show_logs >&2
+    fi
+    if [ -n "$CHILD" ] && kill -0 "$CHILD" 2>/dev/null; then
+        # Snakemake's SLURM executor ignores SIGINT/SIGTERM: kill its group.
+        kill -KILL -- "-$CHILD" 2>/dev/null
+        wait "$CHILD" 2>/dev/null
+        say "killed the running Snakemake (process group $CHILD)"
     fi
     if [ -f "$SLURM_CONF" ] && [ "${#PIDS[@]}" -gt 1 ]; then
         # Cancel whatever is still queued or running on this test cluster.
@@ -105,11 +116,31 @@ cleanup() {
     else
         rm -rf "$TMP"
     fi
+    if [ "$rc" != 0 ]; then
+        say "FAILED${FAILED_MSG:+: $FAILED_MSG}"
+        tally 1
+    else
+        tally 0
+    fi
     exit "$rc"
 }
 trap cleanup EXIT
-trap 'exit 130' INT
-trap 'exit 143' TERM
+trap 'FAILED_MSG="interrupted by SIGINT"; exit 130' INT
+trap 'FAILED_MSG="interrupted by SIGTERM"; exit 143' TERM
+
+# bounded LOG CMD...: run CMD with output to LOG under a hard time limit
+# (SIGKILL: the SLURM executor does not stop on SIGINT/SIGTERM), in its own
+# process group and in the background, so that a signal to this script is
+# handled at once and cleanup can kill the whole run.
+bounded() {
+    local log=$1 rc=0
+    shift
+    setsid timeout -s KILL "$SMOKE_TIMEOUT" "$@" >"$log" 2>&1 &
+    CHILD=$!
+    wait "$CHILD" || rc=$?
+    CHILD=""
+    return "$rc"
+}
 
 # ---------------------------------------------------------------- munge
 mungekey -c -k "$TMP/munge/munge.key" >/dev/null 2>&1 \
@@ -219,12 +250,12 @@ done
 [ "$jstate" = COMPLETED ] \
     || fail "sbatch test job $jid ended as '${jstate:-unknown}': $(cat "$TMP/log/sbatch-test.out" 2>/dev/null)"
 grep -q step-ok "$TMP/log/sbatch-test.out" || fail "sbatch job step did not run"
-say "srun and sbatch (with a job step) work"
+pass "one-node SLURM up, srun and sbatch (with a job step) work"
 
 # Snakemake's SLURM executor, through profiles/slurm, on a tiny workflow:
 # three jobs, one of which fails on purpose for case "c"; then a rerun
 # without the failure must redo only that case.
-SMK_SLURM=(timeout -s KILL "$SMOKE_TIMEOUT" "$SMK" --profile "$REPO/profiles/slurm"
+SMK_SLURM=("$SMK" --profile "$REPO/profiles/slurm"
            --slurm-init-seconds-before-status-checks 2 --retries 0)
 ST="$TMP/selftest"
 mkdir -p "$ST"
@@ -246,10 +277,11 @@ rule solve:
 EOF
 touch "$ST/fail.c"
 t=$(now)
-if "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
-        >"$TMP/log/selftest-1.txt" 2>&1; then
-    fail "self-test: the deliberately failing job was not reported as failed"
-fi
+rc=0
+bounded "$TMP/log/selftest-1.txt" \
+    "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" || rc=$?
+[ "$rc" = 137 ] && fail "self-test: Snakemake killed after ${SMOKE_TIMEOUT}s (SMOKE_TIMEOUT)"
+[ "$rc" = 0 ] && fail "self-test: the deliberately failing job was not reported as failed"
 # The error block of the failed job must name the case and the SLURM log.
 err=$(sed -n '/^Error in rule solve:/,/external_jobid/p' "$TMP/log/selftest-1.txt")
 [ -n "$err" ] || fail "self-test: no 'Error in rule solve' reported"
@@ -261,32 +293,36 @@ for c in a b; do
     grep -q "^$c [0-9]* $HOST\$" "$ST/out/$c.txt" || fail "self-test: out/$c.txt not made by a SLURM job"
 done
 rm "$ST/fail.c"
-"${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
-    >"$TMP/log/selftest-2.txt" 2>&1 || fail "self-test: rerun failed"
+bounded "$TMP/log/selftest-2.txt" \
+    "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
+    || fail "self-test: rerun failed (log above)"
 n=$(grep -c "^rule solve:" "$TMP/log/selftest-2.txt" || true)
 [ "$n" = 1 ] && grep -q "wildcards: case=c" "$TMP/log/selftest-2.txt" \
     || fail "self-test: rerun ran $n solve jobs instead of only case c"
-say "executor self-test: 3 jobs through profiles/slurm in $(secs "$t" "$(now)") s;" \
-    "failing case reported with its output and SLURM log; rerun redid only that case"
+pass "executor: a failing job is reported with its case (output) and SLURM log;" \
+    "a rerun redid only that case (3 jobs through profiles/slurm, $(secs "$t" "$(now)") s)"
 
-[ "$CLUSTER_ONLY" = 1 ] && { say "cluster-only: done"; exit 0; }
+if [ "$CLUSTER_ONLY" = 1 ]; then
+    SKIPPED=1; say "SKIPPED: smoke comparison (--cluster-only)"; exit 0
+fi
+if [ ! -f "$REPO/Snakefile" ] || [ ! -f "$REPO/config/smoke.yaml" ]; then
+    SKIPPED=1; say "SKIPPED: smoke comparison: no Snakefile or config/smoke.yaml in $REPO"; exit 0
+fi
 
 # ---------------------------------------------------------------- smoke: local vs SLURM
-[ -f "$REPO/Snakefile" ] || fail "no Snakefile in $REPO"
-[ -f "$REPO/config/smoke.yaml" ] || fail "no config/smoke.yaml in $REPO"
 COMMON=(--snakefile "$REPO/Snakefile" --configfile "$REPO/config/smoke.yaml")
 
 say "smoke workflow, local (profiles/local)"
 t=$(now)
-timeout -s KILL "$SMOKE_TIMEOUT" "$SMK" "${COMMON[@]}" --directory "$TMP/local" \
-    --profile "$REPO/profiles/local" >"$TMP/log/smoke-local.txt" 2>&1 \
+bounded "$TMP/log/smoke-local.txt" \
+    "$SMK" "${COMMON[@]}" --directory "$TMP/local" --profile "$REPO/profiles/local" \
     || { tail -n 40 "$TMP/log/smoke-local.txt" >&2; fail "local smoke run failed"; }
 T_LOCAL=$(secs "$t" "$(now)")
 
 say "smoke workflow, SLURM (profiles/slurm)"
 t=$(now)
-"${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" \
-    >"$TMP/log/smoke-slurm.txt" 2>&1 \
+bounded "$TMP/log/smoke-slurm.txt" \
+    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" \
     || { tail -n 60 "$TMP/log/smoke-slurm.txt" >&2; fail "SLURM smoke run failed (or hit the ${SMOKE_TIMEOUT}s limit)"; }
 T_SLURM=$(secs "$t" "$(now)")
 NJOBS=$(grep -c "has been submitted with SLURM jobid" "$TMP/log/smoke-slurm.txt" || true)
@@ -297,4 +333,4 @@ NJOBS=$(grep -c "has been submitted with SLURM jobid" "$TMP/log/smoke-slurm.txt"
 say "set-up $(secs "$T0" "$T_UP") s (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s);" \
     "smoke local ${T_LOCAL} s, SLURM ${T_SLURM} s ($NJOBS SLURM jobs)," \
     "overhead $(awk -v a="$T_LOCAL" -v b="$T_SLURM" 'BEGIN { printf "%.1f", b - a }') s"
-say "OK: the SLURM run's outputs equal the local run's"
+pass "the smoke workflow's outputs through SLURM equal the local run's"

@@ -27,9 +27,10 @@ import numpy as np
 
 from .case import BondedPair, ParameterError, check
 from .fe import FEResult
-from .geometry import AxisymmetricMesh, MeshError, MeshSizes, mesh_half_model
+from .geometry import MAX_MESH_SCALE, AxisymmetricMesh, MeshError, MeshSizes, mesh_half_model
 
-__all__ = ["axisymmetric_elasticity", "LevelResult", "solve_level", "solve", "richardson"]
+__all__ = ["axisymmetric_elasticity", "LevelResult", "solve_mesh", "solve_level", "solve", "richardson",
+           "SAFETY_FACTOR"]
 
 
 def lame(E: float, nu: float) -> tuple[float, float]:
@@ -94,29 +95,25 @@ def _check_jacobians(basis, label: str) -> None:
         raise MeshError(f"{bad} element(s) with a non-positive Jacobian in the {label}")
 
 
-def solve_level(
-    case: BondedPair,
-    mesh_scale: float = 1.0,
-    element_order: int = 2,
-    loaded_section: str = "free",
-    sizes: MeshSizes = MeshSizes(),
-    return_fields: bool = False,
-):
-    """Mesh, assemble and solve one level; return a :class:`LevelResult` (and the fields if asked)."""
+def solve_mesh(mesh, materials: dict[str, tuple[float, float]], u: float, element_order: int = 2,
+               loaded_section: str = "free"):
+    """Solve the displacement problem on a mesh with named subdomains and boundaries.
+
+    ``materials`` maps subdomain names to ``(E, nu)``.  The boundaries
+    ``loaded`` (u_z = -u), ``midplane`` (u_z = 0) and ``axis`` (u_r = 0) must
+    exist.  Returns ``(force, midplane_force, basis, x, t_assemble, t_solve)``
+    with forces in N (whole body of revolution).
+    """
     from skfem import Basis, ElementTriP1, ElementTriP2, ElementVector, condense, solve as sk_solve
 
     if loaded_section not in ("free", "clamped"):
         raise ParameterError(f"loaded_section must be 'free' or 'clamped', got {loaded_section!r}")
-    am: AxisymmetricMesh = mesh_half_model(
-        case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped")
-    )
     t0 = time.perf_counter()
-    mesh = am.mesh
     element = ElementVector(ElementTriP2() if element_order == 2 else ElementTriP1())
     intorder = 2 * element_order + 1
     basis = Basis(mesh, element, intorder=intorder)
     K = None
-    for name, E, nu in (("sphere", case.Ep, case.poisson), ("bond", case.Eb, case.poisson_bond)):
+    for name, (E, nu) in materials.items():
         sub = Basis(mesh, element, intorder=intorder, elements=mesh.subdomains[name])
         _check_jacobians(sub, name)
         Ki = axisymmetric_elasticity(E, nu).assemble(sub)
@@ -127,32 +124,58 @@ def solve_level(
     loaded = basis.get_dofs("loaded")
     loaded_z = loaded.all("u^2")
     mid_z = basis.get_dofs("midplane").all("u^2")
-    axis_r = basis.get_dofs("axis").all("u^1")
-    fixed = [loaded_z, mid_z, axis_r]
+    fixed = [loaded_z, mid_z, basis.get_dofs("axis").all("u^1")]
     if loaded_section == "clamped":
         fixed.append(loaded.all("u^1"))
-    D = np.unique(np.concatenate(fixed))
     x = np.zeros(K.shape[0])
-    x[loaded_z] = -case.u
-    x = sk_solve(*condense(K, np.zeros_like(x), x=x, D=D))
+    x[loaded_z] = -u
+    x = sk_solve(*condense(K, np.zeros_like(x), x=x, D=np.unique(np.concatenate(fixed))))
     t2 = time.perf_counter()
-
     reaction = K @ x
     force = -float(np.sum(reaction[loaded_z]))
     midplane_force = float(np.sum(reaction[mid_z]))
-    level = LevelResult(mesh_scale, element_order, int(K.shape[0]), force, midplane_force,
-                        am.min_scaled_jacobian, am.meshing_time_s, t1 - t0, t2 - t1)
+    return force, midplane_force, basis, x, t1 - t0, t2 - t1
+
+
+def solve_level(
+    case: BondedPair,
+    mesh_scale: float = 1.0,
+    element_order: int = 2,
+    loaded_section: str = "free",
+    sizes: MeshSizes = MeshSizes(),
+    return_fields: bool = False,
+):
+    """Mesh, assemble and solve one level; return a :class:`LevelResult` (and the basis and solution if asked)."""
+    if loaded_section not in ("free", "clamped"):
+        raise ParameterError(f"loaded_section must be 'free' or 'clamped', got {loaded_section!r}")
+    am: AxisymmetricMesh = mesh_half_model(
+        case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped")
+    )
+    materials = {"sphere": (case.Ep, case.poisson), "bond": (case.Eb, case.poisson_bond)}
+    force, midplane_force, basis, x, t_asm, t_sol = solve_mesh(
+        am.mesh, materials, case.u, element_order, loaded_section
+    )
+    level = LevelResult(mesh_scale, element_order, int(basis.N), force, midplane_force,
+                        am.min_scaled_jacobian, am.meshing_time_s, t_asm, t_sol)
     if return_fields:
         return level, basis, x
     return level
 
 
-def richardson(forces: list[float], ratio: float) -> tuple[float, float, float]:
+#: Factor on the Richardson estimate of the error (Roache's conservative value).
+#: On a panel of cases (lambda 0.05-1, Ep/Eb 0.2-5) the true error of the finest
+#: of three levels was at most 2.7 times the raw Richardson estimate
+#: (tests/test_axisymmetric.py::test_error_estimate_is_conservative).
+SAFETY_FACTOR = 3.0
+
+
+def richardson(forces: list[float], ratio: float, safety: float = SAFETY_FACTOR) -> tuple[float, float, float]:
     """Extrapolate the last three forces of a sequence refined by ``ratio`` (< 1) in mesh size.
 
-    Returns ``(extrapolated, observed_order, relative_error_of_last)``.  When the
-    differences are not monotone (the asymptotic range is not reached) the order
-    is NaN and the error is estimated conservatively by the last difference.
+    Returns ``(extrapolated, observed_order, estimated_relative_error_of_last)``,
+    the error being ``safety`` times the distance to the extrapolated value.
+    When the differences are not monotone (the asymptotic range is not reached)
+    the order is NaN and the error is estimated by the last difference.
     """
     f0, f1, f2 = forces[-3:]
     d1, d2 = f1 - f0, f2 - f1
@@ -162,7 +185,7 @@ def richardson(forces: list[float], ratio: float) -> tuple[float, float, float]:
         return f2, math.nan, abs(d2) / abs(f2)
     order = math.log(abs(d1 / d2)) / math.log(1.0 / ratio)
     extrapolated = f2 + d2 / (ratio ** -order - 1.0)
-    return extrapolated, order, abs(f2 - extrapolated) / abs(extrapolated)
+    return extrapolated, order, safety * abs(f2 - extrapolated) / abs(extrapolated)
 
 
 def solve(
@@ -184,7 +207,7 @@ def solve(
     """
     rtol = check("rtol", rtol)
     start = time.perf_counter()
-    s = (1.0 if rtol >= 1e-3 else 0.5) if mesh_scale is None else float(mesh_scale)
+    s = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
     levels: list[LevelResult] = []
     extrapolated, order, err = math.nan, math.nan, math.inf
     while len(levels) < max_levels:

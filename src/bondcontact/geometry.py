@@ -66,8 +66,10 @@ class MeshSizes:
     """Element sizes in units of Rp at ``mesh_scale = 1``.
 
     ``far``: largest element; ``corner_gain`` and ``corner_exponent``: size
-    ``corner_gain * rho**corner_exponent`` at distance ``rho`` from the
-    bimaterial corner, never below ``corner_floor * mesh_scale``;
+    ``corner_gain * ell * (rho/ell)**corner_exponent`` at distance ``rho``
+    from the bimaterial corner, ``ell`` being the corner's length scale (bond
+    radius or bond thickness there), never below ``corner_floor * ell *
+    mesh_scale**2``;
     ``across_layer``: elements across the bond's local half-thickness;
     ``across_radius``: elements across the bond radius (matters for small bonds);
     ``layer_growth``: growth of the size with the distance from the bond.
@@ -81,38 +83,46 @@ class MeshSizes:
     across_radius: float = 5.0
     layer_growth: float = 0.35
 
-    def size(self, x: float, y: float, geo: "_Geometry", s: float) -> float:
-        """Target element size at the point (x, y) (units of Rp) for mesh scale ``s``.
+    def field(self, geo: "_Geometry", s: float):
+        """The target element size (units of Rp) at a point (x, y), for mesh scale ``s``.
 
-        Scalar and pure-Python on purpose: gmsh calls it tens of thousands of times.
+        Returns a plain closure over precomputed floats: gmsh calls it tens of
+        thousands of times per mesh, so it avoids attribute look-ups and numpy.
         """
+        lam, zc, cx, cy = geo.lam, geo.zc, geo.cx, geo.cy
         ell = geo.corner_length
+        expo = self.corner_exponent
         # a zero-angle cusp (lambda = 1) only gets sizes its sliver can hold: floor ~ s, not s**2
         floor = self.corner_floor * ell * (s if geo.cusp else s * s)
-        gain = s * self.corner_gain * ell ** (1.0 - self.corner_exponent)
-        # grading toward the bimaterial corner C (and, when clamped, the loaded edge E)
-        rho = math.hypot(x - geo.cx, y - geo.cy)
-        h = min(self.far * s, max(gain * rho**self.corner_exponent, floor))
-        if geo.grade_loaded_edge:
-            rho_e = math.hypot(x - 1.0, y - geo.zc)
-            h = min(h, max(s * self.corner_gain * rho_e**self.corner_exponent, self.corner_floor * s * s))
-        # the bond layer: size follows the local half-thickness t(r), growing away from the bond
-        r = min(x, geo.lam)
-        thickness = geo.zc - math.sqrt(max(1.0 - r * r, 0.0))
-        local = min(thickness / self.across_layer, geo.lam / self.across_radius)
-        layer = s * (local + self.layer_growth * _distance_to_bond(x, y, geo))
-        return min(h, layer)
+        gain = s * self.corner_gain * ell ** (1.0 - expo)
+        edge_gain, edge_floor = s * self.corner_gain, self.corner_floor * s * s
+        far = self.far * s
+        grade_edge = geo.grade_loaded_edge
+        inv_layer, lam_local = 1.0 / self.across_layer, lam / self.across_radius
+        growth = self.layer_growth
+        hypot, sqrt = math.hypot, math.sqrt
 
+        def size(x: float, y: float) -> float:
+            # grading toward the bimaterial corner C (and, when clamped, the loaded edge E)
+            rho = hypot(x - cx, y - cy)
+            h = min(far, max(gain * rho**expo, floor))
+            if grade_edge:
+                h = min(h, max(edge_gain * hypot(x - 1.0, y - zc) ** expo, edge_floor))
+            # the bond layer: size follows the local half-thickness t(r), growing away from the bond
+            r = x if x < lam else lam
+            local = min((zc - sqrt(max(1.0 - r * r, 0.0))) * inv_layer, lam_local)
+            # distance from the bond region (0 inside it)
+            if x <= lam and y <= zc - sqrt(max(1.0 - x * x, 0.0)):
+                dist = 0.0
+            else:
+                dist_c = hypot(x, y - zc)
+                if dist_c > 0.0 and x <= lam * dist_c:  # nearest sphere-surface point is on the interface
+                    dist = max(1.0 - dist_c, 0.0)
+                else:
+                    dist = rho
+            return min(h, s * (local + growth * dist))
 
-def _distance_to_bond(x: float, y: float, geo: "_Geometry") -> float:
-    """Distance (units of Rp) from a point of the sphere to the bond region; 0 inside the bond."""
-    if x <= geo.lam and y <= geo.zc - math.sqrt(max(1.0 - x * x, 0.0)):
-        return 0.0
-    dy = y - geo.zc
-    dist_c = math.hypot(x, dy)
-    if dist_c > 0.0 and x / dist_c <= geo.lam:  # nearest point of the sphere surface lies on the interface
-        return max(1.0 - dist_c, 0.0)
-    return math.hypot(x - geo.cx, y - geo.cy)
+        return size
 
 
 @dataclass(frozen=True)
@@ -245,10 +255,8 @@ def mesh_half_model(
             for (dim, name), tags in groups.items():
                 gmsh.model.addPhysicalGroup(dim, tags, name=name)
 
-            def size_callback(dim, tag, x, y, z, lc):
-                return sizes.size(x, y, geo, mesh_scale)
-
-            gmsh.model.mesh.setSizeCallback(size_callback)
+            size = sizes.field(geo, mesh_scale)
+            gmsh.model.mesh.setSizeCallback(lambda dim, tag, x, y, z, lc: size(x, y))
             gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
             gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
             gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)

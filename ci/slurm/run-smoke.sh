@@ -1,17 +1,24 @@
 #!/usr/bin/env bash
 # Bring up a throwaway one-node SLURM cluster on this machine (Debian's
-# slurmctld, slurmd, slurm-client and munge, localhost only), prove that
-# Snakemake's SLURM executor works against it, run the smoke workflow once
-# locally and once through profiles/slurm, and check that both give the same
-# results.  Every daemon it starts is stopped again by process id on exit,
-# also on failure, and its temporary directory is removed.
+# slurmctld, slurmd, slurm-client and munge, localhost only) and check:
+#  1. srun and sbatch work;
+#  2. Snakemake's SLURM executor through profiles/slurm reports a failing job
+#     with its case and SLURM log, and a rerun redoes only that case;
+#  3. the smoke workflow (config/smoke.yaml) run through profiles/slurm gives
+#     the same outputs as a local run through profiles/local;
+#  4. when one of its jobs fails, the others complete, the failure is
+#     reported with outputs and logs, and a rerun redoes only that job.
+# It prints the set-up time and the SLURM overhead against the local run.
+# Every daemon it starts is stopped again by process id on exit, also on
+# failure or a signal, and its temporary directory is removed.
 #
 # Usage: bash ci/slurm/run-smoke.sh [--cluster-only]
-#   --cluster-only   bring SLURM up, run the self-test and the failure check,
-#                    skip the smoke-workflow comparison.
+#   --cluster-only   only checks 1 and 2.
 # Environment:
-#   KEEP_TMP=1            keep the temporary directory (logs, both runs)
+#   KEEP_TMP=1            keep the temporary directory (logs, all runs)
 #   SMOKE_TIMEOUT=SECONDS hard limit for each Snakemake run (default 900)
+#   FAIL_RULE=RULE        rule of the smoke workflow made to fail in check 4
+#                         (default fig6; FAIL_SCRIPT=its script's file name)
 #
 # Needs root (it installs Debian packages and runs the daemons as root).
 set -euo pipefail
@@ -334,3 +341,45 @@ say "set-up $(secs "$T0" "$T_UP") s (install $(secs "$T0" "$T_INSTALLED") s, dae
     "smoke local ${T_LOCAL} s, SLURM ${T_SLURM} s ($NJOBS SLURM jobs)," \
     "overhead $(awk -v a="$T_LOCAL" -v b="$T_SLURM" 'BEGIN { printf "%.1f", b - a }') s"
 pass "the smoke workflow's outputs through SLURM equal the local run's"
+
+# ---------------------------------------------------------------- failure and resume, real workflow
+# One job of the smoke workflow fails on purpose: a sitecustomize.py on
+# PYTHONPATH (jobs inherit the environment) exits from the script of rule
+# $FAIL_RULE (Snakemake runs it as .snakemake/scripts/tmp*.<script>.py).
+# The other jobs must complete, the failure must be reported with the job's
+# outputs and logs, and a rerun without the fault must redo only that rule.
+FAIL_RULE=${FAIL_RULE:-fig6}
+FAIL_SCRIPT=${FAIL_SCRIPT:-$FAIL_RULE.py}
+mkdir -p "$TMP/failhook"
+cat >"$TMP/failhook/sitecustomize.py" <<'EOF'
+import os
+import sys
+
+_script = os.environ.get("BONDCONTACT_CI_FAIL_SCRIPT")
+if _script and sys.argv and os.path.basename(sys.argv[0]).endswith("." + _script):
+    sys.stderr.write(f"deliberate failure of {_script} (ci/slurm/run-smoke.sh)\n")
+    raise SystemExit(7)
+EOF
+t=$(now)
+rc=0
+PYTHONPATH="$TMP/failhook${PYTHONPATH:+:$PYTHONPATH}" BONDCONTACT_CI_FAIL_SCRIPT="$FAIL_SCRIPT" \
+    bounded "$TMP/log/smoke-fail-1.txt" \
+    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" || rc=$?
+[ "$rc" = 137 ] && fail "failure check: Snakemake killed after ${SMOKE_TIMEOUT}s"
+[ "$rc" = 0 ] && fail "failure check: rule $FAIL_RULE was made to fail, but the run succeeded"
+err=$(sed -n "/^Error in rule $FAIL_RULE:/,/external_jobid/p" "$TMP/log/smoke-fail-1.txt")
+[ -n "$err" ] || { tail -n 40 "$TMP/log/smoke-fail-1.txt" >&2; fail "failure check: no 'Error in rule $FAIL_RULE' reported"; }
+grep -q "output: " <<<"$err" || fail "failure check: the failed job's outputs are not reported"
+slog=$(grep -Eo "[^ ,]*slurm_logs/rule_$FAIL_RULE/[^ ,]*\.log" <<<"$err" | head -n 1)
+[ -n "$slog" ] && [ -f "$slog" ] || fail "failure check: SLURM log of the failed job not reported or missing"
+grep -q "deliberate failure" "$slog" || fail "failure check: $slog does not show the job's error"
+done_first=$(grep -Ec "^(local)?rule [a-z_0-9]+:" "$TMP/log/smoke-fail-1.txt" || true)
+bounded "$TMP/log/smoke-fail-2.txt" \
+    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" \
+    || { tail -n 40 "$TMP/log/smoke-fail-2.txt" >&2; fail "failure check: rerun failed"; }
+redone=$(grep -Eo "^rule [a-z_0-9]+:" "$TMP/log/smoke-fail-2.txt" | sort -u | tr -d ':' | awk '{print $2}' | xargs)
+[ "$redone" = "$FAIL_RULE" ] || fail "failure check: rerun ran rules '$redone', expected only '$FAIL_RULE'"
+"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/resume" >/dev/null \
+    || fail "failure check: outputs after the rerun differ from the local run's"
+pass "smoke workflow: failed rule $FAIL_RULE reported with outputs, logs and SLURM log ($slog);" \
+    "the other jobs completed; the rerun redid only $FAIL_RULE; outputs equal ($(secs "$t" "$(now)") s)"

@@ -163,7 +163,7 @@ munge -S "$TMP/munge/munge.sock" -n | unmunge -S "$TMP/munge/munge.sock" >/dev/n
     || fail "munged does not answer on $TMP/munge/munge.sock"
 
 # ---------------------------------------------------------------- slurm.conf
-HOST=$(hostname)
+HOST=$(hostname)      # what jobs see; the node's SLURM name comes from slurmd -C
 read -r CTLD_PORT SLURMD_PORT < <("$PY" - <<'EOF'
 import socket
 socks = [socket.socket() for _ in range(2)]
@@ -174,12 +174,13 @@ EOF
 )
 # e.g. "NodeName=vm CPUs=2 Boards=1 SocketsPerBoard=1 CoresPerSocket=2 ThreadsPerCore=1 RealMemory=24105"
 NODE_LINE=$(slurmd -C | head -n 1)
+NODE=$(sed -n 's/^NodeName=\([^ ]*\) .*/\1/p' <<<"$NODE_LINE")
 NCPUS=$(sed -n 's/.* CPUs=\([0-9]*\).*/\1/p' <<<"$NODE_LINE")
 case "$NODE_LINE" in NodeName=*RealMemory=*) ;; *) fail "unexpected 'slurmd -C': $NODE_LINE";; esac
 cat >"$SLURM_CONF" <<EOF
 # One-node test cluster written by ci/slurm/run-smoke.sh; lives in $TMP only.
 ClusterName=bondcontact-ci
-SlurmctldHost=$HOST(127.0.0.1)
+SlurmctldHost=$NODE(127.0.0.1)
 SlurmctldPort=$CTLD_PORT
 SlurmdPort=$SLURMD_PORT
 AuthType=auth/munge
@@ -213,7 +214,7 @@ SlurmdTimeout=30
 InactiveLimit=0
 KillWait=5
 $NODE_LINE NodeAddr=127.0.0.1 State=UNKNOWN
-PartitionName=ci Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
+PartitionName=ci Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
 
 # The jobstep executor strips SLURM_* (so also SLURM_CONF) before its inner
@@ -233,14 +234,14 @@ slurmd -D -f "$SLURM_CONF" >"$TMP/log/slurmd.out" 2>&1 &
 PIDS+=($!)
 state=""
 for _ in $(seq 120); do
-    state=$(timeout 5 sinfo --noheader --nodes="$HOST" --format=%T 2>/dev/null || true)
+    state=$(timeout 5 sinfo --noheader --nodes="$NODE" --format=%T 2>/dev/null || true)
     [ "$state" = idle ] && break
     for pid in "${PIDS[@]}"; do kill -0 "$pid" 2>/dev/null || fail "a daemon (pid $pid) died"; done
     sleep 0.5
 done
-[ "$state" = idle ] || fail "node $HOST not idle after 60 s (state: '${state:-none}')"
+[ "$state" = idle ] || fail "node $NODE not idle after 60 s (state: '${state:-none}')"
 T_UP=$(now)
-say "SLURM up: node $HOST idle with $NCPUS CPUs (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s)"
+say "SLURM up: node $NODE idle with $NCPUS CPUs (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s)"
 
 # ---------------------------------------------------------------- test jobs
 out=$(timeout 60 srun --nodes=1 --ntasks=1 hostname) || fail "srun test job failed"

@@ -17,13 +17,17 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["PACKAGES", "git_state", "config_json", "config_sha256", "package_versions", "provenance",
-           "attach_provenance"]
+__all__ = ["PACKAGES", "VOLATILE_ATTRS", "git_state", "config_json", "config_sha256", "file_sha256",
+           "package_versions", "provenance", "attach_provenance"]
 
 #: distributions whose versions every dataset records (PyPI names).
 PACKAGES = ("numpy", "scipy", "scikit-fem", "gmsh", "xarray", "netCDF4", "matplotlib", "snakemake", "bondcontact")
 
 UNKNOWN = "unknown"
+
+#: attributes of :func:`provenance` that differ between two runs of the same code on the same inputs
+#: (time, command line) or with the state of the checkout rather than with the data (commit, dirty flag).
+VOLATILE_ATTRS = ("date_created", "history", "command", "git_commit", "git_dirty")
 
 
 def _git(repo: Path, *args: str) -> str | None:
@@ -67,6 +71,15 @@ def config_json(config: Mapping) -> str:
 def config_sha256(config: Mapping) -> str:
     """SHA-256 (hex) of :func:`config_json`."""
     return hashlib.sha256(config_json(config).encode()).hexdigest()
+
+
+def file_sha256(path: str | Path, chunk: int = 1 << 20) -> str:
+    """SHA-256 (hex) of a file's bytes."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        while block := f.read(chunk):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def package_versions(packages: tuple[str, ...] = PACKAGES) -> dict[str, str]:

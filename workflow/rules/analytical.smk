@@ -3,9 +3,11 @@ rule analytical:
         package_module("analytical"),
         package_module("dataset"),
     output:
-        dataset="results/datasets/analytical.nc",
+        dataset=report("results/datasets/analytical.nc", caption="../report/analytical.rst", category="Datasets"),
     log:
         "logs/analytical.log",
+    benchmark:
+        "results/benchmarks/analytical.tsv"
     params:
         case=lookup(dpath="case", within=config),
         analytical=lookup(dpath="analytical", within=config),

@@ -27,4 +27,9 @@ def figure_files(name):
 
 
 def get_final_output():
-    return ["results/datasets/analytical.nc", *figure_files("fig6")]
+    return [
+        "results/datasets/analytical.nc",
+        *figure_files("fig6"),
+        "paper/build/reproduction.html",  # report.smk
+        "results/manifest/ro-crate-metadata.json",  # report.smk
+    ]

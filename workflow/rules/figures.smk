@@ -3,9 +3,11 @@ rule fig6:
         dataset=rules.analytical.output.dataset,
         code=package_module("plotting"),
     output:
-        figure_files("fig6"),
+        report(figure_files("fig6"), caption="../report/fig6.rst", category="Figures"),
     log:
         "logs/fig6.log",
+    benchmark:
+        "results/benchmarks/fig6.tsv"
     params:
         dpi=lookup(dpath="plot/dpi", within=config),
     conda:

@@ -1,0 +1,422 @@
+"""The reproduction report: reStructuredText with Jinja2 placeholders, rendered to one self-contained HTML file.
+
+The sources are in ``paper/``: a frame (``reproduction.rst.j2``) and one
+section per paper artefact (``sections/<key>.rst.j2``).  A section starts with
+YAML front matter between ``---`` lines, which registers the artefact::
+
+    ---
+    title: "Fig. 6: the two analytical bond models"
+    order: 60                      # position in the report
+    paper: Fig. 6                  # the paper's artefact this section regenerates
+    figures: [fig6]                # results/figures/<name>.<png|svg|jpg>
+    tables: {claims: results/tables/claims.csv}
+    datasets: {analytical: results/datasets/analytical.nc}
+    statement: >-                  # what the paper showed, in its words
+      ...
+    ---
+    body: reStructuredText; Jinja2 sees data.<name> (xarray Datasets),
+    tables.<name> (Table), figure(), table(), num(), pct() and config.
+
+The workflow includes a section when every file it names can be produced
+(``workflow/rules/report.smk``), so a section appears as soon as its artefact
+is in the workflow.  Numbers in the text are read from those files at render
+time; the Jinja environment is strict, so a missing value stops the render.
+docutils embeds every image as a ``data:`` URI and the stylesheets inline: the
+HTML file stands alone.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import math
+import os
+import platform
+import re
+import tempfile
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+
+import yaml
+
+__all__ = ["EMBEDDABLE", "Section", "Table", "read_section", "read_sections", "figure_file", "required_files",
+           "read_table", "read_benchmarks", "machine", "render", "external_references"]
+
+#: figure formats an HTML page can show inline, in order of preference.
+EMBEDDABLE = ("png", "svg", "jpg", "jpeg")
+
+_FRONT_MATTER = re.compile(r"\A---\s*\n(.*?)\n---\s*\n", re.DOTALL)
+
+
+@dataclass(frozen=True)
+class Section:
+    """One report section, read from ``paper/sections/<key>.rst.j2``."""
+
+    path: Path
+    key: str
+    title: str
+    order: float
+    paper: str
+    statement: str
+    figures: tuple[str, ...] = ()
+    tables: Mapping[str, str] = field(default_factory=dict)
+    datasets: Mapping[str, str] = field(default_factory=dict)
+    body: str = ""
+
+
+def read_section(path: str | os.PathLike) -> Section:
+    """Parse a section file: YAML front matter, then the Jinja2/reST body."""
+    path = Path(path)
+    text = path.read_text()
+    match = _FRONT_MATTER.match(text)
+    if not match:
+        raise ValueError(f"{path}: a report section must start with YAML front matter between '---' lines")
+    meta = yaml.safe_load(match.group(1)) or {}
+    unknown = set(meta) - {"title", "order", "paper", "statement", "figures", "tables", "datasets"}
+    if unknown or "title" not in meta:
+        raise ValueError(f"{path}: front matter needs 'title'; unknown keys {sorted(unknown)}")
+    return Section(
+        path=path, key=path.name.split(".")[0], title=str(meta["title"]), order=float(meta.get("order", 50)),
+        paper=str(meta.get("paper", "")), statement=str(meta.get("statement", "")).strip(),
+        figures=tuple(meta.get("figures") or ()), tables=dict(meta.get("tables") or {}),
+        datasets=dict(meta.get("datasets") or {}), body=text[match.end():],
+    )
+
+
+def read_sections(directory: str | os.PathLike) -> list[Section]:
+    """Every ``*.rst.j2`` section in ``directory``, in report order (``order``, then file name)."""
+    sections = [read_section(p) for p in sorted(Path(directory).glob("*.rst.j2"))]
+    return sorted(sections, key=lambda s: (s.order, s.key))
+
+
+def figure_file(name: str, formats: Sequence[str]) -> str:
+    """``results/figures/<name>.<ext>`` for the first of ``formats`` that HTML can embed."""
+    for ext in formats:
+        if ext.lower() in EMBEDDABLE:
+            return f"results/figures/{name}.{ext}"
+    raise ValueError(f"the report embeds figures as one of {EMBEDDABLE}; config plot/formats is {list(formats)}: "
+                     "add png")
+
+
+def required_files(section: Section, formats: Sequence[str]) -> list[str]:
+    """The result files a section reads (workdir-relative): its figures, tables and datasets."""
+    return [*(figure_file(f, formats) for f in section.figures), *section.tables.values(),
+            *section.datasets.values()]
+
+
+class Table:
+    """A CSV file as a header and rows of strings, with numbers parsed where they are numbers."""
+
+    def __init__(self, header: Sequence[str], rows: Sequence[Sequence[str]], path: str = ""):
+        self.header, self.rows, self.path = list(header), [list(r) for r in rows], path
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def column(self, name: str) -> list:
+        i = self.header.index(name)
+        return [_number(r[i]) for r in self.rows]
+
+    def records(self) -> list[dict]:
+        return [{h: _number(v) for h, v in zip(self.header, r)} for r in self.rows]
+
+
+def _number(text: str):
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_table(path: str | os.PathLike) -> Table:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise ValueError(f"{path}: empty table")
+    return Table(rows[0], rows[1:], str(path))
+
+
+def read_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
+    """Snakemake ``benchmark:`` files as ``{job, s, cpu_time, max_rss}`` (MB, s); the last line of each file."""
+    out = []
+    for path in sorted(map(Path, paths)):
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f, delimiter="\t"))
+        if not rows:
+            continue
+        row = rows[-1]
+        out.append({"job": str(path.with_suffix("")).replace(os.sep, "/").split("benchmarks/", 1)[-1],
+                    **{k: _float(row.get(k)) for k in ("s", "cpu_time", "max_rss")}})
+    return out
+
+
+def _float(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def machine() -> dict[str, str]:
+    """Where the report was rendered: OS, Python, CPU model and count, memory."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    info = {"platform": platform.platform(), "python": platform.python_version(), "cpu": cpu,
+            "logical CPUs": str(os.cpu_count())}
+    try:
+        kb = int(Path("/proc/meminfo").read_text().split("MemTotal:")[1].split()[0])
+        info["memory"] = f"{kb / 2**20:.1f} GiB"
+    except (OSError, IndexError, ValueError):
+        pass
+    return info
+
+
+# --- helpers the templates call ------------------------------------------------------------------------------
+
+
+def num(x, digits: int = 3) -> str:
+    """``x`` to ``digits`` significant figures (``g`` format); NaN as "n/a"."""
+    x = float(x)
+    return "n/a" if math.isnan(x) else f"{x:.{digits}g}"
+
+
+def pct(x, digits: int = 2) -> str:
+    """A fraction as a percentage to ``digits`` significant figures: 0.0551 -> "5.51 %"."""
+    x = float(x)
+    return "n/a" if math.isnan(x) else f"{100 * x:.{digits}g} %"
+
+
+def nearest(coord, x: float) -> float:
+    """The value of the 1-D coordinate ``coord`` nearest to ``x``."""
+    values = [float(v) for v in coord.values]
+    return min(values, key=lambda v: abs(v - x))
+
+
+def _indent(text: str, by: int = 3) -> str:
+    pad = " " * by
+    return "\n".join(pad + line if line.strip() else "" for line in str(text).splitlines())
+
+
+def _cell(value, digits: int) -> str:
+    if isinstance(value, float):
+        return html.escape(num(value, digits))
+    return html.escape(str(value))
+
+
+def table(rows: Sequence[Sequence] | Table, header: Sequence[str] | None = None, caption: str = "",
+          digits: int = 4) -> str:
+    """A raw-HTML table directive; floats to ``digits`` significant figures, every cell escaped."""
+    if isinstance(rows, Table):
+        header, rows = rows.header, [[_number(v) for v in r] for r in rows.rows]
+    parts = ['<table class="data">']
+    if caption:
+        parts.append(f"<caption>{html.escape(caption)}</caption>")
+    if header:
+        parts.append("<thead><tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr></thead>")
+    parts.append("<tbody>")
+    parts += ["<tr>" + "".join(f"<td>{_cell(v, digits)}</td>" for v in row) + "</tr>" for row in rows]
+    parts.append("</tbody></table>")
+    return ".. raw:: html\n\n" + _indent("\n".join(parts)) + "\n"
+
+
+def _figure(path: str, caption: str, alt: str = "") -> str:
+    alt = alt or caption.split(".")[0]
+    return (f".. figure:: {Path(path).resolve()}\n   :alt: {' '.join(alt.split())}\n   :width: 100%\n\n"
+            f"{_indent(caption)}\n")
+
+
+def literal(text: str) -> str:
+    """``text`` as a reST literal block."""
+    return "::\n\n" + _indent(text) + "\n"
+
+
+# --- rendering ----------------------------------------------------------------------------------------------
+
+
+def _environment(loader_dir: Path):
+    import jinja2
+
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(loader_dir)), undefined=jinja2.StrictUndefined,
+                             keep_trailing_newline=True, autoescape=False)
+    env.filters.update(num=num, pct=pct, indent_rst=_indent)
+    env.globals.update(num=num, pct=pct, table=table, literal=literal, nearest=nearest, zip=zip, len=len, sorted=sorted,
+                       min=min, max=max, abs=abs, float=float, round=round)
+    return env
+
+
+def _open_datasets(paths: Mapping[str, str]) -> dict:
+    import xarray as xr
+
+    out = {}
+    for name, path in paths.items():
+        with xr.open_dataset(path) as ds:
+            out[name] = ds.load()
+    return out
+
+
+def render_section(env, section: Section, formats: Sequence[str], context: Mapping, data: Mapping) -> str:
+    """The section's reST: title, the paper's statement, then its rendered body."""
+    tables = {name: read_table(path) for name, path in section.tables.items()}
+    figures = {name: figure_file(name, formats) for name in section.figures}
+
+    def figure(name: str, caption: str, alt: str = "") -> str:
+        return _figure(figures[name], caption, alt)
+
+    body = env.from_string(section.body).render(
+        **context, section=section, data={k: data[k] for k in section.datasets}, tables=tables, figure=figure,
+        figures=figures)
+    title = section.title
+    head = f".. _{section.key}:\n\n{title}\n{'=' * len(title)}\n\n"
+    if section.statement:
+        head += (f".. admonition:: What the paper shows ({section.paper or 'the paper'})\n\n"
+                 f"{_indent(section.statement)}\n\n")
+    return head + body
+
+
+def to_html(rst: str, stylesheets: Sequence[str | os.PathLike] = (), source_path: str = "reproduction.rst") -> str:
+    """reST -> one HTML5 page with images as ``data:`` URIs and stylesheets inline; warnings are errors."""
+    from docutils.core import publish_string
+    from docutils.utils import SystemMessage
+
+    try:
+        return _publish(publish_string, rst, source_path, stylesheets)
+    except SystemMessage as exc:
+        match = re.search(r":(\d+): \(", str(exc))
+        if not match:
+            raise
+        line = int(match.group(1))
+        lines = rst.splitlines()
+        excerpt = "\n".join(f"{i + 1:5d}| {lines[i]}" for i in range(max(0, line - 4), min(len(lines), line + 3)))
+        raise ValueError(f"reStructuredText error in the rendered report: {exc}\n{excerpt}") from None
+
+
+def _publish(publish_string, rst, source_path, stylesheets):
+    return publish_string(
+        rst, source_path=source_path, writer="html5",
+        settings_overrides={
+            "image_loading": "embed", "embed_stylesheet": True,
+            "stylesheet_path": ["minimal.css", "plain.css", *map(str, stylesheets)],
+            "math_output": "MathML", "report_level": 2, "halt_level": 2, "output_encoding": "unicode",
+            "section_self_link": True, "input_encoding": "utf-8",
+        },
+    )
+
+
+def render(frame: str | os.PathLike, sections: Sequence[Section], output: str | os.PathLike, *,
+           formats: Sequence[str], context: Mapping | None = None, registry: Sequence[Section] = (),
+           stylesheets: Sequence[str | os.PathLike] = ()) -> Path:
+    """Render ``frame`` with ``sections`` into the self-contained HTML file ``output`` (atomically).
+
+    The frame sees ``sections`` (pairs of :class:`Section` and its rendered
+    reST), ``registry`` (every known section, also those not in this run),
+    ``active`` (the keys of ``sections``), ``data`` (every section's datasets)
+    and ``context``.
+    """
+    frame = Path(frame)
+    env = _environment(frame.parent)
+    context = dict(context or {})
+    context.setdefault("rendered", datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    context.setdefault("machine", machine())
+    paths = {}
+    for s in sections:
+        for name, path in s.datasets.items():
+            if paths.setdefault(name, path) != path:
+                raise ValueError(f"dataset name {name!r} means both {paths[name]} and {path} ({s.path})")
+    data = _open_datasets(paths)
+    rendered = [(s, render_section(env, s, formats, context, data)) for s in sections]
+    rst = env.get_template(frame.name).render(**context, sections=rendered, registry=registry, data=data,
+                                               active={s.key for s in sections})
+    page = to_html(rst, stylesheets, source_path=str(frame))
+    return _write_atomic(Path(output), page)
+
+
+def _write_atomic(path: Path, text: str) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+_EXTERNAL = re.compile(r"""<(?:img|script|link|iframe|source|video|audio)\b[^>]*?\b(?:src|href)\s*=\s*["']([^"']+)""",
+                       re.IGNORECASE)
+
+
+def external_references(page: str) -> list[str]:
+    """URIs of images, scripts, stylesheets and frames the page would load (none, for a self-contained page)."""
+    return [uri for uri in _EXTERNAL.findall(page) if not uri.startswith("data:")]
+
+
+class _ConfigDumper(yaml.SafeDumper):
+    """Mappings in block style, lists of scalars on one line: the layout of config/*.yaml."""
+
+
+_ConfigDumper.add_representer(list, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", v, flow_style=True))
+
+
+def config_yaml(config: Mapping) -> str:
+    """The resolved config as YAML, laid out like config/config.yaml."""
+    return yaml.dump(_plain(config), Dumper=_ConfigDumper, sort_keys=False, default_flow_style=False, width=110)
+
+
+def _plain(obj):
+    if isinstance(obj, Mapping):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    return obj
+
+
+def provenance_context(config: Mapping, *, configfiles: Sequence[str] = (), datasets: Sequence[str] = (),
+                       benchmarks: Iterable[str | os.PathLike] = (), repo: str | os.PathLike | None = None) -> dict:
+    """What the frame's provenance appendix shows: ``run``, ``datasets``, ``versions``, ``benchmarks``, ``config_yaml``.
+
+    ``run`` is the checkout the report was rendered from (commit, dirty flag)
+    and the SHA-256 of the whole resolved ``config``; ``datasets`` are each
+    netCDF file's own provenance attributes (written when it was computed)
+    with the file's SHA-256.
+    """
+    import xarray as xr
+
+    from .provenance import config_sha256, file_sha256, git_state, package_versions
+
+    commit, dirty = git_state(repo)
+    versions = package_versions()
+    rows = []
+    for path in sorted(set(datasets)):
+        with xr.open_dataset(path) as ds:
+            attrs = dict(ds.attrs)
+        differ = sorted(name for name, v in versions.items()
+                        if attrs.get(f"version_{name.replace('-', '_')}", v) != v)
+        rows.append({"path": path, "git_commit": attrs.get("git_commit", "n/a"),
+                     "git_dirty": attrs.get("git_dirty", "n/a"), "config_sha256": attrs.get("config_sha256", "n/a"),
+                     "date_created": attrs.get("date_created", "n/a"), "sha256": file_sha256(path),
+                     "versions_differ": differ})
+    jobs = read_benchmarks(benchmarks)
+    return {
+        "run": {"commit": commit, "dirty": dirty, "config_sha256": config_sha256(config),
+                "configfiles": [str(p) for p in configfiles]},
+        "datasets": rows,
+        "versions": {"python": platform.python_version(), **versions},
+        "benchmarks": jobs,
+        "total_job_seconds": sum(j["s"] for j in jobs if not math.isnan(j["s"])),
+        "config_yaml": config_yaml(config),
+    }

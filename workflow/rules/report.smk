@@ -1,0 +1,49 @@
+# The reproduction report (paper/build/reproduction.html), the captions of Snakemake's own report
+# (`snakemake --report report.html`), and the run's RO-Crate (results/manifest/ro-crate-metadata.json).
+# Register a new artefact in the reproduction report with a section file in paper/sections (paper/README.md).
+
+
+include: "report_common.smk"
+
+
+report: "../report/workflow.rst"
+
+
+rule reproduction_report:
+    input:
+        unpack(report_inputs),
+    output:
+        html=report(REPORT_HTML, caption="../report/reproduction.rst", category="Reproduction report"),
+    log:
+        "logs/reproduction_report.log",
+    benchmark:
+        f"{BENCHMARKS}/reproduction_report.tsv"
+    params:
+        config=config,
+        configfiles=[str(p) for p in workflow.configfiles],
+        registry=report_registry,
+        benchmarks=BENCHMARKS,
+        repo=str(REPO),
+    conda:
+        "../envs/report.yaml"
+    script:
+        "../scripts/report.py"
+
+
+rule manifest:
+    input:
+        unpack(manifest_inputs),
+    output:
+        crate=report(MANIFEST, caption="../report/manifest.rst", category="Provenance"),
+    log:
+        "logs/manifest.log",
+    params:
+        rules=rule_declarations,
+        config=config,
+        configfiles=[str(p) for p in workflow.configfiles],
+        snakefile=str(workflow.main_snakefile),
+        repo=str(REPO),
+    conda:
+        "../envs/report.yaml"
+    script:
+        "../scripts/manifest.py"

@@ -1,0 +1,69 @@
+# Helpers of report.smk: which report sections the workflow can fill, their input files, and each rule's
+# declaration for the RO-Crate. A section is one file paper/sections/<key>.rst.j2 whose front matter names
+# the figures, tables and datasets it shows (paper/README.md); it is rendered as soon as some rule of the
+# workflow produces all of them, so registering a new artefact means adding that one file.
+from pathlib import Path
+
+from bondcontact.report import read_sections, required_files
+
+REPO = Path(str(workflow.current_basedir)).parents[1]
+PAPER = REPO / "paper"
+REPORT_HTML = "paper/build/reproduction.html"
+MANIFEST = "results/manifest/ro-crate-metadata.json"
+BENCHMARKS = "results/benchmarks"
+
+
+def producible(path):
+    """True if some rule of the workflow has ``path`` among its outputs."""
+    return any(r.is_producer(path) for r in workflow.rules)
+
+
+def report_sections():
+    """The sections in paper/sections whose files the workflow produces, in report order."""
+    formats = config["plot"]["formats"]
+    sections = read_sections(PAPER / "sections")
+    return [s for s in sections if all(map(producible, required_files(s, formats)))]
+
+
+def report_inputs(wildcards):
+    sections = report_sections()
+    formats = config["plot"]["formats"]
+    return {
+        "frame": str(PAPER / "reproduction.rst.j2"),
+        "css": str(PAPER / "report.css"),
+        "sections": [str(s.path) for s in sections],
+        "artefacts": sorted({f for s in sections for f in required_files(s, formats)}),
+        "code": [package_module("report"), package_module("provenance")],
+    }
+
+
+def report_registry(wildcards):
+    """Every section file, also of artefacts not in the workflow yet (the report lists them as missing)."""
+    return [str(s.path) for s in read_sections(PAPER / "sections")]
+
+
+def _declared(value):
+    """A rule's declared param as the manifest records it: the value, or the name of the function computing it."""
+    if callable(value):
+        return f"<computed per job by {getattr(value, '__name__', type(value).__name__)}>"
+    return value
+
+
+def rule_declarations(wildcards):
+    """Each rule's script or shell command and its declared params, for the RO-Crate."""
+    out = {}
+    for r in workflow.rules:
+        script = getattr(r, "script", None)
+        out[r.name] = {
+            "script": str(Path(str(r.basedir)) / script) if script else None,
+            "shell": r.shellcmd if getattr(r, "shellcmd", None) else None,
+            "params": {name: _declared(getattr(r.params, name)) for name in r.params._names},
+        }
+    return out
+
+
+def manifest_inputs(wildcards):
+    return {
+        "artefacts": [f for f in get_final_output() if f != MANIFEST],
+        "code": [package_module("manifest"), package_module("provenance")],
+    }

@@ -1,0 +1,16 @@
+"""Glue for rule reproduction_report: the sources in paper/ and the result files -> paper/build/reproduction.html."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from pathlib import Path
+
+from bondcontact.report import provenance_context, read_section, render
+
+p = snakemake.params
+datasets = [f for f in snakemake.input.artefacts if f.endswith(".nc")]
+context = provenance_context(p.config, configfiles=p.configfiles, datasets=datasets, repo=p.repo,
+                             benchmarks=sorted(Path(p.benchmarks).rglob("*.tsv")))
+render(snakemake.input.frame, [read_section(s) for s in snakemake.input.sections], snakemake.output.html,
+       formats=p.config["plot"]["formats"], context=context, registry=[read_section(s) for s in p.registry],
+       stylesheets=[snakemake.input.css])

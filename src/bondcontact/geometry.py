@@ -95,7 +95,8 @@ class MeshSizes:
         # a zero-angle cusp (lambda = 1) only gets sizes its sliver can hold: floor ~ s, not s**2
         floor = self.corner_floor * ell * (s if geo.cusp else s * s)
         gain = s * self.corner_gain * ell ** (1.0 - expo)
-        edge_gain, edge_floor = s * self.corner_gain, self.corner_floor * s * s
+        lin_gain = edge_gain = s * self.corner_gain
+        edge_floor = self.corner_floor * s * s
         far = self.far * s
         grade_edge = geo.grade_loaded_edge
         inv_layer, lam_local = 1.0 / self.across_layer, lam / self.across_radius
@@ -105,7 +106,8 @@ class MeshSizes:
         def size(x: float, y: float) -> float:
             # grading toward the bimaterial corner C (and, when clamped, the loaded edge E)
             rho = hypot(x - cx, y - cy)
-            h = min(far, max(gain * rho**expo, floor))
+            # power-law grading inside the corner's neighbourhood, linear growth beyond it
+            h = min(far, max(gain * rho**expo if rho < ell else lin_gain * rho, floor))
             if grade_edge:
                 h = min(h, max(edge_gain * hypot(x - 1.0, y - zc) ** expo, edge_floor))
             # the bond layer: size follows the local half-thickness t(r), growing away from the bond

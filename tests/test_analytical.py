@@ -94,11 +94,11 @@ def test_hertz_reference_by_hand():
 
 
 def test_neck_reference_by_hand():
-    # R = 1, E = 1, nu = 0, lam = 1: a = 1, each sphere (1 - 0)/(1 * 1) = 1.
-    # Eb = 1/pi, Lc = 1: column Lc/(Eb pi a^2) = 1/(1/pi * pi) = 1. 1/K = 1 + 1 + 1 = 3.
-    assert an.neck_stiffness(1, 1, 1, 1, 1 / PI, 1.0, 1.0, 0, 0) == pytest.approx(1 / 3)
-    # punch_factor 1/2 (rigid flat punch): 1/K = 0.5 + 0.5 + 1 = 2
-    assert an.neck_stiffness(1, 1, 1, 1, 1 / PI, 1.0, 1.0, 0, 0, punch_factor=0.5) == pytest.approx(0.5)
+    # R = 1, E = 1, nu = 0, lam = 1: a = 1; Eb = 1/pi, Lc = 1: column Lc/(Eb pi a^2) = 1/(1/pi * pi) = 1.
+    # punch_factor 1 (issue 2's formula): each sphere (1 - 0)/(1 * 1) = 1, 1/K = 1 + 1 + 1 = 3.
+    assert an.neck_stiffness(1, 1, 1, 1, 1 / PI, 1.0, 1.0, 0, 0, punch_factor=1.0) == pytest.approx(1 / 3)
+    # default punch_factor 1/2 (rigid flat punch): 1/K = 0.5 + 0.5 + 1 = 2
+    assert an.neck_stiffness(1, 1, 1, 1, 1 / PI, 1.0, 1.0, 0, 0) == pytest.approx(0.5)
 
 
 def test_small_bond_limits():

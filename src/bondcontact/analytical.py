@@ -181,7 +181,7 @@ def hertz_force(Ri: ArrayLike, Rj: ArrayLike, Ei: ArrayLike, Ej: ArrayLike, nui:
 
 
 def neck_stiffness(Ri: ArrayLike, Rj: ArrayLike, Ei: ArrayLike, Ej: ArrayLike, Eb: ArrayLike, lam: ArrayLike,
-                   Lc: ArrayLike, nui: ArrayLike, nuj: ArrayLike, punch_factor: float = 1.0) -> np.ndarray:
+                   Lc: ArrayLike, nui: ArrayLike, nuj: ArrayLike, punch_factor: float = 0.5) -> np.ndarray:
     """Reference, NOT from the paper: the neck-constriction estimate of the bonded stiffness.
 
     Each sphere is loaded through a circle of radius ``a = Rb`` with compliance
@@ -190,8 +190,12 @@ def neck_stiffness(Ri: ArrayLike, Rj: ArrayLike, Ei: ArrayLike, Ej: ArrayLike, E
 
         1/K = (1 - nui^2)/(Ei a) + (1 - nuj^2)/(Ej a) + Lc/(Eb pi a^2).
 
-    The default ``punch_factor = 1`` is the project's issue 2 formula; a rigid
-    flat punch on a half-space (Johnson 1985, Sect. 3.8) has ``1/2``.
+    The default ``punch_factor = 1/2`` is a rigid flat punch on a half-space
+    (Johnson 1985, Sect. 3.8): the axisymmetric FE model converges to it in the
+    small-neck limit (within 0.5-1.6 % at Rb/Rp = 0.01-0.05, thin gaps;
+    tests/test_axisymmetric.py::test_small_neck_limit).  ``punch_factor = 1``,
+    the formula first written in the project's issue 2, is twice as compliant
+    and is off by a factor of about 2 against the FE model.
     ``K -> 0`` as ``a -> 0``.
     """
     a = bond_radius(Ri, Rj, lam)

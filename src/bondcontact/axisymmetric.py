@@ -45,7 +45,7 @@ def axisymmetric_elasticity(E: float, nu: float):
     lam, mu = lame(E, nu)
 
     def strain(w, r):
-        return (w.grad[0][0], w.grad[1][1], w.value[0] / r, w.grad[0][1] + w.grad[1][0])
+        return (w.grad[0][0], w.grad[1][1], w[0] / r, w.grad[0][1] + w.grad[1][0])
 
     @BilinearForm
     def form(u, v, p):

@@ -312,7 +312,8 @@ def _to_skfem(gmsh, groups, order, scale):
     p = (xyz[pos] * scale).T
     t = index_of[cells].T
     cls = MeshTri1 if order == 1 else MeshTri2
-    mesh = cls(np.ascontiguousarray(p), np.ascontiguousarray(t))
+    # sort_t=False: MeshTri1 would otherwise sort each element's vertices and lose the orientation
+    mesh = cls(np.ascontiguousarray(p), np.ascontiguousarray(t), sort_t=False)
 
     nv = len(vertex_tags)
     facets = mesh.facets

@@ -20,7 +20,7 @@ rule reproduction_report:
         f"{BENCHMARKS}/reproduction_report.tsv"
     params:
         config=config,
-        configfiles=[str(p) for p in workflow.configfiles],
+        configfiles=configfile_names(),
         registry=report_registry,
         benchmarks=BENCHMARKS,
         repo=str(REPO),
@@ -40,7 +40,7 @@ rule manifest:
     params:
         rules=rule_declarations,
         config=config,
-        configfiles=[str(p) for p in workflow.configfiles],
+        configfiles=configfile_names(),
         snakefile=str(workflow.main_snakefile),
         repo=str(REPO),
     conda:

@@ -67,3 +67,15 @@ def manifest_inputs(wildcards):
         "artefacts": [f for f in get_final_output() if f != MANIFEST],
         "code": [package_module("manifest"), package_module("provenance")],
     }
+
+
+def configfile_names():
+    """The config files of this run, relative to the working directory when inside it (so copies compare equal)."""
+    names = []
+    for path in workflow.configfiles:
+        path = Path(path).absolute()
+        try:
+            names.append(str(path.relative_to(Path.cwd())))
+        except ValueError:
+            names.append(str(path))
+    return names

@@ -11,6 +11,7 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/analytical.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/fe.smk"
 include: "workflow/rules/report.smk"
 
 

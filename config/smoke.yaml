@@ -17,7 +17,7 @@ fe:
   bond_radius_ratios: [0.2, 0.6, 1.0]
   modulus_ratios: [2.0]
   rtol: 1.0e-2
-  loaded_section: [free]
+  loaded_section: [free, clamped]
   model: auto
   overlap_ratios_curve: [0.02, 0.04]
 

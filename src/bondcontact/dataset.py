@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from contextlib import contextmanager
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -21,7 +22,7 @@ from .analytical import MODELS, equal_sphere_forces, force_quantities
 from .case import PARAMETERS, ParameterError, check
 
 __all__ = ["QUANTITIES", "PAPER_FORCE_COMMENT", "parameter_attrs", "set_cf_attrs", "missing_cf_attrs",
-           "analytical_dataset", "write_netcdf"]
+           "analytical_dataset", "atomic_path", "write_netcdf", "write_text"]
 
 #: quantity -> (long name, units) of each view of a normal force (see analytical.force_quantities).
 QUANTITIES: dict[str, tuple[str, str]] = {
@@ -140,24 +141,36 @@ def _umask() -> int:
     return mask
 
 
-def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, complevel: int = 4) -> Path:
-    """Write ``ds`` to ``path`` atomically, numeric data variables zlib-compressed.
+@contextmanager
+def atomic_path(path: str | os.PathLike):
+    """Yield a temporary path beside ``path``; on success rename it over ``path``, on failure delete it.
 
-    The file is written to a temporary name in the same directory and then
-    renamed over ``path`` (:func:`os.replace`), so a crash never leaves a
-    truncated file under the final name.
+    A crash therefore never leaves a truncated file under the final name.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    encoding = {name: {"zlib": True, "complevel": complevel}
-                for name, var in ds.data_vars.items() if np.issubdtype(var.dtype, np.number)}
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        yield tmp
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; give it the usual permissions
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    return path
+
+
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, complevel: int = 4) -> Path:
+    """Write ``ds`` to ``path`` atomically (:func:`atomic_path`), numeric data variables zlib-compressed."""
+    encoding = {name: {"zlib": True, "complevel": complevel}
+                for name, var in ds.data_vars.items() if np.issubdtype(var.dtype, np.number)}
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+    return Path(path)
+
+
+def write_text(text: str, path: str | os.PathLike) -> Path:
+    """Write ``text`` to ``path`` atomically (:func:`atomic_path`)."""
+    with atomic_path(path) as tmp:
+        Path(tmp).write_text(text)
+    return Path(path)

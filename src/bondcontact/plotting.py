@@ -12,7 +12,7 @@ import os
 import string
 from collections.abc import Iterable, Sequence
 
-__all__ = ["STYLES", "axis_label", "panel_grid", "fig6", "save"]
+__all__ = ["STYLES", "FE_STYLES", "axis_label", "panel_grid", "fig6", "fig10", "fig12", "save"]
 
 #: how each model is drawn, by the names of :data:`bondcontact.analytical.MODELS`.
 STYLES: dict[str, dict] = {
@@ -21,6 +21,14 @@ STYLES: dict[str, dict] = {
     "unbonded": {"label": "unbonded spheres (Eq. 9)", "color": "0.25", "linestyle": ":"},
     "hertz": {"label": "Hertz, unbonded (reference, not in the paper)", "color": "C2", "linestyle": "-."},
     "neck": {"label": "neck constriction (reference, not in the paper)", "color": "C4", "linestyle": (0, (5, 1, 1, 1))},
+}
+
+#: how the FE results are drawn, by loaded-section condition
+FE_STYLES: dict[str, dict] = {
+    "free": {"label": "FE, axisymmetric, loaded section u_r free", "color": "k", "linestyle": "-", "marker": "o",
+             "markersize": 3},
+    "clamped": {"label": "FE, axisymmetric, loaded section u_r clamped", "color": "0.55", "linestyle": "-",
+                "marker": "s", "markersize": 2.5},
 }
 
 PANEL_WIDTH_IN = 2.35   # three panels across a 7-inch two-column page
@@ -94,6 +102,79 @@ def fig6(ds, models: Sequence[str] = ("pc", "pkn", "unbonded"), quantity: str = 
             if i % NCOLS == 0:
                 ax.set_ylabel(y_label)
         _legend(fig, axes, spare)
+    return fig
+
+
+def fig10(fe, modulus_ratio: float = 2.0, bond_radius_ratios: Sequence[float] = (0.2, 0.6, 1.0),
+          models: Sequence[str] = ("pc", "pkn"), quantity: str = "force_paper"):
+    """Fig. 10: force against overlap ``h/Rp`` at one ``Ep/Eb``, a panel per ``Rb/Rp``: FE against the models.
+
+    Every model here is linear in ``h`` (the FE model too: small strain), so each
+    curve is its force at the dataset's overlap scaled by ``h``; the FE dataset
+    ``fe`` (:func:`bondcontact.sweep.merge`) carries the analytical values at the
+    same points.
+    """
+    import numpy as np
+    from matplotlib import rc_context
+
+    h_max = float(fe["overlap_ratio"])
+    h = np.linspace(0.0, h_max, 11)
+    at = fe.sel(modulus_ratio=modulus_ratio)
+    with rc_context(FONT):
+        fig, axes, spare = panel_grid(len(bond_radius_ratios), NCOLS)
+        y_label = axis_label(fe[f"{quantity}_fe"], name_attr="quantity")
+        for i, (letter, lam, ax) in enumerate(zip(string.ascii_lowercase, bond_radius_ratios, axes)):
+            point = at.sel(bond_radius_ratio=lam)
+            for section in at["loaded_section"].values:
+                ax.plot(h, float(point[f"{quantity}_fe"].sel(loaded_section=section)) * h / h_max,
+                        **FE_STYLES[str(section)])
+            first = point.isel(loaded_section=0)
+            for model in models:
+                ax.plot(h, float(first[f"{quantity}_{model}"]) * h / h_max, **{**STYLES[model], "linestyle": "--"})
+            ax.set_title(f"{letter})  Rb/Rp = {lam:g},  Ep/Eb = {modulus_ratio:g}", loc="left")
+            ax.set_xlim(0.0, h_max)
+            ax.set_ylim(bottom=0.0)
+            ax.grid(alpha=0.3)
+            ax.set_xlabel("overlap h/Rp [-]")
+            if i % NCOLS == 0:
+                ax.set_ylabel(y_label)
+        _legend(fig, axes, spare)
+    return fig
+
+
+def fig12(analytical, fe, modulus_ratios: Sequence[float] = (2.0, 5.0), models: Sequence[str] = ("pc", "pkn"),
+          quantity: str = "force_paper"):
+    """Fig. 12: force against ``Rb/Rp``, a panel per ``Ep/Eb``: models dashed, FE solid, unbonded dotted.
+
+    Panels are drawn for the ``modulus_ratios`` the FE dataset holds.
+    """
+    from matplotlib import rc_context
+
+    modulus_ratios = [r for r in modulus_ratios if r in fe["modulus_ratio"]] or list(fe["modulus_ratio"].values[:2])
+    with rc_context(FONT):
+        fig, axes, spare = panel_grid(len(modulus_ratios), 2)
+        y_label = axis_label(fe[f"{quantity}_fe"], name_attr="quantity")
+        for i, (letter, ratio, ax) in enumerate(zip(string.ascii_lowercase, modulus_ratios, axes)):
+            at = fe.sel(modulus_ratio=ratio)
+            # smooth analytical curves from the analytical grid; the FE points' own values if it lacks this Ep/Eb
+            an = analytical.sel(modulus_ratio=ratio) if ratio in analytical["modulus_ratio"] else \
+                at.isel(loaded_section=0)
+            x = an["bond_radius_ratio"]
+            for model in models:
+                ax.plot(x, an[f"{quantity}_{model}"], **{**STYLES[model], "linestyle": "--"})
+            ax.plot(x, an[f"{quantity}_unbonded"], **STYLES["unbonded"])
+            for section in at["loaded_section"].values:
+                ax.plot(at["bond_radius_ratio"], at[f"{quantity}_fe"].sel(loaded_section=section),
+                        **FE_STYLES[str(section)])
+            ax.set_title(f"{letter})  Ep/Eb = {ratio:g}", loc="left")
+            ax.set_xlim(0.0, 1.0)
+            ax.set_ylim(bottom=0.0)
+            ax.grid(alpha=0.3)
+            ax.set_xlabel(axis_label(fe["bond_radius_ratio"]))
+            if i == 0:
+                ax.set_ylabel(y_label)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", frameon=False, ncols=2)
     return fig
 
 

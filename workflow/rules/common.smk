@@ -26,10 +26,30 @@ def figure_files(name):
     return expand("results/figures/{name}.{ext}", name=name, ext=config["plot"]["formats"])
 
 
+def fe_code():
+    """The modules an FE batch's numbers depend on, so editing them reruns the sweep (and only then)."""
+    solver = {"auto": "axisymmetric", "axisymmetric": "axisymmetric", "3d": "solid3d"}[config["fe"]["model"]]
+    return [package_module(m) for m in ("case", "geometry", solver, "fe", "sweep", "analytical", "dataset")]
+
+
+def fe_batch_files():
+    """One FE batch per Ep/Eb and loaded-section condition of config fe/ (each holds all of fe/bond_radius_ratios)."""
+    return expand(
+        "results/fe/axisymmetric/mr{modulus_ratio}_{loaded_section}.nc",
+        modulus_ratio=[f"{x:g}" for x in config["fe"]["modulus_ratios"]],
+        loaded_section=config["fe"]["loaded_section"],
+    )
+
+
 def get_final_output():
     return [
         "results/datasets/analytical.nc",
         *figure_files("fig6"),
+        "results/datasets/fe_axisymmetric.nc",  # fe.smk
+        "results/tables/claims.csv",
+        "results/tables/claims.md",
+        *figure_files("fig10"),
+        *figure_files("fig12"),
         "paper/build/reproduction.html",  # report.smk
         "results/manifest/ro-crate-metadata.json",  # report.smk
     ]

@@ -1,0 +1,116 @@
+# The axisymmetric FE sweep (one job per Ep/Eb and loaded-section condition, all Rb/Rp in it), its dataset,
+# the claim check of Sect. 4.2 and Figs. 10 and 12. Helpers: fe_batch_files(), fe_code() in common.smk.
+
+
+wildcard_constraints:
+    modulus_ratio=r"[0-9][0-9.e+-]*",
+    loaded_section="free|clamped",
+
+
+rule fe_batch:
+    input:
+        code=fe_code(),
+    output:
+        batch="results/fe/axisymmetric/mr{modulus_ratio}_{loaded_section}.nc",
+    log:
+        "logs/fe/axisymmetric/mr{modulus_ratio}_{loaded_section}.log",
+    benchmark:
+        "results/benchmarks/fe_batch/mr{modulus_ratio}_{loaded_section}.tsv"
+    params:
+        case=lookup(dpath="case", within=config),
+        bond_radius_ratios=lookup(dpath="fe/bond_radius_ratios", within=config),
+        rtol=lookup(dpath="fe/rtol", within=config),
+        model=lookup(dpath="fe/model", within=config),
+        alpha=lookup(dpath="analytical/alpha", within=config),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    group:
+        "fe_sweep"
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/fe_batch.py"
+
+
+rule fe_dataset:
+    input:
+        batches=fe_batch_files(),
+        code=package_module("sweep"),
+    output:
+        dataset=report("results/datasets/fe_axisymmetric.nc", caption="../report/fe_dataset.rst",
+                       category="Datasets"),
+    log:
+        "logs/fe_dataset.log",
+    params:
+        case=lookup(dpath="case", within=config),
+        fe=lookup(dpath="fe", within=config),
+        alpha=lookup(dpath="analytical/alpha", within=config),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/fe_dataset.py"
+
+
+rule claims:
+    input:
+        dataset=rules.fe_dataset.output.dataset,
+        code=package_module("claims"),
+    output:
+        csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Tables"),
+        readings="results/tables/claims_alpha.csv",
+        md="results/tables/claims.md",
+    log:
+        "logs/claims.log",
+    params:
+        tolerance_pp=2.0,
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/claims.py"
+
+
+rule fig10:
+    input:
+        dataset=rules.fe_dataset.output.dataset,
+        code=package_module("plotting"),
+    output:
+        report(figure_files("fig10"), caption="../report/fig10.rst", category="Figures"),
+    log:
+        "logs/fig10.log",
+    params:
+        dpi=lookup(dpath="plot/dpi", within=config),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/fig10.py"
+
+
+rule fig12:
+    input:
+        analytical=rules.analytical.output.dataset,
+        dataset=rules.fe_dataset.output.dataset,
+        code=package_module("plotting"),
+    output:
+        report(figure_files("fig12"), caption="../report/fig12.rst", category="Figures"),
+    log:
+        "logs/fig12.log",
+    params:
+        dpi=lookup(dpath="plot/dpi", within=config),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/fig12.py"

@@ -1,0 +1,17 @@
+"""Glue for rule fe_batch: every Rb/Rp of one Ep/Eb and loaded-section condition -> netCDF."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from bondcontact.dataset import write_netcdf
+from bondcontact.provenance import attach_provenance
+from bondcontact.sweep import fe_batch
+
+p, w = snakemake.params, snakemake.wildcards
+ds = fe_batch(float(w.modulus_ratio), p.bond_radius_ratios, p.case, loaded_section=w.loaded_section,
+              rtol=p.rtol, model=p.model, alpha=p.alpha)
+attach_provenance(ds, config={"case": p.case, "bond_radius_ratios": p.bond_radius_ratios, "rtol": p.rtol,
+                              "model": p.model, "alpha": p.alpha, "modulus_ratio": float(w.modulus_ratio),
+                              "loaded_section": w.loaded_section},
+                  command=f"snakemake rule {snakemake.rule} (workflow/scripts/fe_batch.py)")
+write_netcdf(ds, snakemake.output.batch)

@@ -1,0 +1,16 @@
+"""Glue for rule fe_dataset: the FE batches -> one dataset."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import xarray as xr
+
+from bondcontact.dataset import write_netcdf
+from bondcontact.provenance import attach_provenance
+from bondcontact.sweep import merge
+
+ds = merge([xr.load_dataset(path) for path in snakemake.input.batches])
+p = snakemake.params
+attach_provenance(ds, config={"case": p.case, "fe": p.fe, "alpha": p.alpha},
+                  command=f"snakemake rule {snakemake.rule} (workflow/scripts/fe_dataset.py)")
+write_netcdf(ds, snakemake.output.dataset)

@@ -25,9 +25,9 @@ STYLES: dict[str, dict] = {
 
 #: how the FE results are drawn, by loaded-section condition
 FE_STYLES: dict[str, dict] = {
-    "free": {"label": "FE, axisymmetric, loaded section u_r free", "color": "k", "linestyle": "-", "marker": "o",
+    "free": {"label": "FE (axisymmetric), u_r free on loaded section", "color": "k", "linestyle": "-", "marker": "o",
              "markersize": 3},
-    "clamped": {"label": "FE, axisymmetric, loaded section u_r clamped", "color": "0.55", "linestyle": "-",
+    "clamped": {"label": "FE (axisymmetric), u_r clamped on loaded section", "color": "0.55", "linestyle": "-",
                 "marker": "s", "markersize": 2.5},
 }
 
@@ -174,7 +174,7 @@ def fig12(analytical, fe, modulus_ratios: Sequence[float] = (2.0, 5.0), models: 
             if i == 0:
                 ax.set_ylabel(y_label)
         handles, labels = axes[0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="outside lower center", frameon=False, ncols=2)
+        fig.legend(handles, labels, loc="outside lower center", frameon=False, ncols=1)
     return fig
 
 

@@ -206,7 +206,7 @@ def solve(
     level's (not the extrapolated value, which is reported beside it).
     """
     rtol = check("rtol", rtol)
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     s = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
     levels: list[LevelResult] = []
     extrapolated, order, err = math.nan, math.nan, math.inf
@@ -224,6 +224,7 @@ def solve(
         "mesh_s": sum(lv.t_mesh for lv in levels),
         "assemble_s": sum(lv.t_assemble for lv in levels),
         "solve_s": sum(lv.t_solve for lv in levels),
+        "cpu_s": time.process_time() - cpu_start,  # robust to other load on a shared machine
     }
     return FEResult(
         model="axisymmetric",

@@ -21,6 +21,11 @@ fe:
   model: auto
   overlap_ratios_curve: [0.02, 0.04]
 
+fields:
+  bond_radius_ratios: [0.2, 0.6, 1.0]   # Fig. 11a-c
+  modulus_ratio: 2.0
+  mesh_scale: 1.0
+
 plot:
   dpi: 100
   formats: [pdf, png]

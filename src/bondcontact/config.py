@@ -32,6 +32,9 @@ CONFIG_PARAMETERS: dict[str, str] = {
     "fe/modulus_ratios/*": "modulus_ratio",
     "fe/rtol": "rtol",
     "fe/overlap_ratios_curve/*": "overlap_ratio",
+    "fields/bond_radius_ratios/*": "bond_radius_ratio",
+    "fields/modulus_ratio": "modulus_ratio",
+    "fields/mesh_scale": "mesh_scale",
 }
 
 

@@ -12,7 +12,7 @@ import os
 import string
 from collections.abc import Iterable, Sequence
 
-__all__ = ["STYLES", "FE_STYLES", "axis_label", "panel_grid", "fig6", "fig10", "fig12", "save"]
+__all__ = ["STYLES", "FE_STYLES", "axis_label", "panel_grid", "fig6", "fig10", "fig11", "fig11_layer", "fig12", "save"]
 
 #: how each model is drawn, by the names of :data:`bondcontact.analytical.MODELS`.
 STYLES: dict[str, dict] = {
@@ -139,6 +139,65 @@ def fig10(fe, modulus_ratio: float = 2.0, bond_radius_ratios: Sequence[float] = 
             if i % NCOLS == 0:
                 ax.set_ylabel(y_label)
         _legend(fig, axes, spare)
+    return fig
+
+
+def fig11(fields: Sequence):
+    """Fig. 11: u_z [mm] on the meridian section for each dataset of :func:`bondcontact.fields.meridian_field`.
+
+    Both spheres are shown: the half model is mirrored about the axis (u_z even
+    in r) and about the gap's mid-plane (u_z odd in z).  The thin black lines
+    mark the interface layer |z| <= Lc/2, r <= Rb.
+    """
+    import numpy as np
+    from matplotlib import rc_context
+
+    mm = 1e3
+    vmax = max(float(np.nanmax(np.abs(ds["uz"]))) for ds in fields) * mm
+    levels = np.linspace(-vmax, vmax, 21)
+    with rc_context(FONT):
+        fig, axes, _ = panel_grid(len(fields), NCOLS)
+        for letter, ds, ax in zip(string.ascii_lowercase, fields, axes):
+            r, z = ds["r"].values * mm, ds["z"].values * mm
+            uz = ds["uz"].values * mm
+            R = np.concatenate([-r[::-1], r[1:]])
+            Z = np.concatenate([-z[::-1], z[1:]])
+            U = np.concatenate([uz[::-1], uz[1:]], axis=0)          # even in r
+            U = np.concatenate([-U[:, ::-1], U[:, 1:]], axis=1)     # odd in z
+            filled = ax.contourf(R, Z, U.T, levels=levels, cmap="RdBu_r", extend="both")
+            rb, lc = ds.attrs["bond_radius_ratio"] * r[-1], ds.attrs["gap_ratio"] * r[-1]
+            ax.plot([-rb, -rb, None, rb, rb, None, -rb, rb, None, -rb, rb],
+                    [-lc / 2, lc / 2, None, -lc / 2, lc / 2, None, lc / 2, lc / 2, None, -lc / 2, -lc / 2],
+                    color="k", lw=0.5)
+            ax.set_aspect("equal")
+            ax.set_title(f"{letter})  Rb/Rp = {ds.attrs['bond_radius_ratio']:g}", loc="left")
+            ax.set_xlabel("x [mm]")
+            ax.set_ylabel("z [mm]")
+        fig.colorbar(filled, ax=axes, location="bottom", shrink=0.6,
+                     label=f"directional deformation u_z [mm]  (Ep/Eb = {fields[0].attrs['modulus_ratio']:g}, "
+                           f"Rp = {fields[0].attrs['particle_radius'] * mm:g} mm)")
+    return fig
+
+
+def fig11_layer(fields: Sequence):
+    """u_z along the face z = Lc/2 of the interface layer, over u: flat if the layer deforms uniformly."""
+    from matplotlib import rc_context
+    from matplotlib.figure import Figure
+
+    with rc_context(FONT):
+        fig = Figure(figsize=(2 * PANEL_WIDTH_IN, 1.2 * PANEL_HEIGHT_IN), layout="constrained")
+        ax = fig.subplots()
+        for ds in fields:
+            u = ds.attrs["loaded_section_displacement_m"]
+            rb = ds.attrs["bond_radius_ratio"] * ds.attrs["particle_radius"]
+            ax.plot(ds["r_layer"] / rb, ds["uz_layer_face"] / u,
+                    label=f"Rb/Rp = {ds.attrs['bond_radius_ratio']:g}, spread {100 * ds.attrs['layer_uz_spread']:.0f} %")
+        ax.set_title("u_z on the interface layer's face z = Lc/2", loc="left")
+        ax.set_xlabel("r/Rb [-]")
+        ax.set_ylabel("u_z / u [-]")
+        ax.set_xlim(0.0, 1.0)
+        ax.grid(alpha=0.3)
+        ax.legend(frameon=False, loc="center left", bbox_to_anchor=(1.0, 0.5))
     return fig
 
 

@@ -41,6 +41,12 @@ def fe_batch_files():
     )
 
 
+def meridian_field_files():
+    """One axisymmetric field solve per Rb/Rp of config fields/ (Fig. 11)."""
+    return expand("results/fields/meridian_rb{bond_radius_ratio}.nc",
+                  bond_radius_ratio=[f"{x:g}" for x in config["fields"]["bond_radius_ratios"]])
+
+
 def get_final_output():
     return [
         "results/datasets/analytical.nc",
@@ -50,6 +56,9 @@ def get_final_output():
         "results/tables/claims.md",
         *figure_files("fig10"),
         *figure_files("fig12"),
+        *figure_files("fig11"),
+        *figure_files("fig11_layer"),
+        "results/tables/layer_uniformity.csv",
         "paper/build/reproduction.html",  # report.smk
         "results/manifest/ro-crate-metadata.json",  # report.smk
     ]

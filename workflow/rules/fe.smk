@@ -1,5 +1,5 @@
 # The axisymmetric FE sweep (one job per Ep/Eb and loaded-section condition, all Rb/Rp in it), its dataset,
-# the claim check of Sect. 4.2 and Figs. 10 and 12. Helpers: fe_batch_files(), fe_code() in common.smk.
+# the claim check of Sect. 4.2, Figs. 10 and 12, and the meridian fields of Fig. 11. Helpers: fe_batch_files(), fe_code() in common.smk.
 
 
 wildcard_constraints:
@@ -114,3 +114,60 @@ rule fig12:
         "../envs/bondcontact.yaml"
     script:
         "../scripts/fig12.py"
+
+
+rule meridian_field:
+    input:
+        code=fe_code(),
+        fields=package_module("fields"),
+    output:
+        field="results/fields/meridian_rb{bond_radius_ratio}.nc",
+    log:
+        "logs/fields/meridian_rb{bond_radius_ratio}.log",
+    params:
+        case=lookup(dpath="case", within=config),
+        fields=lookup(dpath="fields", within=config),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/meridian_field.py"
+
+
+rule fig11:
+    input:
+        fields=meridian_field_files(),
+        code=package_module("plotting"),
+    output:
+        fig=report(figure_files("fig11"), caption="../report/fig11.rst", category="Figures"),
+        layer=report(figure_files("fig11_layer"), caption="../report/fig11_layer.rst", category="Figures"),
+    log:
+        "logs/fig11.log",
+    params:
+        dpi=lookup(dpath="plot/dpi", within=config),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/fig11.py"
+
+
+rule layer_uniformity:
+    input:
+        fields=meridian_field_files(),
+    output:
+        table=report("results/tables/layer_uniformity.csv", caption="../report/layer_uniformity.rst",
+                     category="Tables"),
+    log:
+        "logs/layer_uniformity.log",
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/layer_uniformity.py"

@@ -6,7 +6,7 @@ description: >-
   cannot express.
 type: object
 additionalProperties: false
-required: [case, analytical, fe, plot]
+required: [case, analytical, fe, fields, plot]
 properties:
   case:
     description: The fixed scene of the paper (two equal spheres, Fig. 5, Sect. 3).
@@ -147,6 +147,38 @@ properties:
           type: number
           exclusiveMinimum: 0.0
           maximum: 0.2
+
+  fields:
+    description: >-
+      Displacement fields on the meridian section (Fig. 11) from the
+      axisymmetric model, and the check that the interface layer deforms
+      uniformly.
+    type: object
+    additionalProperties: false
+    required: [bond_radius_ratios, modulus_ratio, mesh_scale]
+    properties:
+      bond_radius_ratios:
+        description: Rb/Rp of the panels of Fig. 11, unit 1.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: Rb/Rp, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 1.0
+      modulus_ratio:
+        description: Ep/Eb of Fig. 11, unit 1.
+        type: number
+        minimum: 1.0e-4
+        maximum: 1.0e+4
+      mesh_scale:
+        description: >-
+          Mesh scale of the field solve (1 = default sizes, smaller is finer),
+          unit 1.
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 2.0
 
   plot:
     description: Figure settings only; changing them re-draws figures without recomputing datasets.

@@ -5,8 +5,10 @@
 * the same files exist under both (Snakemake's .snakemake/ and logs/ are skipped);
 * netCDF files: the same data variables and coordinates, with equal values
   (within --rtol, for round-off from different thread counts) and equal
-  attributes, except provenance attributes (times, commands, hosts, paths ...);
-* tables (.csv, .tsv): the same cells, numbers within --rtol;
+  attributes, except provenance attributes (times, commands, hosts, paths ...)
+  and timing variables (wall/CPU time of a solve, --timing);
+* tables (.csv, .tsv): the same cells, numbers within --rtol; Snakemake
+  benchmark files (header "s  h:m:s  max_rss ...") hold run times: present only;
 * figures (.png, .pdf, .svg): present and not empty on both sides;
 * anything else: present on both sides.
 
@@ -34,6 +36,10 @@ PROVENANCE = re.compile(
     r"directory|path|uuid|run_id|snakemake|platform|python|version|git|commit",
     re.IGNORECASE,
 )
+
+
+# Data variables that measure how long something took, not what it computed.
+TIMING = r"(^|_)(wall|cpu|elapsed|run)_?time(_s)?$|duration|timing"
 
 
 def files_under(root: Path) -> set[Path]:
@@ -79,7 +85,8 @@ def values_diff(what: str, a: xr.DataArray, b: xr.DataArray, rtol: float) -> lis
     return []
 
 
-def compare_netcdf(rel: Path, pa: Path, pb: Path, rtol: float) -> list[str]:
+def compare_netcdf(rel: Path, pa: Path, pb: Path, rtol: float, timing: re.Pattern,
+                   skipped: set[str]) -> list[str]:
     with xr.open_dataset(pa) as a, xr.open_dataset(pb) as b:
         out = attrs_diff(f"{rel}", a.attrs, b.attrs)
         for kind, names_a, names_b in (
@@ -90,6 +97,9 @@ def compare_netcdf(rel: Path, pa: Path, pb: Path, rtol: float) -> list[str]:
                 out.append(f"{rel}: {kind} {name!r} only in one run")
             for name in sorted(names_a & names_b):
                 what = f"{rel}:{name}"
+                if timing.search(name):
+                    skipped.add(name)
+                    continue
                 out += values_diff(what, a[name], b[name], rtol)
                 out += attrs_diff(what, a[name].attrs, b[name].attrs)
         if not a.data_vars:
@@ -102,6 +112,13 @@ def _number(s: str):
         return float(s)
     except ValueError:
         return None
+
+
+def is_benchmark(path: Path) -> bool:
+    """A Snakemake `benchmark:` file: wall time, memory, I/O of one job."""
+    with path.open(newline="") as f:
+        header = f.readline().split("\t")
+    return header[:2] == ["s", "h:m:s"]
 
 
 def compare_table(rel: Path, pa: Path, pb: Path, rtol: float) -> list[str]:
@@ -127,18 +144,23 @@ def main(argv=None) -> int:
     ap.add_argument("a", type=Path)
     ap.add_argument("b", type=Path)
     ap.add_argument("--rtol", type=float, default=1e-9)
+    ap.add_argument("--timing", default=TIMING,
+                    help="regex of variable names that hold run times (not compared)")
     args = ap.parse_args(argv)
 
     fa, fb = files_under(args.a), files_under(args.b)
     problems = [f"{p}: only in {args.a}" for p in sorted(fa - fb)]
     problems += [f"{p}: only in {args.b}" for p in sorted(fb - fa)]
-    counts = {"netcdf": 0, "table": 0, "figure": 0, "other": 0}
+    timing, skipped = re.compile(args.timing), set()
+    counts = {"netcdf": 0, "table": 0, "figure": 0, "benchmark": 0, "other": 0}
     for rel in sorted(fa & fb):
         pa, pb = args.a / rel, args.b / rel
         suffix = rel.suffix.lower()
         if suffix == ".nc":
             counts["netcdf"] += 1
-            problems += compare_netcdf(rel, pa, pb, args.rtol)
+            problems += compare_netcdf(rel, pa, pb, args.rtol, timing, skipped)
+        elif suffix == ".tsv" and is_benchmark(pa):
+            counts["benchmark"] += 1
         elif suffix in TABLES:
             counts["table"] += 1
             problems += compare_table(rel, pa, pb, args.rtol)
@@ -158,8 +180,9 @@ def main(argv=None) -> int:
         for p in problems:
             print(f"  {p}")
         return 1
+    ignored = f"; timing variables not compared: {', '.join(sorted(skipped))}" if skipped else ""
     print(f"compare_outputs: equal ({summary} files; netCDF/tables within rtol {args.rtol:g},"
-          " provenance attributes ignored, figures present)")
+          f" provenance attributes ignored; figures, benchmarks, others present{ignored})")
     return 0
 
 

@@ -2,23 +2,25 @@
 # Bring up a throwaway one-node SLURM cluster on this machine (Debian's
 # slurmctld, slurmd, slurm-client and munge, localhost only) and check:
 #  1. srun and sbatch work;
-#  2. Snakemake's SLURM executor through profiles/slurm reports a failing job
-#     with its case and SLURM log, and a rerun redoes only that case;
-#  3. the smoke workflow (config/smoke.yaml) run through profiles/slurm gives
+#  2. the smoke workflow (config/smoke.yaml) run through profiles/slurm gives
 #     the same outputs as a local run through profiles/local;
-#  4. when one of its jobs fails, the others complete, the failure is
-#     reported with outputs and logs, and a rerun redoes only that job.
+#  3. when one of its jobs fails, an independent one completes, the failure
+#     is reported with outputs and logs, and a rerun redoes only what failed.
+# With --cluster-only, or before the smoke workflow exists, 2 and 3 give way
+# to an executor self-test on a tiny throwaway workflow (a failing case is
+# reported with its case and SLURM log; a rerun redoes only that case).
 # It prints the set-up time and the SLURM overhead against the local run.
 # Every daemon it starts is stopped again by process id on exit, also on
 # failure or a signal, and its temporary directory is removed.
 #
 # Usage: bash ci/slurm/run-smoke.sh [--cluster-only]
-#   --cluster-only   only checks 1 and 2.
+#   --cluster-only   check 1 and the executor self-test only.
 # Environment:
 #   KEEP_TMP=1            keep the temporary directory (logs, all runs)
-#   SMOKE_TIMEOUT=SECONDS hard limit for each Snakemake run (default 900)
-#   FAIL_RULE=RULE        rule of the smoke workflow made to fail in check 4
-#                         (default fig6; FAIL_SCRIPT=its script's file name)
+#   SMOKE_TIMEOUT=SECONDS hard limit for each Snakemake run (default 480)
+#   FAIL_RULE, OTHER_RULE two independent rules of the smoke workflow for
+#                         check 3 (default fig6, fig10; FAIL_SCRIPT: the
+#                         file name of FAIL_RULE's script, default FAIL_RULE.py)
 #
 # Needs root (it installs Debian packages and runs the daemons as root).
 set -euo pipefail
@@ -26,7 +28,7 @@ set -euo pipefail
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 PY="$REPO/.venv/bin/python"
 SMK="$REPO/.venv/bin/snakemake"
-SMOKE_TIMEOUT=${SMOKE_TIMEOUT:-900}
+SMOKE_TIMEOUT=${SMOKE_TIMEOUT:-480}
 CLUSTER_ONLY=0
 [ "${1:-}" = "--cluster-only" ] && CLUSTER_ONLY=1
 
@@ -260,14 +262,21 @@ done
 grep -q step-ok "$TMP/log/sbatch-test.out" || fail "sbatch job step did not run"
 pass "one-node SLURM up, srun and sbatch (with a job step) work"
 
-# Snakemake's SLURM executor, through profiles/slurm, on a tiny workflow:
-# three jobs, one of which fails on purpose for case "c"; then a rerun
-# without the failure must redo only that case.
 SMK_SLURM=("$SMK" --profile "$REPO/profiles/slurm"
            --slurm-init-seconds-before-status-checks 2 --retries 0)
-ST="$TMP/selftest"
-mkdir -p "$ST"
-cat >"$ST/Snakefile" <<'EOF'
+rules_in() {  # rules named by the sed pattern $2 in log $1, without "all"
+    sed -n "$2" "$1" | grep -vx all | sort -u | xargs
+}
+FINISHED='s/^Finished jobid: [0-9]* (Rule: \([A-Za-z_0-9]*\)).*/\1/p'
+STARTED='s/^\(local\)\{0,1\}rule \([A-Za-z_0-9]*\):$/\2/p'
+
+# Executor self-test (--cluster-only, or no smoke workflow yet): a tiny
+# workflow of three cases, one of which fails on purpose ("c"); the failure
+# must be reported with the case and its SLURM log, a rerun must redo only it.
+selftest() {
+    local ST="$TMP/selftest" t rc=0 err slog n c
+    mkdir -p "$ST"
+    cat >"$ST/Snakefile" <<'EOF'
 # A case fails while a file fail.<case> exists in the working directory (not
 # an input, so removing it does not by itself make Snakemake rerun anything).
 rule all:
@@ -283,38 +292,39 @@ rule solve:
         " echo 'case {wildcards.case}: deliberate failure' >{log}; exit 3; fi;"
         " echo {wildcards.case} $SLURM_JOB_ID $(hostname) >{output} 2>{log}"
 EOF
-touch "$ST/fail.c"
-t=$(now)
-rc=0
-bounded "$TMP/log/selftest-1.txt" \
-    "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" || rc=$?
-[ "$rc" = 137 ] && fail "self-test: Snakemake killed after ${SMOKE_TIMEOUT}s (SMOKE_TIMEOUT)"
-[ "$rc" = 0 ] && fail "self-test: the deliberately failing job was not reported as failed"
-# The error block of the failed job must name the case and the SLURM log.
-err=$(sed -n '/^Error in rule solve:/,/external_jobid/p' "$TMP/log/selftest-1.txt")
-[ -n "$err" ] || fail "self-test: no 'Error in rule solve' reported"
-grep -q "out/c.txt" <<<"$err" || fail "self-test: failing case not named in the error report"
-slog=$(grep -Eo "[^ ,]*slurm_logs/rule_solve/c/[0-9]+\.log" <<<"$err" | head -n 1)
-[ -n "$slog" ] && [ -f "$slog" ] || fail "self-test: SLURM log of the failing job not reported or missing"
-grep -q "deliberate failure" "$ST/logs/solve/c.log" || fail "self-test: rule log of the failing case missing"
-for c in a b; do
-    grep -q "^$c [0-9]* $HOST\$" "$ST/out/$c.txt" || fail "self-test: out/$c.txt not made by a SLURM job"
-done
-rm "$ST/fail.c"
-bounded "$TMP/log/selftest-2.txt" \
-    "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
-    || fail "self-test: rerun failed (log above)"
-n=$(grep -c "^rule solve:" "$TMP/log/selftest-2.txt" || true)
-[ "$n" = 1 ] && grep -q "wildcards: case=c" "$TMP/log/selftest-2.txt" \
-    || fail "self-test: rerun ran $n solve jobs instead of only case c"
-pass "executor: a failing job is reported with its case (output) and SLURM log;" \
-    "a rerun redid only that case (3 jobs through profiles/slurm, $(secs "$t" "$(now)") s)"
+    touch "$ST/fail.c"
+    t=$(now)
+    bounded "$TMP/log/selftest-1.txt" \
+        "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" || rc=$?
+    [ "$rc" = 137 ] && fail "self-test: Snakemake killed after ${SMOKE_TIMEOUT}s (SMOKE_TIMEOUT)"
+    [ "$rc" = 0 ] && fail "self-test: the deliberately failing job was not reported as failed"
+    err=$(sed -n '/^Error in rule solve:/,/external_jobid/p' "$TMP/log/selftest-1.txt")
+    [ -n "$err" ] || fail "self-test: no 'Error in rule solve' reported"
+    grep -q "out/c.txt" <<<"$err" || fail "self-test: failing case not named in the error report"
+    slog=$(grep -Eo "[^ ,]*slurm_logs/rule_solve/c/[0-9]+\.log" <<<"$err" | head -n 1)
+    [ -n "$slog" ] && [ -f "$slog" ] || fail "self-test: SLURM log of the failing job not reported or missing"
+    grep -q "deliberate failure" "$ST/logs/solve/c.log" || fail "self-test: rule log of the failing case missing"
+    for c in a b; do
+        grep -q "^$c [0-9]* $HOST\$" "$ST/out/$c.txt" || fail "self-test: out/$c.txt not made by a SLURM job"
+    done
+    rm "$ST/fail.c"
+    bounded "$TMP/log/selftest-2.txt" \
+        "${SMK_SLURM[@]}" --snakefile "$ST/Snakefile" --directory "$ST" \
+        || fail "self-test: rerun failed"
+    n=$(grep -c "^rule solve:" "$TMP/log/selftest-2.txt" || true)
+    [ "$n" = 1 ] && grep -q "wildcards: case=c" "$TMP/log/selftest-2.txt" \
+        || fail "self-test: rerun ran $n solve jobs instead of only case c"
+    pass "executor self-test: the failing case reported with its output path and SLURM log" \
+        "($slog); the rerun redid only that case ($(secs "$t" "$(now)") s)"
+}
 
 if [ "$CLUSTER_ONLY" = 1 ]; then
-    SKIPPED=1; say "SKIPPED: smoke comparison (--cluster-only)"; exit 0
+    selftest
+    SKIPPED=1; say "SKIPPED: smoke workflow (--cluster-only)"; exit 0
 fi
 if [ ! -f "$REPO/Snakefile" ] || [ ! -f "$REPO/config/smoke.yaml" ]; then
-    SKIPPED=1; say "SKIPPED: smoke comparison: no Snakefile or config/smoke.yaml in $REPO"; exit 0
+    selftest
+    SKIPPED=1; say "SKIPPED: smoke workflow: no Snakefile or config/smoke.yaml in $REPO"; exit 0
 fi
 
 # ---------------------------------------------------------------- smoke: local vs SLURM
@@ -344,13 +354,16 @@ say "set-up $(secs "$T0" "$T_UP") s (install $(secs "$T0" "$T_INSTALLED") s, dae
 pass "the smoke workflow's outputs through SLURM equal the local run's"
 
 # ---------------------------------------------------------------- failure and resume, real workflow
-# One job of the smoke workflow fails on purpose: a sitecustomize.py on
-# PYTHONPATH (jobs inherit the environment) exits from the script of rule
-# $FAIL_RULE (Snakemake runs it as .snakemake/scripts/tmp*.<script>.py).
-# The other jobs must complete, the failure must be reported with the job's
-# outputs and logs, and a rerun without the fault must redo only that rule.
+# In a copy of the SLURM run's directory, rules $FAIL_RULE and $OTHER_RULE
+# (independent of each other) are rerun; $FAIL_RULE's job fails on purpose:
+# a sitecustomize.py on PYTHONPATH (jobs inherit the environment) exits from
+# its script (Snakemake runs it as .snakemake/scripts/tmp*.<script>.py).
+# $OTHER_RULE must complete, the failure must be reported with the job's
+# outputs, rule log and SLURM log, and a rerun without the fault must redo
+# $FAIL_RULE (and what needs it) but none of the completed jobs.
 FAIL_RULE=${FAIL_RULE:-fig6}
 FAIL_SCRIPT=${FAIL_SCRIPT:-$FAIL_RULE.py}
+OTHER_RULE=${OTHER_RULE:-fig10}
 mkdir -p "$TMP/failhook"
 cat >"$TMP/failhook/sitecustomize.py" <<'EOF'
 import os
@@ -361,11 +374,13 @@ if _script and sys.argv and os.path.basename(sys.argv[0]).endswith("." + _script
     sys.stderr.write(f"deliberate failure of {_script} (ci/slurm/run-smoke.sh)\n")
     raise SystemExit(7)
 EOF
+cp -a "$TMP/slurm" "$TMP/resume"
 t=$(now)
 rc=0
 PYTHONPATH="$TMP/failhook${PYTHONPATH:+:$PYTHONPATH}" BONDCONTACT_CI_FAIL_SCRIPT="$FAIL_SCRIPT" \
     bounded "$TMP/log/smoke-fail-1.txt" \
-    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" || rc=$?
+    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" \
+    --forcerun "$FAIL_RULE" "$OTHER_RULE" || rc=$?
 [ "$rc" = 137 ] && fail "failure check: Snakemake killed after ${SMOKE_TIMEOUT}s"
 [ "$rc" = 0 ] && fail "failure check: rule $FAIL_RULE was made to fail, but the run succeeded"
 err=$(sed -n "/^Error in rule $FAIL_RULE:/,/external_jobid/p" "$TMP/log/smoke-fail-1.txt")
@@ -374,13 +389,19 @@ grep -q "output: " <<<"$err" || fail "failure check: the failed job's outputs ar
 slog=$(grep -Eo "[^ ,]*slurm_logs/rule_$FAIL_RULE/[^ ,]*\.log" <<<"$err" | head -n 1)
 [ -n "$slog" ] && [ -f "$slog" ] || fail "failure check: SLURM log of the failed job not reported or missing"
 grep -q "deliberate failure" "$slog" || fail "failure check: $slog does not show the job's error"
-done_first=$(grep -Ec "^(local)?rule [a-z_0-9]+:" "$TMP/log/smoke-fail-1.txt" || true)
+completed=$(rules_in "$TMP/log/smoke-fail-1.txt" "$FINISHED")
+grep -qw "$OTHER_RULE" <<<"$completed" \
+    || fail "failure check: $OTHER_RULE did not complete beside the failing $FAIL_RULE (completed: ${completed:-none})"
 bounded "$TMP/log/smoke-fail-2.txt" \
     "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" \
     || { tail -n 40 "$TMP/log/smoke-fail-2.txt" >&2; fail "failure check: rerun failed"; }
-redone=$(grep -Eo "^rule [a-z_0-9]+:" "$TMP/log/smoke-fail-2.txt" | sort -u | tr -d ':' | awk '{print $2}' | xargs)
-[ "$redone" = "$FAIL_RULE" ] || fail "failure check: rerun ran rules '$redone', expected only '$FAIL_RULE'"
-"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/resume" >/dev/null \
+redone=$(rules_in "$TMP/log/smoke-fail-2.txt" "$STARTED")
+grep -qw "$FAIL_RULE" <<<"$redone" || fail "failure check: rerun did not run $FAIL_RULE (ran: ${redone:-nothing})"
+for r in $completed; do
+    grep -qw "$r" <<<"$redone" && fail "failure check: rerun redid $r, which had completed"
+done
+"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/resume" \
     || fail "failure check: outputs after the rerun differ from the local run's"
-pass "smoke workflow: failed rule $FAIL_RULE reported with outputs, logs and SLURM log ($slog);" \
-    "the other jobs completed; the rerun redid only $FAIL_RULE; outputs equal ($(secs "$t" "$(now)") s)"
+pass "failure check: failed $FAIL_RULE reported with outputs, rule log and SLURM log" \
+    "($slog); completed beside it: $completed; the rerun ran only: $redone;" \
+    "outputs equal the local run's ($(secs "$t" "$(now)") s)"

@@ -30,6 +30,18 @@ fields:
   modulus_ratio: 2.0
   mesh_scale: 0.5
 
+# Fig. 9 (Sect. 4.2): finite-strain against geometrically linear FE, the paper's weakest bond.
+nonlinear:
+  bond_radius_ratio: 0.2
+  modulus_ratio: 0.2
+  loaded_section: free
+  # h/Rp along one loading path: the paper's 0.04 and on to 0.1; the origin h = 0 is not solved.
+  overlap_ratios: [0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05,
+                   0.055, 0.06, 0.065, 0.07, 0.075, 0.08, 0.085, 0.09, 0.095, 0.1]
+  # meshes refined by 1/sqrt(2) (Richardson); finer ones end at a limit point before 0.04 (README)
+  mesh_scales: [2.0, 1.4142135624, 1.0, 0.7071067812, 0.5, 0.3535533906]
+  table_overlap_ratio: 0.04   # the paper's maximum overlap, 2 u = 0.04 Rp
+
 plot:
   dpi: 300
   formats: [pdf, png]

@@ -26,6 +26,14 @@ fields:
   modulus_ratio: 2.0
   mesh_scale: 1.0
 
+nonlinear:
+  bond_radius_ratio: 0.2
+  modulus_ratio: 0.2
+  loaded_section: free
+  overlap_ratios: [0.02, 0.04, 0.06]
+  mesh_scales: [2.0, 1.4142135624, 1.0]
+  table_overlap_ratio: 0.04
+
 plot:
   dpi: 100
   formats: [pdf, png]

@@ -35,6 +35,11 @@ CONFIG_PARAMETERS: dict[str, str] = {
     "fields/bond_radius_ratios/*": "bond_radius_ratio",
     "fields/modulus_ratio": "modulus_ratio",
     "fields/mesh_scale": "mesh_scale",
+    "nonlinear/bond_radius_ratio": "bond_radius_ratio",
+    "nonlinear/modulus_ratio": "modulus_ratio",
+    "nonlinear/overlap_ratios/*": "overlap_ratio",
+    "nonlinear/mesh_scales/*": "mesh_scale",
+    "nonlinear/table_overlap_ratio": "overlap_ratio",
 }
 
 

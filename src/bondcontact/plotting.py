@@ -242,3 +242,58 @@ def save(fig, paths: Iterable[str | os.PathLike], dpi: int = 300) -> None:
     for path in paths:
         os.makedirs(os.path.dirname(os.fspath(path)) or ".", exist_ok=True)
         fig.savefig(path, dpi=dpi)
+
+
+def fig9(ds, at: float = 0.04):
+    """Fig. 9: F against h/Rp, geometrically linear and finite-strain (a), and their relative difference (b).
+
+    ``ds`` is :func:`bondcontact.nonlinear.curve_dataset`'s.  Panel a draws
+    both models, from the origin, on the finest mesh whose finite-strain path
+    reached the last overlap; panel b draws the relative difference on every
+    mesh (a cross where a mesh's path ends at a limit point), with the paper's
+    overlap ``at`` and the 1 % and 5 % levels dotted.
+    """
+    import numpy as np
+    from matplotlib import rc_context
+    from matplotlib.figure import Figure
+
+    from .analytical import force_paper
+
+    h = ds["overlap_ratio"]
+    x = np.concatenate([[0.0], h.values])
+    scales = ds["mesh_scale"].values
+    complete = [s for s in scales if float(ds["path_end_overlap_ratio"].sel(mesh_scale=s)) >= float(h[-1])]
+    with rc_context(FONT):
+        fig = Figure(figsize=(2 * PANEL_WIDTH_IN, 2 * PANEL_HEIGHT_IN + 0.4), layout="constrained")
+        ax_f, ax_d = fig.subplots(2, 1, sharex=True, height_ratios=[3, 2])
+        title = f"a)  Rb/Rp = {float(ds.bond_radius_ratio):g}, Ep/Eb = {float(ds.modulus_ratio):g}"
+        if complete:
+            level = ds.sel(mesh_scale=min(complete))
+            for kind, style in (("linear", {"color": "0.2", "linestyle": "--"}), ("nonlinear", {"color": "C3"})):
+                F = force_paper(level[f"normal_force_{kind}_levels"].values, float(ds.particle_modulus),
+                                float(ds.particle_radius))
+                ax_f.plot(x, np.concatenate([[0.0], F]), label=ds[f"force_paper_{kind}"].attrs["model"], **style)
+            title += f"  (mesh_scale {float(level.mesh_scale):.3g}, {int(level.ndofs)} dofs)"
+        ax_f.set_title(title, loc="left")
+        ax_f.set_ylabel(axis_label(ds["force_paper_linear"], name_attr="quantity"))
+        ax_f.set_ylim(bottom=0.0)
+        ax_f.legend(frameon=False, loc="upper left")
+        for i, s in enumerate(scales):
+            level = ds.sel(mesh_scale=s)
+            rd = 100.0 * level["relative_difference_levels"].values
+            ax_d.plot(x, np.concatenate([[0.0], rd]), color=f"C{i}", lw=1.0,
+                      label=f"mesh_scale {s:.3g} ({int(level.ndofs)} dofs)")
+            last = np.flatnonzero(~np.isnan(rd))
+            if last.size and last[-1] < rd.size - 1:
+                ax_d.plot(h.values[last[-1]], rd[last[-1]], marker="x", color=f"C{i}", linestyle="none")
+        for pct in (-5.0, -1.0, 1.0, 5.0):
+            ax_d.axhline(pct, color="0.6", lw=0.6, linestyle=":")
+        ax_d.axvline(at, color="0.6", lw=0.6, linestyle="--")
+        ax_d.set_title("b)  finite-strain over linear force, same mesh (x: the path ends at a limit point)", loc="left")
+        ax_d.set_ylabel("Fn_nonlinear/Fn_linear - 1 [%]")
+        ax_d.set_xlabel(axis_label(h))
+        ax_d.set_xlim(0.0, float(h[-1]))
+        ax_d.legend(frameon=False, fontsize=6.5, ncols=2, loc="lower left")
+        for ax in (ax_f, ax_d):
+            ax.grid(alpha=0.3)
+    return fig

@@ -6,7 +6,7 @@ description: >-
   cannot express.
 type: object
 additionalProperties: false
-required: [case, analytical, fe, fields, plot]
+required: [case, analytical, fe, fields, nonlinear, plot]
 properties:
   case:
     description: The fixed scene of the paper (two equal spheres, Fig. 5, Sect. 3).
@@ -179,6 +179,63 @@ properties:
         type: number
         exclusiveMinimum: 0.0
         maximum: 2.0
+
+  nonlinear:
+    description: >-
+      Fig. 9 (Sect. 4.2): force against overlap along one loading path,
+      finite-strain (neo-Hookean, total Lagrangian) against geometrically
+      linear, axisymmetric FE on a sequence of meshes.
+    type: object
+    additionalProperties: false
+    required: [bond_radius_ratio, modulus_ratio, loaded_section, overlap_ratios, mesh_scales, table_overlap_ratio]
+    properties:
+      bond_radius_ratio:
+        description: Bond radius over particle radius, Rb/Rp, unit 1 (the paper's 0.2).
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+      modulus_ratio:
+        description: Particle over bond Young's modulus, Ep/Eb, unit 1 (the paper's 0.2).
+        type: number
+        minimum: 1.0e-4
+        maximum: 1.0e+4
+      loaded_section:
+        description: >-
+          Radial displacement on the loaded central sections (unit: none, a
+          choice): free (the paper's symmetry conditions) or clamped.
+        type: string
+        enum: [free, clamped]
+      overlap_ratios:
+        description: >-
+          Overlaps h/Rp along the loading path, increasing, unit 1; h = 0 is
+          the origin and is not solved.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: h/Rp, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 0.2
+      mesh_scales:
+        description: >-
+          Mesh scales, coarsest first, shrinking by one constant ratio (three or
+          more give Richardson error estimates), unit 1.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: Mesh scale (1 = default sizes, smaller is finer), unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 2.0
+      table_overlap_ratio:
+        description: >-
+          The h/Rp of the nonlinearity table (results/tables/fig9_nonlinearity),
+          one of overlap_ratios, unit 1.
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.2
 
   plot:
     description: Figure settings only; changing them re-draws figures without recomputing datasets.

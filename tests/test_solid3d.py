@@ -201,6 +201,11 @@ def test_solve_result_and_dof_cap():
     assert "3d: chosen explicitly" in res.model_choice
 
 
+def test_unmet_solver_tolerance_raises():
+    with pytest.raises(solid3d.SolverError, match="relative residual"):
+        solid3d.solve_level(CASE, mesh_scale=2.0, element_order=1, solver_tol=1e-30)
+
+
 def test_bad_options_are_rejected():
     with pytest.raises(ParameterError):
         solid3d.solve_level(CASE, element_order=3)
@@ -208,6 +213,8 @@ def test_bad_options_are_rejected():
         solid3d.solve_level(CASE, loaded_section="glued")
     with pytest.raises(ParameterError):
         solid3d.solve(CASE, levels=1)
+    with pytest.raises(ParameterError, match="coarsest"):
+        solid3d.solve(CASE, mesh_scale=3.0, levels=3)
 
 
 def test_meridian_section_for_fig11():

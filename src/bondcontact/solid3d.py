@@ -76,6 +76,10 @@ REFINEMENT_RATIO = 1.5
 MAX_DOFS = 1_500_000
 MAX_LEVELS = 6
 
+#: Coarsest mesh scale accepted: beyond it the far-field elements are larger
+#: than the sphere and gmsh can fail (it does at 6.75 for Rb = Rp).
+MAX_MESH_SCALE = 5.0
+
 #: Systems with fewer unknowns than this are solved directly (SuperLU).
 DIRECT_MAX_DOFS = 5_000
 
@@ -102,9 +106,15 @@ class MeshSizes:
     * ``bond_per_radius * lam + growth * d_i`` (resolves small bonds);
     * ``far``.
 
+    ``corner_power = q`` makes ``h_c`` scale as ``mesh_scale**q`` while every
+    other size scales as ``mesh_scale``: ``q = 1`` (default) is plain uniform
+    scaling; ``q = 2`` refines the corner faster, which restores a higher
+    convergence order where the corner singularity is strong (a small stiff
+    bond: observed order 1.3 with q = 1, about 2 with q = 2 on the finest levels).
+
     ``fine_radius > 0`` switches to the paper's two-zone recipe instead:
     ``fine`` inside a "fictive sphere" of radius ``max(fine_radius, lam +
-    0.1)`` about the contact point (the origin), ``far`` elsewhere.
+    fine_radius - 0.2)`` about the contact point (the origin), ``far`` elsewhere.
     """
 
     far: float = 0.25
@@ -113,6 +123,7 @@ class MeshSizes:
     growth: float = 0.3
     bond: float = 0.6
     bond_per_radius: float = 0.2
+    corner_power: float = 1.0
     fine: float = 0.0
     fine_radius: float = 0.0
 
@@ -121,7 +132,11 @@ DEFAULT_SIZES = MeshSizes()
 
 #: The paper's mesh (section 4.1): about 0.007 Rp in a fictive sphere around
 #: the bond zone, enlarged for Rb > 0.5 Rp, and 0.07 Rp elsewhere.
-PAPER_SIZES = MeshSizes(far=0.07, fine=0.007, fine_radius=0.3)
+#: The fictive sphere's radius is not given; 0.44 Rp about the contact point
+#: gives the paper's element count at Rb = 0.2 Rp (891,960 in its quarter
+#: model; 446k tets here in one eighth), and for larger bonds it keeps the
+#: same 0.24 Rp margin around the bond.
+PAPER_SIZES = MeshSizes(far=0.07, fine=0.007, fine_radius=0.44)
 
 
 # ---------------------------------------------------------------------------
@@ -134,8 +149,8 @@ def _check_options(element_order: int, loaded_section: str, mesh_scale: float) -
         raise ParameterError(f"element_order must be 1 or 2, got {element_order!r}")
     if loaded_section not in LOADED_SECTION_BCS:
         raise ParameterError(f"loaded_section must be one of {LOADED_SECTION_BCS}, got {loaded_section!r}")
-    if not (isinstance(mesh_scale, (int, float)) and math.isfinite(mesh_scale) and 0.02 <= mesh_scale <= 10):
-        raise ParameterError(f"mesh_scale must be a number in [0.02, 10], got {mesh_scale!r}")
+    if not (isinstance(mesh_scale, (int, float)) and math.isfinite(mesh_scale) and 0.02 <= mesh_scale <= MAX_MESH_SCALE):
+        raise ParameterError(f"mesh_scale must be a number in [0.02, {MAX_MESH_SCALE:g}], got {mesh_scale!r}")
 
 
 #: gmsh options set for every mesh: one thread and a fixed seed make meshing
@@ -235,12 +250,12 @@ def _size_fields(gmsh, ent: dict, lam: float, gap: float, s: float, sizes: MeshS
     zc = 1.0 + 0.5 * gap
     if sizes.fine_radius > 0:  # the paper's two-zone recipe
         ball = field.add("Ball")
-        radius = max(sizes.fine_radius, lam + 0.1)
+        radius = max(sizes.fine_radius, lam + sizes.fine_radius - 0.2)
         for k, v in {"Radius": radius, "VIn": s * sizes.fine, "VOut": s * sizes.far}.items():
             field.setNumber(ball, k, v)
         field.setAsBackgroundMesh(ball)
         return
-    hc = s * min(sizes.corner, sizes.corner_per_radius * lam)
+    hc = s**sizes.corner_power * min(sizes.corner, sizes.corner_per_radius * lam)
     g = s * sizes.growth
     dc = field.add("Distance")
     field.setNumbers(dc, "CurvesList", ent["corner"])
@@ -461,14 +476,24 @@ def _basis(mesh, element_order: int, elements=None):
     return Basis(mesh, ElementVector(elem), elements=elements, intorder=INTORDER[element_order])
 
 
+#: Elements assembled at a time: scikit-fem holds (local dofs)^2 COO triplets
+#: per element (900 for P2), so chunks bound the assembly's peak memory
+#: (about 1 GB per chunk for P2) at any mesh size.
+ASSEMBLY_CHUNK = 40_000
+
+
 def _stiffness(mesh, case: BondedPair, element_order: int, nthreads: int = 2):
     """Global stiffness matrix, one ``linear_elasticity`` form per material subdomain."""
-    K = None
+    parts = []
     for name, E, nu in (("sphere", case.Ep, case.poisson), ("bond", case.Eb, case.poisson_bond)):
-        basis = _basis(mesh, element_order, elements=mesh.subdomains[name])
-        part = asm(linear_elasticity(*lame_parameters(E, nu)), basis, nthreads=nthreads)
-        K = part if K is None else K + part
-    return K.tocsr()
+        form = linear_elasticity(*lame_parameters(E, nu))
+        elements = mesh.subdomains[name]
+        for start in range(0, elements.size, ASSEMBLY_CHUNK):
+            basis = _basis(mesh, element_order, elements=elements[start : start + ASSEMBLY_CHUNK])
+            parts.append(asm(form, basis, nthreads=nthreads).tocsr())
+    while len(parts) > 1:  # pairwise sums keep every addition balanced
+        parts = [parts[i] + parts[i + 1] if i + 1 < len(parts) else parts[i] for i in range(0, len(parts), 2)]
+    return parts[0]
 
 
 def _rigid_body_modes(basis, length: float) -> np.ndarray:
@@ -488,42 +513,44 @@ def _rigid_body_modes(basis, length: float) -> np.ndarray:
 
 
 def _solve_system(K, x, D, basis, length, tol: float, direct_max_dofs: int) -> tuple[np.ndarray, dict]:
-    """Solve ``K x = 0`` on the free dofs with ``x[D]`` prescribed; return ``x`` and solver info."""
+    """Solve ``K x = 0`` on the free dofs with ``x[D]`` prescribed; return ``x`` and solver info.
+
+    Raises :class:`SolverError` unless ``||b - A x|| <= tol ||b||`` on the free dofs.
+    """
     N = K.shape[0]
     free = np.ones(N, dtype=bool)
     free[D] = False
-    b_full = -(K @ np.where(free, 0.0, x))
+    b = -(K @ np.where(free, 0.0, x))
+    b[~free] = 0.0
     info = {"method": "", "iterations": 0}
     if free.sum() < direct_max_dofs:
         A = K[free][:, free].tocsc()
-        xf = spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(b_full[free])
+        xf = spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(b[free])
+        r = b[free] - A @ xf
         info["method"] = "direct (SuperLU)"
     else:
         import pyamg
 
-        # Keep the full size (3x3 nodal blocks for aggregation): Dirichlet rows/cols
-        # become scaled identity rows, decoupled from the free dofs.
+        # Keep the full size, so that aggregation sees 3x3 nodal blocks: the
+        # prescribed dofs become scaled identity rows decoupled from the rest.
         P = sp.diags(free.astype(float))
         d = float(K.diagonal()[free].mean())
         A = (P @ K @ P + sp.diags(d * (~free).astype(float))).tocsr()
-        b = np.where(free, b_full, 0.0)
+        if all(np.array_equal(ix, np.arange(c, N, 3)) for c, ix in enumerate(basis.split_indices())):
+            A = A.tobsr(blocksize=(3, 3))
         B = _rigid_body_modes(basis, length)
         B[~free] = 0.0
-        blocks = all(np.array_equal(ix, np.arange(c, N, 3)) for c, ix in enumerate(basis.split_indices()))
-        if blocks:
-            A = A.tobsr(blocksize=(3, 3))
-        # 'splu' on the coarsest level: the default dense 'pinv' is slowed down
-        # badly by threaded BLAS on a busy machine.
+        # 'splu' on the coarsest level: the default dense 'pinv' is slow with
+        # threaded BLAS on a busy machine.
         ml = pyamg.smoothed_aggregation_solver(
             A, B=B, symmetry="hermitian", strength="symmetric", max_coarse=500, coarse_solver="splu"
         )
         res: list = []
         xa = ml.solve(b, tol=0.5 * tol, maxiter=2000, accel="cg", residuals=res)
         xf = xa[free]
+        r = (b - A @ xa)[free]  # rows of free dofs of A are those of K
         info.update(method="CG + smoothed-aggregation AMG", iterations=len(res) - 1, levels=len(ml.levels))
-        A = K[free][:, free]
-    r = b_full[free] - A @ xf
-    nb = np.linalg.norm(b_full[free])
+    nb = np.linalg.norm(b[free])
     rel = float(np.linalg.norm(r) / nb) if nb > 0 else float(np.linalg.norm(r))
     info["relative_residual"] = rel
     if not rel <= tol:
@@ -533,27 +560,72 @@ def _solve_system(K, x, D, basis, length, tol: float, direct_max_dofs: int) -> t
     return out, info
 
 
+@contextmanager
+def _single_threaded_blas():
+    """Run OpenBLAS (numpy's and scipy's copies) on one thread inside the block, then restore.
+
+    The solve's BLAS calls are vector inner products and small dense blocks,
+    which gain nothing from threads; on a busy machine OpenBLAS's thread
+    hand-offs made them 10-100 times slower (a 28k-dof solve: 9.5 s instead of
+    3.8 s).  This does what ``threadpoolctl.threadpool_limits(1)`` does for
+    OpenBLAS on Linux; elsewhere it does nothing.
+    """
+    import ctypes
+
+    handles = []
+    try:
+        with open("/proc/self/maps") as maps:
+            paths = sorted({line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1].lower()})
+    except OSError:
+        paths = []
+    for path in paths:
+        lib = ctypes.CDLL(path)
+        for prefix in ("scipy_openblas_", "openblas_"):
+            for suffix in ("64_", ""):
+                get = getattr(lib, f"{prefix}get_num_threads{suffix}", None)
+                put = getattr(lib, f"{prefix}set_num_threads{suffix}", None)
+                if get is not None and put is not None:
+                    handles.append((put, get()))
+                    put(1)
+                    break
+            else:
+                continue
+            break
+    try:
+        yield
+    finally:
+        for put, n in handles:
+            put(n)
+
+
 def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def _solve_mesh(mesh, case: BondedPair, element_order: int, loaded_section: str, solver_tol: float, direct_max_dofs: int):
-    t0 = time.perf_counter()
-    check_jacobians(mesh, INTORDER[element_order])
-    K = _stiffness(mesh, case, element_order)
-    basis = _basis(mesh, element_order)
-    t1 = time.perf_counter()
+def _dirichlet(basis, loaded_section: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Prescribed dofs, all from the physical groups: (all of them, loaded u_z, mid-plane u_z)."""
     loaded = basis.get_dofs("loaded")
     Dz = loaded.all("u^3")
     mid = basis.get_dofs("midplane").all("u^3")
     D = [Dz, mid, basis.get_dofs("sym_x").all("u^1"), basis.get_dofs("sym_y").all("u^2")]
     if loaded_section == "clamped":
         D += [loaded.all("u^1"), loaded.all("u^2")]
-    D = np.unique(np.concatenate(D))
-    x = np.zeros(K.shape[0])
-    x[Dz] = -case.u
-    x, info = _solve_system(K, x, D, basis, case.Rp, solver_tol, direct_max_dofs)
-    t2 = time.perf_counter()
+    return np.unique(np.concatenate(D)), Dz, mid
+
+
+def _solve_mesh(mesh, case: BondedPair, element_order: int, loaded_section: str, solver_tol: float, direct_max_dofs: int):
+    """Assemble and solve on ``mesh``; the force is four times the eighth's reaction."""
+    with _single_threaded_blas():
+        t0 = time.perf_counter()
+        check_jacobians(mesh, INTORDER[element_order])
+        K = _stiffness(mesh, case, element_order)
+        basis = _basis(mesh, element_order)
+        t1 = time.perf_counter()
+        D, Dz, mid = _dirichlet(basis, loaded_section)
+        x = np.zeros(K.shape[0])
+        x[Dz] = -case.u
+        x, info = _solve_system(K, x, D, basis, case.Rp, solver_tol, direct_max_dofs)
+        t2 = time.perf_counter()
     reaction = K @ x
     return {
         "force": 4.0 * abs(reaction[Dz].sum()),
@@ -668,8 +740,8 @@ def solve(
     ``mesh_scale`` (default 1.0), each coarser one :data:`REFINEMENT_RATIO`
     times the next; then finer levels follow while the Richardson estimate
     exceeds ``rtol``.  Refinement stops, with ``converged=False``, before a
-    level that would pass ``max_dofs`` (predicted by the ``scale**-3`` law) or
-    ``max_levels``.  ``normal_force_N`` is the finest level's force and
+    level that would pass ``max_dofs`` (predicted from the growth between the
+    last two levels) or ``max_levels``.  ``normal_force_N`` is the finest level's force and
     ``estimated_rel_error`` its estimated error (:func:`richardson`).
     """
     from .case import check
@@ -679,6 +751,12 @@ def solve(
     _check_options(element_order, loaded_section, finest)
     if not 2 <= levels <= max_levels:
         raise ParameterError(f"levels must be in [2, max_levels={max_levels}], got {levels}")
+    coarsest = finest * REFINEMENT_RATIO ** (levels - 1)
+    if coarsest > MAX_MESH_SCALE:
+        raise ParameterError(
+            f"the coarsest of {levels} levels ending at mesh_scale {finest:g} would be {coarsest:g} > "
+            f"{MAX_MESH_SCALE:g}; lower mesh_scale or levels"
+        )
     t_start = time.perf_counter()
     done: list[dict] = []
     k = 1 - levels  # scale = finest / ratio**k
@@ -694,8 +772,10 @@ def solve(
         if len(done) >= levels and est["rel_error"] <= rtol:
             converged = True
             break
-        if len(done) >= levels and (len(done) >= max_levels or lev["ndofs"] * REFINEMENT_RATIO**3 > max_dofs):
-            break
+        if len(done) >= levels:
+            growth = done[-1]["ndofs"] / done[-2]["ndofs"]  # about ratio**3; more with corner_power > 1
+            if len(done) >= max_levels or lev["ndofs"] * growth > max_dofs:
+                break
     fine = done[-1]
     F = fine["force_N"]
     return FEResult(

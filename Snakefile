@@ -12,6 +12,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/analytical.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/fe.smk"
+include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/nonlinear.smk"
 include: "workflow/rules/report.smk"
 

@@ -42,6 +42,16 @@ nonlinear:
   mesh_scales: [2.0, 1.4142135624, 1.0, 0.7071067812, 0.5, 0.3535533906]
   table_overlap_ratio: 0.04   # the paper's maximum overlap, 2 u = 0.04 Rp
 
+accuracy:                  # the speed-accuracy study (issue 4): error against cost per model and element
+  cases:
+    - {bond_radius_ratio: 0.6, modulus_ratio: 2.0}
+    - {bond_radius_ratio: 0.05, modulus_ratio: 0.2}   # the hardest: a small, stiff bond
+  axisymmetric_p1_scales: [2.0, 1.0, 0.5, 0.25, 0.125]
+  axisymmetric_p2_scales: [2.0, 1.0, 0.5, 0.25]
+  solid3d_p1_scales: [2.0, 1.414, 1.0, 0.707, 0.5]
+  solid3d_p2_scales: [2.0, 1.414, 1.0, 0.707]
+  paper_recipe: [axisymmetric]   # the 3D paper mesh is about a million dofs: benchmarks/bench_solid3d.py
+
 plot:
   dpi: 300
   formats: [pdf, png]

@@ -34,6 +34,15 @@ nonlinear:
   mesh_scales: [2.0, 1.4142135624, 1.0]
   table_overlap_ratio: 0.04
 
+accuracy:
+  cases:
+    - {bond_radius_ratio: 0.6, modulus_ratio: 2.0}
+  axisymmetric_p1_scales: [2.0, 1.0, 0.5]
+  axisymmetric_p2_scales: [2.0, 1.0, 0.5]
+  solid3d_p1_scales: [2.0, 1.5]
+  solid3d_p2_scales: [2.0]
+  paper_recipe: []
+
 plot:
   dpi: 100
   formats: [pdf, png]

@@ -48,7 +48,7 @@ import numpy as np
 
 from .case import BondedPair, ParameterError
 
-__all__ = ["MeshSizes", "AxisymmetricMesh", "mesh_half_model", "gmsh_session", "MeshError"]
+__all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "gmsh_session", "MeshError"]
 
 #: Smallest gap and bond radius the meshes are verified on (tests/test_extremes.py).
 MIN_GAP_RATIO = 1e-4
@@ -73,6 +73,12 @@ class MeshSizes:
     ``across_layer``: elements across the bond's local half-thickness;
     ``across_radius``: elements across the bond radius (matters for small bonds);
     ``layer_growth``: growth of the size with the distance from the bond.
+
+    ``fine_radius > 0`` switches to the paper's two-zone recipe instead
+    (Sect. 4.1): ``fine`` inside a "fictive sphere" of radius
+    ``max(fine_radius, lambda + fine_radius - 0.2)`` about the contact point
+    (enlarged for large bonds, as the paper says), ``far`` elsewhere; the same
+    rule as :data:`bondcontact.solid3d.PAPER_SIZES`.
     """
 
     far: float = 0.25
@@ -82,6 +88,8 @@ class MeshSizes:
     across_layer: float = 2.0
     across_radius: float = 5.0
     layer_growth: float = 0.35
+    fine: float = 0.0
+    fine_radius: float = 0.0
 
     def field(self, geo: "_Geometry", s: float):
         """The target element size (units of Rp) at a point (x, y), for mesh scale ``s``.
@@ -90,6 +98,10 @@ class MeshSizes:
         thousands of times per mesh, so it avoids attribute look-ups and numpy.
         """
         lam, zc, cx, cy = geo.lam, geo.zc, geo.cx, geo.cy
+        if self.fine_radius > 0:  # the paper's two-zone recipe
+            radius = max(self.fine_radius, lam + self.fine_radius - 0.2)
+            fine, coarse = self.fine * s, self.far * s
+            return lambda x, y: fine if math.hypot(x, y) < radius else coarse
         ell = geo.corner_length
         expo = self.corner_exponent
         # a zero-angle cusp (lambda = 1) only gets sizes its sliver can hold: floor ~ s, not s**2
@@ -125,6 +137,10 @@ class MeshSizes:
             return min(h, s * (local + growth * dist))
 
         return size
+
+
+#: The paper's mesh (Sect. 4.1): about 0.007 Rp in a fictive sphere around the bond zone, 0.07 Rp elsewhere.
+PAPER_SIZES = MeshSizes(far=0.07, fine=0.007, fine_radius=0.3)
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ import os
 import string
 from collections.abc import Iterable, Sequence
 
-__all__ = ["STYLES", "FE_STYLES", "axis_label", "panel_grid", "fig6", "fig10", "fig11", "fig11_layer", "fig12", "save"]
+__all__ = ["STYLES", "FE_STYLES", "axis_label", "panel_grid", "fig6", "fig10", "fig11", "fig11_layer", "fig12", "accuracy_vs_cost", "save"]
 
 #: how each model is drawn, by the names of :data:`bondcontact.analytical.MODELS`.
 STYLES: dict[str, dict] = {
@@ -237,6 +237,48 @@ def fig12(analytical, fe, modulus_ratios: Sequence[float] = (2.0, 5.0), models: 
     return fig
 
 
+def accuracy_vs_cost(rows: Sequence[dict]):
+    """Relative error of the force against wall time and against dofs (log-log), a line per model and element.
+
+    ``rows`` are the level rows of :func:`bondcontact.accuracy.study` (e.g. read
+    back from ``accuracy_vs_cost.csv``); one line style per case, the paper's
+    mesh recipe as stars.
+    """
+    from matplotlib import rc_context
+
+    colors = {("axisymmetric", 1): "C0", ("axisymmetric", 2): "C1", ("3d", 1): "C2", ("3d", 2): "C3"}
+    cases = sorted({(float(r["bond_radius_ratio"]), float(r["modulus_ratio"])) for r in rows})
+    styles = ["-", "--", ":", "-."]
+    with rc_context(FONT):
+        fig, axes, _ = panel_grid(2, 2)
+        for ax, xkey, xlabel in zip(axes, ("wall_time_s", "ndofs"), ("wall time per level [s]", "dofs [-]")):
+            for (model, order), color in colors.items():
+                for case, ls in zip(cases, styles):
+                    ladder = [r for r in rows if (r["model"], int(r["element_order"])) == (model, order)
+                              and (float(r["bond_radius_ratio"]), float(r["modulus_ratio"])) == case
+                              and r["recipe"] == "graded" and float(r["rel_error"]) > 0]
+                    if ladder:
+                        ax.loglog([float(r[xkey]) for r in ladder], [float(r["rel_error"]) for r in ladder],
+                                  color=color, linestyle=ls, marker="o", markersize=3,
+                                  label=f"{model} P{order}, Rb/Rp = {case[0]:g}, Ep/Eb = {case[1]:g}")
+                    paper = [r for r in rows if (r["model"], int(r["element_order"])) == (model, order)
+                             and (float(r["bond_radius_ratio"]), float(r["modulus_ratio"])) == case
+                             and r["recipe"] == "paper" and float(r["rel_error"]) > 0]
+                    for r in paper:
+                        ax.loglog(float(r[xkey]), float(r["rel_error"]), marker="*", markersize=8, color=color,
+                                  linestyle="none", label=f"{model} P{order}, paper's mesh, Rb/Rp = {case[0]:g}")
+            for target in (1e-2, 1e-3, 1e-4):
+                ax.axhline(target, color="0.7", lw=0.5)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel("relative error of the force [-]")
+            ax.grid(alpha=0.3, which="both")
+        axes[0].set_title("a)  error against cost", loc="left")
+        axes[1].set_title("b)  error against dofs", loc="left")
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", frameon=False, ncols=2, fontsize=6.5)
+    return fig
+
+
 def save(fig, paths: Iterable[str | os.PathLike], dpi: int = 300) -> None:
     """Write ``fig`` to each path, the format taken from its suffix (pdf, png, svg)."""
     for path in paths:
@@ -289,7 +331,7 @@ def fig9(ds, at: float = 0.04):
         for pct in (-5.0, -1.0, 1.0, 5.0):
             ax_d.axhline(pct, color="0.6", lw=0.6, linestyle=":")
         ax_d.axvline(at, color="0.6", lw=0.6, linestyle="--")
-        ax_d.set_title("b)  finite-strain over linear force, same mesh (x: the path ends at a limit point)", loc="left")
+        ax_d.set_title("b)  on each mesh (x: its path ends at a limit point)", loc="left")
         ax_d.set_ylabel("Fn_nonlinear/Fn_linear - 1 [%]")
         ax_d.set_xlabel(axis_label(h))
         ax_d.set_xlim(0.0, float(h[-1]))

@@ -59,6 +59,9 @@ def get_final_output():
         *figure_files("fig11"),
         *figure_files("fig11_layer"),
         "results/tables/layer_uniformity.csv",
+        "results/tables/accuracy_vs_cost.csv",  # accuracy.smk
+        "results/tables/accuracy_vs_cost.md",
+        *figure_files("accuracy_vs_cost"),
         "results/datasets/fe_nonlinear.nc", *figure_files("fig9"), "results/tables/fig9_nonlinearity.csv",  # nonlinear.smk
         "paper/build/reproduction.html",  # report.smk
         "results/manifest/ro-crate-metadata.json",  # report.smk

@@ -6,7 +6,7 @@ description: >-
   cannot express.
 type: object
 additionalProperties: false
-required: [case, analytical, fe, fields, nonlinear, plot]
+required: [case, analytical, fe, fields, nonlinear, accuracy, plot]
 properties:
   case:
     description: The fixed scene of the paper (two equal spheres, Fig. 5, Sect. 3).
@@ -236,6 +236,81 @@ properties:
         type: number
         exclusiveMinimum: 0.0
         maximum: 0.2
+
+  accuracy:
+    description: >-
+      The speed-accuracy study: each case solved by each model and element on
+      a ladder of mesh scales, errors against a fine Richardson reference.
+    type: object
+    additionalProperties: false
+    required: [cases, axisymmetric_p1_scales, axisymmetric_p2_scales, solid3d_p1_scales, solid3d_p2_scales,
+               paper_recipe]
+    properties:
+      cases:
+        description: The cases of the study.
+        type: array
+        minItems: 1
+        items:
+          description: One case of the study.
+          type: object
+          additionalProperties: false
+          required: [bond_radius_ratio, modulus_ratio]
+          properties:
+            bond_radius_ratio:
+              description: Rb/Rp, unit 1.
+              type: number
+              exclusiveMinimum: 0.0
+              maximum: 1.0
+            modulus_ratio:
+              description: Ep/Eb, unit 1.
+              type: number
+              minimum: 1.0e-4
+              maximum: 1.0e+4
+      axisymmetric_p1_scales:
+        description: Mesh scales of the axisymmetric P1 ladder (1 = default sizes, smaller is finer), unit 1.
+        type: array
+        uniqueItems: true
+        items:
+          description: Mesh scale, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 2.0
+      axisymmetric_p2_scales:
+        description: Mesh scales of the axisymmetric P2 ladder (1 = default sizes, smaller is finer), unit 1.
+        type: array
+        uniqueItems: true
+        items:
+          description: Mesh scale, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 2.0
+      solid3d_p1_scales:
+        description: Mesh scales of the 3D P1 (4-node tetrahedra) ladder (1 = default sizes, smaller is finer), unit 1.
+        type: array
+        uniqueItems: true
+        items:
+          description: Mesh scale, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 2.0
+      solid3d_p2_scales:
+        description: Mesh scales of the 3D P2 (10-node tetrahedra) ladder (1 = default sizes, smaller is finer), unit 1.
+        type: array
+        uniqueItems: true
+        items:
+          description: Mesh scale, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 2.0
+      paper_recipe:
+        description: >-
+          Models (P2) also solved on the paper's mesh recipe (0.007 Rp near the
+          interface, 0.07 Rp elsewhere); the 3D one costs about a million dofs.
+        type: array
+        uniqueItems: true
+        items:
+          type: string
+          enum: [axisymmetric, 3d]
 
   plot:
     description: Figure settings only; changing them re-draws figures without recomputing datasets.

@@ -1,0 +1,234 @@
+"""The speed-accuracy trade, measured: error against cost for each model, element and mesh.
+
+For each case, every model (axisymmetric, 3D) and element order (P1, P2) is
+solved on a ladder of mesh scales, each level in a fresh interpreter so its
+peak memory (``ru_maxrss``) is its own.  The error of each level is measured
+against a reference: the Richardson extrapolation (observed order, no safety
+factor) of three fine axisymmetric P2 levels, whose own estimated error is
+recorded beside it.  Both models discretise the same continuum problem, so
+one reference serves both.  The Grid Convergence Index (Roache; safety factor
+1.25) of the finest level of each ladder is reported too.
+
+The paper's own mesh recipe (about 0.007 Rp near the interface, 0.07 Rp
+elsewhere, Sect. 4.1) is solved as one more level per model.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import resource
+import subprocess
+import sys
+from collections.abc import Sequence
+from dataclasses import asdict
+
+from .case import BondedPair
+
+__all__ = ["TARGETS", "level_row", "reference_force", "study", "summary", "gci"]
+
+TARGETS = (1e-2, 1e-3, 1e-4)
+REFERENCE_SCALES = (0.25, 0.125, 0.0625)
+
+
+def _warm_up() -> None:
+    """Pay gmsh's and OpenCASCADE's one-off start-up before anything is timed."""
+    from .geometry import gmsh_session
+
+    with gmsh_session() as gmsh:
+        gmsh.model.occ.addBox(0, 0, 0, 1, 1, 1)
+        gmsh.model.occ.synchronize()
+
+
+def _solve_one(model: str, case: BondedPair, scale: float, order: int, recipe: str) -> dict:
+    """One mesh level; runs in a fresh process. Timings in s, memory in MB."""
+    _warm_up()
+    if model == "axisymmetric":
+        from .axisymmetric import solve_level
+        from .geometry import PAPER_SIZES, MeshSizes
+
+        sizes = PAPER_SIZES if recipe == "paper" else MeshSizes()
+        lv = solve_level(case, scale, order, sizes=sizes)
+        out = {"ndofs": lv.ndofs, "force_N": lv.force, "t_mesh_s": lv.t_mesh, "t_assemble_s": lv.t_assemble,
+               "t_solve_s": lv.t_solve}
+    else:
+        from .solid3d import DEFAULT_SIZES, PAPER_SIZES, solve_level
+
+        lv = solve_level(case, scale, order, sizes=PAPER_SIZES if recipe == "paper" else DEFAULT_SIZES)
+        out = {"ndofs": lv["ndofs"], "force_N": lv["force_N"], "t_mesh_s": lv["timings"]["mesh"],
+               "t_assemble_s": lv["timings"]["assemble"], "t_solve_s": lv["timings"]["solve"]}
+    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return out
+
+
+def _baseline_rss() -> float:
+    from . import axisymmetric, solid3d  # noqa: F401  (the imports a level pays for)
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def _worker() -> None:
+    """Entry point of a worker process: one JSON request on stdin, one JSON answer on stdout."""
+    job = json.load(sys.stdin)
+    if job["task"] == "baseline":
+        answer = {"peak_rss_mb": _baseline_rss()}
+    else:
+        try:
+            answer = {**_solve_one(job["model"], BondedPair(**job["case"]), job["scale"], job["order"],
+                                   job["recipe"]), "status": "ok"}
+        except Exception as exc:  # a mesh this recipe cannot make valid is a result, not a crash
+            answer = {"status": f"{type(exc).__name__}: {exc}"}
+    json.dump(answer, sys.stdout)
+
+
+def _in_fresh_process(job: dict) -> dict:
+    """Run one job in a new interpreter, so its peak memory is its own (and nothing leaks between levels)."""
+    done = subprocess.run([sys.executable, "-c", "from bondcontact.accuracy import _worker; _worker()"],
+                          input=json.dumps(job), capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"accuracy worker failed on {job}: {done.stderr[-2000:]}")
+    return json.loads(done.stdout)
+
+
+def level_row(model: str, case: BondedPair, scale: float, order: int, recipe: str = "graded") -> dict:
+    """Solve one level in a fresh process; return its row (without the error, which needs the reference)."""
+    out = _in_fresh_process({"task": "level", "model": model, "case": asdict(case), "scale": scale,
+                             "order": order, "recipe": recipe})
+    if out["status"] != "ok":
+        out = {"ndofs": 0, "force_N": math.nan, "t_mesh_s": math.nan, "t_assemble_s": math.nan,
+               "t_solve_s": math.nan, "peak_rss_mb": math.nan, **out}
+    out["wall_time_s"] = out["t_mesh_s"] + out["t_assemble_s"] + out["t_solve_s"]
+    return {"bond_radius_ratio": case.bond_radius_ratio, "modulus_ratio": case.modulus_ratio, "model": model,
+            "element_order": order, "recipe": recipe, "mesh_scale": scale, **out}
+
+
+def reference_force(case: BondedPair) -> tuple[float, float]:
+    """Richardson value of three fine axisymmetric P2 levels and its estimated relative error (no safety factor)."""
+    from .axisymmetric import richardson, solve_level
+
+    forces = [solve_level(case, s, 2).force for s in REFERENCE_SCALES]
+    value, _, err = richardson(forces, REFERENCE_SCALES[1] / REFERENCE_SCALES[0], safety=1.0)
+    return value, err
+
+
+def gci(scales: Sequence[float], forces: Sequence[float], safety: float = 1.25) -> float:
+    """Grid Convergence Index of the finest of the last three levels (relative), NaN if not monotone."""
+    (s0, s1, s2), (f0, f1, f2) = scales[-3:], forces[-3:]
+    r = s1 / s2
+    d1, d2 = f1 - f0, f2 - f1
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1) or not math.isclose(s0 / s1, r, rel_tol=1e-6):
+        return math.nan
+    p = math.log(abs(d1 / d2)) / math.log(r)
+    return safety * abs(d2 / f2) / (r**p - 1.0)
+
+
+def study(cases: Sequence[BondedPair], ladders: dict[tuple[str, int], Sequence[float]],
+          paper_recipe: Sequence[tuple[str, int]] = ()) -> tuple[list[dict], list[dict]]:
+    """Every case x (model, order) ladder (+ the paper's recipe); returns (level rows, reference rows)."""
+    baseline = _in_fresh_process({"task": "baseline"})["peak_rss_mb"]
+    rows, references = [], []
+    for case in cases:
+        ref, ref_err = reference_force(case)
+        references.append({"bond_radius_ratio": case.bond_radius_ratio, "modulus_ratio": case.modulus_ratio,
+                           "reference_force_N": ref, "reference_estimated_rel_error": ref_err,
+                           "worker_baseline_rss_mb": baseline})
+        for (model, order), scales in ladders.items():
+            ladder = [level_row(model, case, s, order) for s in scales]
+            forces = [r["force_N"] for r in ladder]
+            finest_gci = gci(list(scales), forces) if len(scales) >= 3 else math.nan
+            for i, row in enumerate(ladder):
+                row["gci"] = finest_gci if i == len(ladder) - 1 else math.nan
+            rows += ladder
+        for model, order in paper_recipe:
+            rows.append({**level_row(model, case, 1.0, order, recipe="paper"), "gci": math.nan})
+        for row in rows:
+            if row["bond_radius_ratio"] == case.bond_radius_ratio and row["modulus_ratio"] == case.modulus_ratio:
+                row["rel_error"] = abs(row["force_N"] / ref - 1.0) if row["status"] == "ok" else math.nan
+    return rows, references
+
+
+def summary(rows: Sequence[dict], targets: Sequence[float] = TARGETS) -> list[dict]:
+    """Per case, model and order: the cheapest graded level (wall time) reaching each target error."""
+    out = []
+    keys = sorted({(r["bond_radius_ratio"], r["modulus_ratio"], r["model"], r["element_order"]) for r in rows})
+    for lam, ratio, model, order in keys:
+        ladder = [r for r in rows if (r["bond_radius_ratio"], r["modulus_ratio"], r["model"], r["element_order"])
+                  == (lam, ratio, model, order) and r["recipe"] == "graded" and r["status"] == "ok"]
+        for target in targets:
+            ok = [r for r in ladder if r["rel_error"] <= target]
+            best = min(ok, key=lambda r: r["wall_time_s"]) if ok else None
+            out.append({"bond_radius_ratio": lam, "modulus_ratio": ratio, "model": model, "element_order": order,
+                        "target_rel_error": target,
+                        "cheapest_mesh_scale": best["mesh_scale"] if best else math.nan,
+                        "ndofs": best["ndofs"] if best else 0,
+                        "wall_time_s": best["wall_time_s"] if best else math.nan,
+                        "rel_error": best["rel_error"] if best else math.nan,
+                        "reached": best is not None})
+    return out
+
+
+def cost_ratios(best: Sequence[dict], targets: Sequence[float] = TARGETS) -> list[dict]:
+    """Per case and target: the cheapest 3D wall time over the cheapest axisymmetric one (either order)."""
+    out = []
+    for lam, ratio in sorted({(r["bond_radius_ratio"], r["modulus_ratio"]) for r in best}):
+        for target in targets:
+            def cheapest(model):
+                times = [r["wall_time_s"] for r in best if (r["bond_radius_ratio"], r["modulus_ratio"], r["model"],
+                         r["target_rel_error"]) == (lam, ratio, model, target) and r["reached"]]
+                return min(times) if times else math.nan
+
+            axi, solid = cheapest("axisymmetric"), cheapest("3d")
+            out.append({"bond_radius_ratio": lam, "modulus_ratio": ratio, "target_rel_error": target,
+                        "axisymmetric_wall_time_s": axi, "solid3d_wall_time_s": solid,
+                        "cost_ratio_3d_over_axisymmetric": solid / axi if axi > 0 else math.nan})
+    return out
+
+
+def _csv(rows: Sequence[dict]) -> str:
+    import csv
+    import io
+
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({k: (f"{v:.8g}" if isinstance(v, float) else v) for k, v in row.items()} for row in rows)
+    return buffer.getvalue()
+
+
+def to_markdown(rows, references, best, ratios) -> str:
+    def table(items, cols, fmt):
+        lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+        lines += ["| " + " | ".join(fmt.get(c, "{}").format(r[c]) for c in cols) + " |" for r in items]
+        return lines
+
+    g = {"rel_error": "{:.2e}", "wall_time_s": "{:.3g}", "target_rel_error": "{:g}", "mesh_scale": "{:g}",
+         "cheapest_mesh_scale": "{:g}", "cost_ratio_3d_over_axisymmetric": "{:.3g}",
+         "axisymmetric_wall_time_s": "{:.3g}", "solid3d_wall_time_s": "{:.3g}", "peak_rss_mb": "{:.0f}",
+         "reference_force_N": "{:.10g}", "reference_estimated_rel_error": "{:.1e}", "gci": "{:.2e}"}
+    paper = [r for r in rows if r["recipe"] == "paper"]
+    out = ["# Accuracy against cost", "",
+           "Errors are relative to the Richardson value of three fine axisymmetric P2 levels (mesh scales "
+           + ", ".join(f"{s:g}" for s in REFERENCE_SCALES) + "):", "",
+           *table(references, ["bond_radius_ratio", "modulus_ratio", "reference_force_N",
+                               "reference_estimated_rel_error"], g),
+           "", "## Cheapest setting reaching each accuracy (wall time, meshing included)", "",
+           *table(best, ["bond_radius_ratio", "modulus_ratio", "model", "element_order", "target_rel_error",
+                         "reached", "cheapest_mesh_scale", "ndofs", "wall_time_s", "rel_error"], g),
+           "", "## 3D over axisymmetric cost at equal accuracy", "",
+           *table(ratios, ["bond_radius_ratio", "modulus_ratio", "target_rel_error", "axisymmetric_wall_time_s",
+                           "solid3d_wall_time_s", "cost_ratio_3d_over_axisymmetric"], g),
+           "", "## The paper's mesh recipe (0.007 Rp near the interface, 0.07 Rp elsewhere)", "",
+           *(table(paper, ["bond_radius_ratio", "modulus_ratio", "model", "element_order", "ndofs", "wall_time_s",
+                           "peak_rss_mb", "rel_error", "status"], g) if paper else ["(not solved in this run)"]),
+           ""]
+    return "\n".join(out)
+
+
+def write_study(rows, references, csv_path, summary_path, md_path) -> None:
+    """The level table, the cheapest-setting table and a Markdown summary, each written atomically."""
+    from .dataset import write_text
+
+    best = summary(rows)
+    write_text(_csv(rows), csv_path)
+    write_text(_csv(best), summary_path)
+    write_text(to_markdown(rows, references, best, cost_ratios(best)), md_path)

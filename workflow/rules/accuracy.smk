@@ -1,0 +1,44 @@
+# The speed-accuracy study (error against cost for each model and element) and its figure.
+
+
+rule accuracy_study:
+    input:
+        code=[package_module(m) for m in ("accuracy", "axisymmetric", "solid3d", "geometry", "case")],
+    output:
+        levels=report("results/tables/accuracy_vs_cost.csv", caption="../report/accuracy.rst", category="Tables"),
+        cheapest="results/tables/accuracy_cheapest.csv",
+        md="results/tables/accuracy_vs_cost.md",
+    log:
+        "logs/accuracy_study.log",
+    benchmark:
+        "results/benchmarks/accuracy_study.tsv"
+    params:
+        case=lookup(dpath="case", within=config),
+        accuracy=lookup(dpath="accuracy", within=config),
+    threads: 1
+    resources:
+        mem_mb=8000,
+        runtime=60,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/accuracy_study.py"
+
+
+rule fig_accuracy:
+    input:
+        levels=rules.accuracy_study.output.levels,
+        code=package_module("plotting"),
+    output:
+        report(figure_files("accuracy_vs_cost"), caption="../report/fig_accuracy.rst", category="Figures"),
+    log:
+        "logs/fig_accuracy.log",
+    params:
+        dpi=lookup(dpath="plot/dpi", within=config),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/fig_accuracy.py"

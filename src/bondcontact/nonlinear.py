@@ -36,11 +36,20 @@ Newton-Raphson with load stepping: each step prescribes an increment of the
 loaded section's displacement through the current tangent (a consistent
 predictor), then corrects until the residual on the free dofs is below
 ``tol_residual`` times the norm of the reactions *and* the energy of the
-last correction :math:`|\Delta u \cdot R|` is below ``tol_energy`` times the
-step's first.  A step that does not converge in ``max_iterations``, or an
-element turned inside out (:math:`J \le 0` at a quadrature point), raises
-:class:`NewtonError` naming the case, the step and the residual history;
-no result is returned silently.
+last correction, :math:`|\Delta u \cdot R|`, is below ``tol_energy`` times
+the work done on the loaded section.  A correction that would turn an
+element inside out (:math:`J \le 0` at a quadrature point) is halved.  A step
+that does not converge in ``max_iterations`` (or diverges) is retried with
+half the increment; when the increment falls below ``max_step_ratio /
+2**max_cuts`` the path has reached a limit point and :class:`LimitPointError`
+names the case, the overlap reached and the most compressed point.  No result
+is returned silently.
+
+Limit points are real for the paper's Fig. 9 case: finite strain concentrates
+at the bimaterial corner where the bond's edge meets the sphere, and on fine
+meshes the sphere elements there collapse (the free surface next to the
+bond's edge is drawn around it, a fold that would need the self-contact this
+model does not have).  See :func:`curve_dataset` and the README.
 """
 
 from __future__ import annotations
@@ -63,7 +72,7 @@ __all__ = ["NewtonError", "LimitPointError", "neo_hookean", "HalfModel", "Newton
 
 #: the nonzero components (i, j) of F, H, P and dF in axisymmetry, in this order.
 COMPONENTS = ((0, 0), (0, 1), (1, 0), (1, 1), (2, 2))
-#: default Newton tolerances: residual relative to the reactions, energy relative to the step's first.
+#: default Newton tolerances: residual relative to the reactions, energy relative to the work done.
 TOL_RESIDUAL = 1e-8
 TOL_ENERGY = 1e-12
 MAX_ITERATIONS = 10
@@ -702,16 +711,11 @@ def nonlinearity_markdown(ds, rows: list[dict], at: float = 0.04) -> str:
 
 def write_table(ds, csv_path, md_path, at: float = 0.04, thresholds=(0.01, 0.05)) -> list[dict]:
     """Write :func:`nonlinearity_rows` as CSV and Markdown, each atomically; return the rows."""
-    import csv
-    import io
+    import pandas as pd
 
     from .dataset import write_text
 
     rows = nonlinearity_rows(ds, at, thresholds)
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()} for row in rows)
-    write_text(buffer.getvalue(), csv_path)
+    write_text(pd.DataFrame(rows).to_csv(index=False, float_format="%.10g", lineterminator="\n"), csv_path)
     write_text(nonlinearity_markdown(ds, rows, at), md_path)
     return rows

@@ -9,11 +9,13 @@
 - A job that fails stops only what depends on it (``--keep-going``); its error
   names the parameter at fault; the next run reruns only the failed part.
 
-``KILL_WHILE`` and ``FAULTY_SCRIPTS`` list the jobs to interrupt; add FE case
-jobs there as the sweep lands.
+The workflow tests redo one or two jobs of a finished smoke run (an FE case
+when the workflow has an FE sweep, else Fig. 6) rather than a whole run: the
+jobs are found from Snakemake's records, so they follow the workflow as it grows.
 """
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -24,13 +26,36 @@ import pytest
 import xarray as xr
 
 from bondcontact import dataset
-from workflow_runs import (assert_same_data, clean_run, copy_run, datasets, edit_config, fault_env, make_workdir,
-                           planned_jobs, result_files, snakemake, snakemake_command)
+from bondcontact.manifest import snakemake_record
+from workflow_runs import (assert_same_data, copy_run, datasets, edit_config, fault_env, job_of, per_case_outputs,
+                           planned_jobs, reference_run, result_files, snakemake, snakemake_command)
 
-#: (log file whose appearance means the job is running, that job's outputs)
-KILL_WHILE = [("logs/fig6.log", ["results/figures/fig6.png", "results/figures/fig6.pdf"])]
-#: workflow/scripts/<name> whose jobs an injected fault makes fail, and one output of that job.
-FAULTY_SCRIPTS = [("fig6.py", "results/figures/fig6.png")]
+FIG6 = ["results/figures/fig6.png", "results/figures/fig6.pdf"]
+
+
+def _victim(ref):
+    """The job to interrupt: an FE case if the workflow has an FE sweep (the costly part), else Fig. 6."""
+    cases = per_case_outputs(ref)
+    return cases[:1] or FIG6
+
+
+def _remove_job(work, output):
+    """Delete the outputs and log of the job that made ``output`` (Snakemake's record says which files those
+    are), so the next run redoes that job and what depends on it only. Returns its outputs and logs."""
+    record = job_of(work, output)
+    outputs = [output] + [
+        str(p.relative_to(work)) for p in (work / "results").rglob("*")
+        if p.is_file() and str(p.relative_to(work)) != output
+        and (r := snakemake_record(str(p.relative_to(work)), work))
+        and (r.get("rule"), r.get("endtime")) == (record.get("rule"), record.get("endtime"))]
+    for path in outputs + record.get("log", []):
+        (work / path).unlink(missing_ok=True)
+    return outputs, record.get("log", [])
+
+
+def _script(record):
+    """The script a job ran, e.g. ``fe_batch.py``, from Snakemake's record of its code."""
+    return re.search(r"[\w.-]+\.py", record["code"]).group(0)
 
 
 def _wait_for(predicate, timeout: float, proc=None, step: float = 0.005) -> bool:
@@ -45,15 +70,17 @@ def _wait_for(predicate, timeout: float, proc=None, step: float = 0.005) -> bool
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("log, outputs", KILL_WHILE)
-def test_sigkill_mid_job_then_rerun_incomplete_equals_clean_run(tmp_path_factory, tmp_path, log, outputs):
-    clean = clean_run(tmp_path_factory)
-    work = make_workdir(tmp_path / "killed")
-    proc = subprocess.Popen(snakemake_command(work), cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+def test_sigkill_mid_job_then_rerun_incomplete_equals_clean_run(tmp_path_factory, tmp_path):
+    ref = reference_run(tmp_path_factory)
+    work = copy_run(ref, tmp_path / "killed")
+    outputs, logs = _remove_job(work, _victim(ref)[0])
+    # A missing intermediate file is not remade while what depends on it is up to date: ask for it by name.
+    targets = [*outputs, "all"]
+    proc = subprocess.Popen(snakemake_command(work, *targets), cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     try:
-        started = _wait_for(lambda: (work / log).exists(), timeout=300, proc=proc)
-        assert started, f"{log} never appeared (snakemake exited {proc.poll()})"
+        started = _wait_for(lambda: all((work / log).exists() for log in logs), timeout=300, proc=proc)
+        assert started, f"{logs} never appeared (snakemake exited {proc.poll()})"
         os.killpg(proc.pid, signal.SIGKILL)  # the workflow and every job it started
         proc.wait(timeout=30)
     finally:
@@ -62,20 +89,20 @@ def test_sigkill_mid_job_then_rerun_incomplete_equals_clean_run(tmp_path_factory
             proc.wait()
     assert proc.returncode == -signal.SIGKILL
     # The job was cut off: its outputs are missing or Snakemake marked them incomplete.
-    incomplete = list((work / ".snakemake" / "incomplete").rglob("*"))
-    assert incomplete or not all((work / o).exists() for o in outputs)
+    incomplete = [p for p in (work / ".snakemake" / "incomplete").rglob("*") if p.is_file()]
+    assert incomplete or not all((work / o).exists() for o in outputs), outputs
     for path in (work / "results").rglob("*.nc"):
         xr.open_dataset(path).close()  # every netCDF under its final name is whole
 
-    locked = snakemake(work, check=False)
+    locked = snakemake(work, *targets, check=False)
     assert locked.returncode != 0 and "lock" in locked.stdout.lower()
     snakemake(work, "--unlock")
-    snakemake(work, "--rerun-incomplete")
-    assert result_files(work) == result_files(clean)
-    for path in datasets(clean):
-        assert_same_data(clean, work, path)
-    for path in (p for p in result_files(clean) if p.endswith(".png")):
-        assert (work / path).read_bytes() == (clean / path).read_bytes(), path
+    snakemake(work, "--rerun-incomplete", *targets)
+    assert result_files(work) == result_files(ref)
+    for path in datasets(ref):
+        assert_same_data(ref, work, path)
+    for path in (p for p in result_files(ref) if p.endswith(".png")):
+        assert (work / path).read_bytes() == (ref / path).read_bytes(), path
     assert planned_jobs(work) == []
 
 
@@ -146,7 +173,7 @@ def test_sigkill_while_writing_leaves_no_file_under_the_final_name(tmp_path):
 @pytest.mark.workflow
 def test_failing_job_names_the_parameter_at_fault(tmp_path_factory, tmp_path):
     """A config that passes validation but that the analytical job rejects: the error says which values."""
-    work = copy_run(clean_run(tmp_path_factory), tmp_path / "run")
+    work = copy_run(reference_run(tmp_path_factory), tmp_path / "run")
     # Three grid points 1e-13 apart pass the schema (start < stop) but are equal at the 12 decimals of the grid.
     edit_config(work, lambda c: c["analytical"].__setitem__(
         "bond_radius_ratio_grid", {"start": 0.5, "stop": 0.5 + 1e-13, "num": 3}))
@@ -158,20 +185,35 @@ def test_failing_job_names_the_parameter_at_fault(tmp_path_factory, tmp_path):
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("script, output", FAULTY_SCRIPTS)
-def test_failing_job_keeps_the_other_results(tmp_path_factory, tmp_path, script, output):
-    clean = clean_run(tmp_path_factory)
-    work = make_workdir(tmp_path / "faulty")
-    done = snakemake(work, "--keep-going", env=fault_env(tmp_path, script), check=False)
+def test_failing_job_keeps_the_other_results(tmp_path_factory, tmp_path):
+    """Redo two independent jobs, one of which fails: the other's result is made and kept (--keep-going).
+
+    The failing job is an FE case if there is an FE sweep (Snakemake's error then names the case by its
+    wildcards, i.e. its parameters), else Fig. 6; the job that must survive is Fig. 6 or the analytical
+    dataset.
+    """
+    ref = reference_run(tmp_path_factory)
+    work = copy_run(ref, tmp_path / "faulty")
+    cases = per_case_outputs(ref)
+    failing = cases[0] if cases else FIG6[0]
+    surviving = FIG6[0] if cases else "results/datasets/analytical.nc"
+    failing_outputs, _ = _remove_job(work, failing)
+    surviving_outputs, _ = _remove_job(work, surviving)
+    script = _script(job_of(ref, failing))
+    targets = [*failing_outputs, *surviving_outputs, "all"]  # missing intermediates are remade only by name
+    done = snakemake(work, "--keep-going", *targets, env=fault_env(tmp_path, script), check=False)
     assert done.returncode != 0 and "injected fault" in done.stdout, done.stdout[-3000:]
-    assert not (work / output).exists()
-    kept = [p for p in datasets(clean) if (work / p).exists()]
-    assert kept, "no dataset survived the failure"
-    for path in kept:
-        assert_same_data(clean, work, path)
-    # Without the fault, the next run does only the failed job and what depends on it.
-    jobs = planned_jobs(work)
-    rerun = {o for j in jobs for o in j.outputs}
-    assert output in rerun and not rerun & set(kept)
-    snakemake(work)
-    assert result_files(work) == result_files(clean)
+    failed_rule = job_of(ref, failing)["rule"]
+    assert f"Error in rule {failed_rule}" in done.stdout
+    if cases:
+        assert re.search(r"wildcards: \w+=", done.stdout), "the failing case is not named by its parameters"
+    assert not any((work / o).exists() for o in failing_outputs)
+    for path in surviving_outputs:
+        assert (work / path).exists(), path
+        if path.endswith(".nc"):
+            assert_same_data(ref, work, path)
+        elif path.endswith(".png"):
+            assert (work / path).read_bytes() == (ref / path).read_bytes(), path
+    # Without the fault the next run redoes the failed job and what depends on it, not the survivor.
+    rerun = {o for j in planned_jobs(work, *targets) for o in j.outputs}
+    assert set(failing_outputs) <= rerun and not rerun & set(surviving_outputs), rerun

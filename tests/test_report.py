@@ -176,9 +176,12 @@ def test_datasets_carry_their_provenance(run):
             assert a["config_sha256"] == config_sha256(recorded), path
             for name in PACKAGES:
                 assert a[f"version_{name.replace('-', '_')}"], (path, name)
-            # The case: its parameters as coordinates, or at least in the recorded config.
+            # The case: each parameter a coordinate (equal to the config's unless swept) or in the recorded config.
             for key, value in config["case"].items():
-                assert (key in ds.variables and float(ds[key]) == value) or recorded["case"][key] == value, (path, key)
+                if key in ds.variables and ds[key].ndim == 0:
+                    assert float(ds[key]) == value, (path, key)
+                else:
+                    assert key in ds.variables or key in a["config"], (path, key)
 
 
 @pytest.mark.workflow

@@ -1,6 +1,6 @@
 """Reruns are exact: a finished run has nothing to do, and an edit reruns only what depends on it.
 
-Each test clones one clean smoke run (tests/workflow_runs.py), edits its
+Each test clones one finished smoke run (tests/workflow_runs.py), edits its
 config.yaml and asks ``snakemake --dry-run`` which jobs it would run and why.
 The rules are read from the dry run, so the tests cover rules added later:
 a job may rerun because its own params changed only if it reads the edited
@@ -10,14 +10,14 @@ an upstream job reruns.
 
 import pytest
 
-from workflow_runs import REPORT_RULES, clean_run, copy_run, edit_config, planned_jobs, snakemake
+from workflow_runs import REPORT_RULES, copy_run, edit_config, planned_jobs, reference_run, snakemake
 
 pytestmark = pytest.mark.workflow
 
 
 @pytest.fixture
 def run(tmp_path_factory, tmp_path):
-    return copy_run(clean_run(tmp_path_factory), tmp_path / "run")
+    return copy_run(reference_run(tmp_path_factory), tmp_path / "run")
 
 
 def _params_changed(jobs):
@@ -49,11 +49,8 @@ def test_changing_one_modulus_ratio_reruns_only_what_depends_on_it(run):
     rerun_datasets = {o for j in jobs for o in j.outputs if o.endswith(".nc")}
     assert rerun_datasets == {"results/datasets/analytical.nc"}, rerun_datasets
     assert {"analytical", "fig6", "reproduction_report", "manifest"} <= {j.rule for j in jobs}
-    # Snakemake's own view agrees: the files whose recorded params differ.
-    changed = set(snakemake(run, "--list-changes", "params").stdout.split())
-    assert "results/datasets/analytical.nc" in changed and not any(
-        f.endswith(".nc") and f != "results/datasets/analytical.nc" for f in changed)
     assert 4.0 in config["analytical"]["modulus_ratios"]
+    # (`snakemake --list-changes params` is no help here: Snakemake 9.27 lists every output, changed or not.)
 
 
 def test_changing_a_plot_setting_reruns_only_plotting(run):

@@ -21,7 +21,8 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from bondcontact.provenance import VOLATILE_ATTRS
+from bondcontact.manifest import snakemake_record
+from bondcontact.provenance import VOLATILE_ATTRS, VOLATILE_VARIABLES
 
 REPO = Path(__file__).resolve().parents[1]
 SMOKE = REPO / "config" / "smoke.yaml"
@@ -48,8 +49,9 @@ def snakemake(workdir: Path, *args: str, timeout: float = 600, env: dict | None 
 
 
 def snakemake_command(workdir: Path, *args: str) -> list[str]:
-    return [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--cores", CORES,
-            "--directory", str(workdir), "--configfile", "config.yaml", *args]
+    # args first: --configfile takes several values and would swallow targets after it.
+    return [sys.executable, "-m", "snakemake", *args, "--snakefile", str(REPO / "Snakefile"), "--cores", CORES,
+            "--directory", str(workdir), "--configfile", "config.yaml"]
 
 
 def edit_config(workdir: Path, edit) -> dict:
@@ -68,15 +70,16 @@ class Job:
     reason: str
 
 
-_BLOCK = re.compile(r"^(?:local)?rule (\w+):\n((?:    .*\n?)*)", re.MULTILINE)
+# One job of a dry run: "rule x:" (or "localrule x:", indented inside a group job) and its indented fields.
+_BLOCK = re.compile(r"^( *)(?:local)?rule (\w+):\n((?:\1    .*\n?)*)", re.MULTILINE)
 
 
 def planned_jobs(workdir: Path, *args: str) -> list[Job]:
     """The jobs ``snakemake --dry-run`` would run, with their outputs and reasons."""
     out = snakemake(workdir, "--dry-run", *args).stdout
     jobs = []
-    for rule, body in _BLOCK.findall(out):
-        fields = dict(re.findall(r"^    (\w+): (.*)$", body, re.MULTILINE))
+    for _, rule, body in _BLOCK.findall(out):
+        fields = dict(re.findall(r"^ *(\w+): (.*)$", body, re.MULTILINE))
         outputs = [o.strip() for o in fields.get("output", "").split(",") if o.strip()]
         jobs.append(Job(rule, outputs, fields.get("reason", "")))
     if not jobs:
@@ -91,6 +94,27 @@ def clean_run(tmp_path_factory, _cache: dict = {}) -> Path:  # noqa: B006 - the 
         snakemake(work)
         _cache["dir"] = work
     return _cache["dir"]
+
+
+def reference_run(tmp_path_factory, _cache: dict = {}) -> Path:  # noqa: B006
+    """A copy of :func:`clean_run` brought up to date once (a no-op unless the code changed since the clean run)."""
+    if "dir" not in _cache:
+        work = copy_run(clean_run(tmp_path_factory), tmp_path_factory.mktemp("reference-run"))
+        snakemake(work)
+        _cache["dir"] = work
+    return _cache["dir"]
+
+
+def job_of(work: Path, output: str) -> dict:
+    """Snakemake's record of the job that made ``output``: its outputs' rule, inputs, log (``log``), params."""
+    record = snakemake_record(output, work)
+    assert record, f"no Snakemake record of {output}"
+    return record
+
+
+def per_case_outputs(work: Path) -> list[str]:
+    """The per-case FE files (results/fe/**.nc) of a run, if the workflow has an FE sweep."""
+    return sorted(str(p.relative_to(work)) for p in (work / "results" / "fe").rglob("*.nc"))
 
 
 def copy_run(src: Path, dst: Path) -> Path:
@@ -115,17 +139,22 @@ def datasets(work: Path) -> list[str]:
 
 def assert_same_data(a: Path, b: Path, path: str) -> None:
     """The netCDF file ``path`` of runs ``a`` and ``b``: every variable and coordinate bit for bit, and every
-    attribute except the volatile provenance ones (time, command, git state: bondcontact.provenance.VOLATILE_ATTRS)."""
+    attribute except the volatile provenance ones (time, command, git state: bondcontact.provenance.VOLATILE_ATTRS).
+    Timing variables (``VOLATILE_VARIABLES``) must match in name, shape and attributes only."""
     with xr.open_dataset(a / path, decode_cf=False) as x, xr.open_dataset(b / path, decode_cf=False) as y:
         assert set(x.variables) == set(y.variables), path
         for name in x.variables:
             vx, vy = x[name].variable, y[name].variable
             assert vx.dims == vy.dims and vx.dtype == vy.dtype, (path, name)
+            if name in VOLATILE_VARIABLES:
+                assert vx.shape == vy.shape and _same_attrs(vx.attrs, vy.attrs), (path, name)
+                continue
             assert np.asarray(vx.values).tobytes() == np.asarray(vy.values).tobytes(), f"{path}: {name} differs"
             assert _same_attrs(vx.attrs, vy.attrs), (path, name, vx.attrs, vy.attrs)
         keep = lambda attrs: {k: v for k, v in attrs.items() if k not in VOLATILE_ATTRS}  # noqa: E731
         assert _same_attrs(keep(x.attrs), keep(y.attrs)), path
-        xr.testing.assert_equal(x, y)
+        xr.testing.assert_equal(x.drop_vars(VOLATILE_VARIABLES, errors="ignore"),
+                                y.drop_vars(VOLATILE_VARIABLES, errors="ignore"))
 
 
 def _same_attrs(a: dict, b: dict) -> bool:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["PACKAGES", "VOLATILE_ATTRS", "git_state", "config_json", "config_sha256", "file_sha256",
+__all__ = ["PACKAGES", "VOLATILE_ATTRS", "VOLATILE_VARIABLES", "git_state", "config_json", "config_sha256", "file_sha256",
            "package_versions", "provenance", "attach_provenance"]
 
 #: distributions whose versions every dataset records (PyPI names).
@@ -28,6 +28,10 @@ UNKNOWN = "unknown"
 #: attributes of :func:`provenance` that differ between two runs of the same code on the same inputs
 #: (time, command line) or with the state of the checkout rather than with the data (commit, dirty flag).
 VOLATILE_ATTRS = ("date_created", "history", "command", "git_commit", "git_dirty")
+
+#: data variables that measure the run rather than the model (timings): the only values two runs of the same
+#: code on the same inputs may differ in (tests/test_determinism.py compares everything else bit for bit).
+VOLATILE_VARIABLES = ("wall_time", "cpu_time")
 
 
 def _git(repo: Path, *args: str) -> str | None:

@@ -46,6 +46,7 @@ accuracy:                  # the speed-accuracy study (issue 4): error against c
   cases:
     - {bond_radius_ratio: 0.6, modulus_ratio: 2.0}
     - {bond_radius_ratio: 0.05, modulus_ratio: 0.2}   # the hardest: a small, stiff bond
+  reference_scales: [0.25, 0.125, 0.0625]   # axisymmetric P2 levels of the reference
   axisymmetric_p1_scales: [2.0, 1.0, 0.5, 0.25, 0.125]
   axisymmetric_p2_scales: [2.0, 1.0, 0.5, 0.25]
   solid3d_p1_scales: [2.0, 1.414, 1.0, 0.707, 0.5]

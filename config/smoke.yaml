@@ -37,9 +37,10 @@ nonlinear:
 accuracy:
   cases:
     - {bond_radius_ratio: 0.6, modulus_ratio: 2.0}
-  axisymmetric_p1_scales: [2.0, 1.0, 0.5]
-  axisymmetric_p2_scales: [2.0, 1.0, 0.5]
-  solid3d_p1_scales: [2.0, 1.5]
+  reference_scales: [1.0, 0.5, 0.25]   # axisymmetric P2 levels of the reference
+  axisymmetric_p1_scales: [2.0, 1.0]
+  axisymmetric_p2_scales: [2.0, 1.0]
+  solid3d_p1_scales: [2.0]
   solid3d_p2_scales: [2.0]
   paper_recipe: []
 

@@ -102,12 +102,12 @@ def level_row(model: str, case: BondedPair, scale: float, order: int, recipe: st
             "element_order": order, "recipe": recipe, "mesh_scale": scale, **out}
 
 
-def reference_force(case: BondedPair) -> tuple[float, float]:
+def reference_force(case: BondedPair, scales: Sequence[float] = REFERENCE_SCALES) -> tuple[float, float]:
     """Richardson value of three fine axisymmetric P2 levels and its estimated relative error (no safety factor)."""
     from .axisymmetric import richardson, solve_level
 
-    forces = [solve_level(case, s, 2).force for s in REFERENCE_SCALES]
-    value, _, err = richardson(forces, REFERENCE_SCALES[1] / REFERENCE_SCALES[0], safety=1.0)
+    forces = [solve_level(case, s, 2).force for s in scales]
+    value, _, err = richardson(forces, scales[1] / scales[0], safety=1.0)
     return value, err
 
 
@@ -123,13 +123,15 @@ def gci(scales: Sequence[float], forces: Sequence[float], safety: float = 1.25) 
 
 
 def study(cases: Sequence[BondedPair], ladders: dict[tuple[str, int], Sequence[float]],
-          paper_recipe: Sequence[tuple[str, int]] = ()) -> tuple[list[dict], list[dict]]:
+          paper_recipe: Sequence[tuple[str, int]] = (),
+          reference_scales: Sequence[float] = REFERENCE_SCALES) -> tuple[list[dict], list[dict]]:
     """Every case x (model, order) ladder (+ the paper's recipe); returns (level rows, reference rows)."""
     baseline = _in_fresh_process({"task": "baseline"})["peak_rss_mb"]
     rows, references = [], []
     for case in cases:
-        ref, ref_err = reference_force(case)
+        ref, ref_err = reference_force(case, reference_scales)
         references.append({"bond_radius_ratio": case.bond_radius_ratio, "modulus_ratio": case.modulus_ratio,
+                           "reference_mesh_scales": " ".join(f"{s:g}" for s in reference_scales),
                            "reference_force_N": ref, "reference_estimated_rel_error": ref_err,
                            "worker_baseline_rss_mb": baseline})
         for (model, order), scales in ladders.items():
@@ -207,9 +209,8 @@ def to_markdown(rows, references, best, ratios) -> str:
          "reference_force_N": "{:.10g}", "reference_estimated_rel_error": "{:.1e}", "gci": "{:.2e}"}
     paper = [r for r in rows if r["recipe"] == "paper"]
     out = ["# Accuracy against cost", "",
-           "Errors are relative to the Richardson value of three fine axisymmetric P2 levels (mesh scales "
-           + ", ".join(f"{s:g}" for s in REFERENCE_SCALES) + "):", "",
-           *table(references, ["bond_radius_ratio", "modulus_ratio", "reference_force_N",
+           "Errors are relative to the Richardson value of three fine axisymmetric P2 levels:", "",
+           *table(references, ["bond_radius_ratio", "modulus_ratio", "reference_mesh_scales", "reference_force_N",
                                "reference_estimated_rel_error"], g),
            "", "## Cheapest setting reaching each accuracy (wall time, meshing included)", "",
            *table(best, ["bond_radius_ratio", "modulus_ratio", "model", "element_order", "target_rel_error",

@@ -37,6 +37,7 @@ CONFIG_PARAMETERS: dict[str, str] = {
     "fields/mesh_scale": "mesh_scale",
     "accuracy/cases/*/bond_radius_ratio": "bond_radius_ratio",
     "accuracy/cases/*/modulus_ratio": "modulus_ratio",
+    "accuracy/reference_scales/*": "mesh_scale",
     "accuracy/axisymmetric_p1_scales/*": "mesh_scale",
     "accuracy/axisymmetric_p2_scales/*": "mesh_scale",
     "accuracy/solid3d_p1_scales/*": "mesh_scale",

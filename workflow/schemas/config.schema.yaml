@@ -243,8 +243,8 @@ properties:
       a ladder of mesh scales, errors against a fine Richardson reference.
     type: object
     additionalProperties: false
-    required: [cases, axisymmetric_p1_scales, axisymmetric_p2_scales, solid3d_p1_scales, solid3d_p2_scales,
-               paper_recipe]
+    required: [cases, reference_scales, axisymmetric_p1_scales, axisymmetric_p2_scales, solid3d_p1_scales,
+               solid3d_p2_scales, paper_recipe]
     properties:
       cases:
         description: The cases of the study.
@@ -297,6 +297,18 @@ properties:
         description: Mesh scales of the 3D P2 (10-node tetrahedra) ladder (1 = default sizes, smaller is finer), unit 1.
         type: array
         uniqueItems: true
+        items:
+          description: Mesh scale, unit 1.
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 2.0
+      reference_scales:
+        description: >-
+          Three axisymmetric P2 mesh scales, each half the one before, whose
+          Richardson extrapolation is the reference force, unit 1.
+        type: array
+        minItems: 3
+        maxItems: 3
         items:
           description: Mesh scale, unit 1.
           type: number

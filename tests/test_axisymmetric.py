@@ -173,3 +173,17 @@ def test_cli_solve_rejects_bad_values(option, value):
     assert out.returncode == 2
     name = option.lstrip("-").split("=")[0].replace("-", "_")
     assert name in out.stderr or option.split("=")[0] in out.stderr
+
+
+def test_cli_solver_failure_exits_1_naming_the_cause(monkeypatch, capsys):
+    from bondcontact import axisymmetric, cli
+
+    def broken(case, **_):
+        raise MeshError(f"gmsh failed for {case.label()}")
+
+    monkeypatch.setattr(axisymmetric, "solve", broken)
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["solve", "--bond-radius-ratio", "0.5", "--modulus-ratio", "2"])
+    assert exit_info.value.code == 1
+    err = capsys.readouterr().err
+    assert "solve failed: MeshError" in err and "Rb/Rp=0.5" in err

@@ -2,7 +2,8 @@
 
 Every numeric option is checked against :data:`bondcontact.case.PARAMETERS`
 before any work starts; a bad value exits with status 2 and a message naming
-the option and its allowed range.
+the option and its allowed range.  A solve that fails (mesh, linear solver,
+Newton) exits with status 1 and a message naming the case and the cause.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from collections.abc import Sequence
 from .case import PARAMETERS, BondedPair, ParameterError, check
 
 EXIT_USAGE = 2
+EXIT_FAILED = 1
 
 
 def _number(name: str):
@@ -119,6 +121,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = args.handler(args)
     except ParameterError as exc:
         parser.exit(EXIT_USAGE, f"{parser.prog}: error: {exc}\n")
+    except (RuntimeError, ValueError) as exc:  # mesher, linear or Newton solver failed: say which and why
+        parser.exit(EXIT_FAILED, f"{parser.prog}: {args.command} failed: {type(exc).__name__}: {exc}\n")
     _print(result, args.json)
     return 0
 

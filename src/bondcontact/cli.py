@@ -88,30 +88,22 @@ def _print(result: dict, as_json: bool) -> None:
         print(f"{key:<{width}}  {text}")
 
 
+def _case(args: argparse.Namespace, **extra) -> BondedPair:
+    return BondedPair(bond_radius_ratio=args.bond_radius_ratio, modulus_ratio=args.modulus_ratio,
+                      gap_ratio=args.gap_ratio, overlap_ratio=args.overlap_ratio, **extra)
+
+
 def _run_analytical(args: argparse.Namespace) -> dict:
     from .analytical import equal_sphere_summary
 
-    case = BondedPair(
-        bond_radius_ratio=args.bond_radius_ratio,
-        modulus_ratio=args.modulus_ratio,
-        gap_ratio=args.gap_ratio,
-        overlap_ratio=args.overlap_ratio,
-    )
-    return equal_sphere_summary(case, alpha=args.alpha)
+    return equal_sphere_summary(_case(args), alpha=args.alpha)
 
 
 def _run_solve(args: argparse.Namespace) -> dict:
     from .fe import solve_case
 
-    case = BondedPair(
-        bond_radius_ratio=args.bond_radius_ratio,
-        modulus_ratio=args.modulus_ratio,
-        gap_ratio=args.gap_ratio,
-        overlap_ratio=args.overlap_ratio,
-        poisson=args.poisson,
-    )
-    return solve_case(case, rtol=args.rtol, model=args.model, loaded_section=args.loaded_section,
-                      kinematics=args.kinematics).as_dict()
+    return solve_case(_case(args, poisson=args.poisson), rtol=args.rtol, model=args.model,
+                      loaded_section=args.loaded_section, kinematics=args.kinematics).as_dict()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -220,6 +220,10 @@ def test_manifest_links_every_artefact(run):
     assert code and all(len(c["sha256"]) == 64 for c in code)
     extra = {graph[i]["name"]: graph[i]["value"] for i in ids(graph["../datasets/analytical.nc"]["additionalProperty"])}
     assert {"git_commit", "git_dirty", "config_sha256"} <= extra.keys()
+    from rocrate.rocrate import ROCrate
+
+    crate = ROCrate(crate_dir)  # ro-crate-py reads it back: every data entity is linked from the root
+    assert crate.mainEntity.id == workflow["@id"]
 
 
 @pytest.mark.workflow

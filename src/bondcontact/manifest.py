@@ -219,8 +219,10 @@ def build_crate(artefacts: Sequence[str], *, crate_dir: str | os.PathLike, rules
     if snakefile:
         from rocrate.model import ComputationalWorkflow
 
+        ident = b.ident(snakefile)
+        where = {"source": ident} if ident.startswith("file:") else {"source": None, "dest_path": ident}
         workflow = crate.add_workflow(
-            source=None, dest_path=b.ident(snakefile), main=True, lang="snakemake", fetch_remote=False,
+            **where, main=True, lang="snakemake", fetch_remote=False, validate_url=False,
             properties={"name": "bondcontact Snakemake workflow", "version": commit,
                         "additionalProperty": code_props,
                         **({"sha256": _sha(snakefile)} if Path(snakefile).is_file() else {})},
@@ -275,7 +277,7 @@ def build_crate(artefacts: Sequence[str], *, crate_dir: str | os.PathLike, rules
     run = crate.add_action(workflow if workflow is not None else crate.root_dataset, identifier="#run",
                            object=run_object, result=[b.file(p) for p in artefacts], properties=run_props)
     crate.root_dataset["mentions"] = [run, *actions]
-    crate.root_dataset["hasPart"] = [e for e in b.files.values() if not str(e.id).startswith("file:")]
+    crate.root_dataset["hasPart"] = [*([workflow] if workflow is not None else []), *b.files.values()]
     return crate
 
 

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["PACKAGES", "VOLATILE_ATTRS", "VOLATILE_VARIABLES", "git_state", "config_json", "config_sha256", "file_sha256",
-           "package_versions", "provenance", "attach_provenance"]
+__all__ = ["PACKAGES", "VOLATILE_ATTRS", "VOLATILE_VARIABLES", "git_state", "config_json", "config_sha256",
+           "file_sha256", "package_versions", "provenance", "attach_provenance"]
 
 #: distributions whose versions every dataset records (PyPI names).
 PACKAGES = ("numpy", "scipy", "scikit-fem", "gmsh", "xarray", "netCDF4", "matplotlib", "snakemake", "bondcontact")

@@ -27,7 +27,8 @@ import xarray as xr
 
 from bondcontact import dataset
 from bondcontact.manifest import snakemake_record
-from workflow_runs import (assert_same_data, copy_run, datasets, edit_config, fault_env, job_of, per_case_outputs,
+from workflow_runs import (assert_same_data, copy_run, datasets, deterministic_pngs, edit_config, fault_env, job_of,
+                           per_case_outputs,
                            planned_jobs, reference_run, result_files, snakemake, snakemake_command)
 
 FIG6 = ["results/figures/fig6.png", "results/figures/fig6.pdf"]
@@ -101,7 +102,7 @@ def test_sigkill_mid_job_then_rerun_incomplete_equals_clean_run(tmp_path_factory
     assert result_files(work) == result_files(ref)
     for path in datasets(ref):
         assert_same_data(ref, work, path)
-    for path in (p for p in result_files(ref) if p.endswith(".png")):
+    for path in deterministic_pngs(result_files(ref)):
         assert (work / path).read_bytes() == (ref / path).read_bytes(), path
     assert planned_jobs(work) == []
 
@@ -212,7 +213,7 @@ def test_failing_job_keeps_the_other_results(tmp_path_factory, tmp_path):
         assert (work / path).exists(), path
         if path.endswith(".nc"):
             assert_same_data(ref, work, path)
-        elif path.endswith(".png"):
+        elif path in deterministic_pngs([path]):
             assert (work / path).read_bytes() == (ref / path).read_bytes(), path
     # Without the fault the next run redoes the failed job and what depends on it, not the survivor.
     rerun = {o for j in planned_jobs(work, *targets) for o in j.outputs}

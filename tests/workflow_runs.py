@@ -133,6 +133,16 @@ def result_files(work: Path) -> set[str]:
     return files
 
 
+#: figures drawn from measured wall times (the accuracy-cost study): like VOLATILE_VARIABLES, two runs of the
+#: same code differ there by nature, so byte comparisons leave them out.
+TIMING_FIGURES = ("accuracy_vs_cost",)
+
+
+def deterministic_pngs(files) -> list[str]:
+    """The PNG figures among ``files`` that two runs must reproduce byte for byte."""
+    return sorted(p for p in files if p.endswith(".png") and not any(t in p for t in TIMING_FIGURES))
+
+
 def datasets(work: Path) -> list[str]:
     return sorted(str(p.relative_to(work)) for p in (work / "results").rglob("*.nc"))
 

@@ -6,11 +6,13 @@
 * netCDF files: the same data variables and coordinates, with equal values
   (within --rtol, for round-off from different thread counts) and equal
   attributes, except provenance attributes (times, commands, hosts, paths ...)
-  and timing variables (wall/CPU time of a solve, --timing);
-* tables (.csv, .tsv): the same cells, numbers within --rtol; Snakemake
+  and measured variables (wall/CPU times, memory peaks: --measured);
+* tables (.csv, .tsv): the same cells, numbers within --rtol, except in
+  measured columns (header matching --measured); Snakemake
   benchmark files (header "s  h:m:s  max_rss ...") hold run times: present only;
 * figures (.png, .pdf, .svg): present and not empty on both sides;
-* anything else: present on both sides.
+* files matched by a glob in --presence-only FILE (outputs whose content
+  depends on measured run times), and anything else: present on both sides.
 
 Exits 1 with one line per difference.
 """
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import fnmatch
 import math
 import re
 import sys
@@ -38,8 +41,10 @@ PROVENANCE = re.compile(
 )
 
 
-# Data variables that measure how long something took, not what it computed.
-TIMING = r"(^|_)(wall|cpu|elapsed|run)_?time(_s)?$|duration|timing"
+# Variables and table columns that measure how long something took or how
+# much memory it used, not what it computed.
+MEASURED = (r"(^|_)(wall|cpu|elapsed|run)_?time(_s)?$|^t_\w+_s$|_time_s$|duration|timing|"
+            r"(^|_)rss(_|$)|peak_mem|memory")
 
 
 def files_under(root: Path) -> set[Path]:
@@ -85,7 +90,7 @@ def values_diff(what: str, a: xr.DataArray, b: xr.DataArray, rtol: float) -> lis
     return []
 
 
-def compare_netcdf(rel: Path, pa: Path, pb: Path, rtol: float, timing: re.Pattern,
+def compare_netcdf(rel: Path, pa: Path, pb: Path, rtol: float, measured: re.Pattern,
                    skipped: set[str]) -> list[str]:
     with xr.open_dataset(pa) as a, xr.open_dataset(pb) as b:
         out = attrs_diff(f"{rel}", a.attrs, b.attrs)
@@ -97,7 +102,7 @@ def compare_netcdf(rel: Path, pa: Path, pb: Path, rtol: float, timing: re.Patter
                 out.append(f"{rel}: {kind} {name!r} only in one run")
             for name in sorted(names_a & names_b):
                 what = f"{rel}:{name}"
-                if timing.search(name):
+                if measured.search(name):
                     skipped.add(name)
                     continue
                 out += values_diff(what, a[name], b[name], rtol)
@@ -121,21 +126,28 @@ def is_benchmark(path: Path) -> bool:
     return header[:2] == ["s", "h:m:s"]
 
 
-def compare_table(rel: Path, pa: Path, pb: Path, rtol: float) -> list[str]:
+def compare_table(rel: Path, pa: Path, pb: Path, rtol: float, measured: re.Pattern,
+                  skipped: set[str]) -> list[str]:
     delim = TABLES[pa.suffix]
     ra = list(csv.reader(pa.open(newline=""), delimiter=delim))
     rb = list(csv.reader(pb.open(newline=""), delimiter=delim))
     if len(ra) != len(rb) or any(len(x) != len(y) for x, y in zip(ra, rb)):
         return [f"{rel}: table shapes differ"]
+    if ra and ra[0] != rb[0]:
+        return [f"{rel}: headers differ: {ra[0]} vs {rb[0]}"]
+    skip = {j for j, name in enumerate(ra[0] if ra else []) if measured.search(name)}
+    skipped.update(ra[0][j] for j in skip)
     for i, (x, y) in enumerate(zip(ra, rb)):
         for j, (cx, cy) in enumerate(zip(x, y)):
+            if i > 0 and j in skip:
+                continue
             nx, ny = _number(cx), _number(cy)
             if nx is not None and ny is not None:
                 if not (math.isclose(nx, ny, rel_tol=rtol, abs_tol=0.0)
                         or (math.isnan(nx) and math.isnan(ny))):
-                    return [f"{rel}: row {i + 1}, column {j + 1}: {cx} vs {cy}"]
+                    return [f"{rel}: row {i + 1}, column {ra[0][j]!r}: {cx} vs {cy}"]
             elif cx != cy:
-                return [f"{rel}: row {i + 1}, column {j + 1}: {cx!r} vs {cy!r}"]
+                return [f"{rel}: row {i + 1}, column {ra[0][j]!r}: {cx!r} vs {cy!r}"]
     return []
 
 
@@ -144,26 +156,38 @@ def main(argv=None) -> int:
     ap.add_argument("a", type=Path)
     ap.add_argument("b", type=Path)
     ap.add_argument("--rtol", type=float, default=1e-9)
-    ap.add_argument("--timing", default=TIMING,
-                    help="regex of variable names that hold run times (not compared)")
+    ap.add_argument("--presence-only", type=Path, metavar="FILE",
+                    help="file of globs (one a line, # comments) of outputs only checked for presence")
+    ap.add_argument("--measured", default=MEASURED,
+                    help="regex of variable and column names holding run times or memory"
+                         " use (not compared)")
     args = ap.parse_args(argv)
 
     fa, fb = files_under(args.a), files_under(args.b)
     problems = [f"{p}: only in {args.a}" for p in sorted(fa - fb)]
     problems += [f"{p}: only in {args.b}" for p in sorted(fb - fa)]
-    timing, skipped = re.compile(args.timing), set()
-    counts = {"netcdf": 0, "table": 0, "figure": 0, "benchmark": 0, "other": 0}
+    measured, skipped = re.compile(args.measured), set()
+    globs = []
+    if args.presence_only:
+        for line in args.presence_only.read_text().splitlines():
+            line = line.split("#", 1)[0].strip()
+            if line:
+                globs.append(line)
+    counts = {"netcdf": 0, "table": 0, "figure": 0, "benchmark": 0, "presence-only": 0, "other": 0}
     for rel in sorted(fa & fb):
         pa, pb = args.a / rel, args.b / rel
         suffix = rel.suffix.lower()
-        if suffix == ".nc":
+        if any(rel.match(g) or fnmatch.fnmatch(str(rel), g) for g in globs):
+            counts["presence-only"] += 1
+            skipped.add(str(rel))
+        elif suffix == ".nc":
             counts["netcdf"] += 1
-            problems += compare_netcdf(rel, pa, pb, args.rtol, timing, skipped)
+            problems += compare_netcdf(rel, pa, pb, args.rtol, measured, skipped)
         elif suffix == ".tsv" and is_benchmark(pa):
             counts["benchmark"] += 1
         elif suffix in TABLES:
             counts["table"] += 1
-            problems += compare_table(rel, pa, pb, args.rtol)
+            problems += compare_table(rel, pa, pb, args.rtol, measured, skipped)
         elif suffix in FIGURES:
             counts["figure"] += 1
             for p in (pa, pb):
@@ -180,7 +204,7 @@ def main(argv=None) -> int:
         for p in problems:
             print(f"  {p}")
         return 1
-    ignored = f"; timing variables not compared: {', '.join(sorted(skipped))}" if skipped else ""
+    ignored = f"; measured, not compared: {', '.join(sorted(skipped))}" if skipped else ""
     print(f"compare_outputs: equal ({summary} files; netCDF/tables within rtol {args.rtol:g},"
           f" provenance attributes ignored; figures, benchmarks, others present{ignored})")
     return 0

@@ -2,10 +2,12 @@
 # Bring up a throwaway one-node SLURM cluster on this machine (Debian's
 # slurmctld, slurmd, slurm-client and munge, localhost only) and check:
 #  1. srun and sbatch work;
-#  2. the smoke workflow (config/smoke.yaml) run through profiles/slurm gives
-#     the same outputs as a local run through profiles/local;
-#  3. when one of its jobs fails, an independent one completes, the failure
-#     is reported with outputs and logs, and a rerun redoes only what failed.
+#  2. the smoke workflow (config/smoke.yaml) through profiles/slurm, with one
+#     rule failing on purpose: the failure is reported with the job's
+#     outputs and logs, the other jobs complete, and a rerun redoes only what
+#     failed (and what needs it);
+#  3. the outputs of that SLURM run equal those of a local run through
+#     profiles/local.
 # With --cluster-only, or before the smoke workflow exists, 2 and 3 give way
 # to an executor self-test on a tiny throwaway workflow (a failing case is
 # reported with its case and SLURM log; a rerun redoes only that case).
@@ -18,9 +20,9 @@
 # Environment:
 #   KEEP_TMP=1            keep the temporary directory (logs, all runs)
 #   SMOKE_TIMEOUT=SECONDS hard limit for each Snakemake run (default 480)
-#   FAIL_RULE, OTHER_RULE two independent rules of the smoke workflow for
-#                         check 3 (default fig6, fig10; FAIL_SCRIPT: the
-#                         file name of FAIL_RULE's script, default FAIL_RULE.py)
+#   FAIL_RULE=RULE        rule made to fail in check 2 (default fig6;
+#                         FAIL_SCRIPT: its script's file name, default RULE.py)
+#   SMOKE_FAULT=0         no failure: one clean SLURM run (for timing)
 #
 # Needs root (it installs Debian packages and runs the daemons as root).
 set -euo pipefail
@@ -263,7 +265,7 @@ grep -q step-ok "$TMP/log/sbatch-test.out" || fail "sbatch job step did not run"
 pass "one-node SLURM up, srun and sbatch (with a job step) work"
 
 SMK_SLURM=("$SMK" --profile "$REPO/profiles/slurm"
-           --slurm-init-seconds-before-status-checks 2 --retries 0)
+           --slurm-init-seconds-before-status-checks "${SLURM_CHECK_INIT:-2}" --retries 0)
 rules_in() {  # rules named by the sed pattern $2 in log $1, without "all"
     sed -n "$2" "$1" | grep -vx all | sort -u | xargs
 }
@@ -327,8 +329,19 @@ if [ ! -f "$REPO/Snakefile" ] || [ ! -f "$REPO/config/smoke.yaml" ]; then
     SKIPPED=1; say "SKIPPED: smoke workflow: no Snakefile or config/smoke.yaml in $REPO"; exit 0
 fi
 
-# ---------------------------------------------------------------- smoke: local vs SLURM
+# ---------------------------------------------------------------- smoke: local vs SLURM, with a failure
+# The SLURM run is made in two goes (SMOKE_FAULT=0: one clean run instead).
+# First, rule $FAIL_RULE's job fails on purpose: a sitecustomize.py on
+# PYTHONPATH (jobs inherit the environment) exits from its script, which
+# Snakemake runs as .snakemake/scripts/tmp*.<script>.py. The failure must be
+# reported with the job's outputs, rule log and SLURM log, and the jobs that
+# do not need it must complete (keep-going). Then the same command without
+# the fault must redo $FAIL_RULE (and what needs it) but no completed job.
+# Last, the SLURM run's outputs must equal the local run's.
 COMMON=(--snakefile "$REPO/Snakefile" --configfile "$REPO/config/smoke.yaml")
+SMOKE_FAULT=${SMOKE_FAULT:-1}
+FAIL_RULE=${FAIL_RULE:-fig6}
+FAIL_SCRIPT=${FAIL_SCRIPT:-$FAIL_RULE.py}
 
 say "smoke workflow, local (profiles/local)"
 t=$(now)
@@ -337,35 +350,9 @@ bounded "$TMP/log/smoke-local.txt" \
     || { tail -n 40 "$TMP/log/smoke-local.txt" >&2; fail "local smoke run failed"; }
 T_LOCAL=$(secs "$t" "$(now)")
 
-say "smoke workflow, SLURM (profiles/slurm)"
-t=$(now)
-bounded "$TMP/log/smoke-slurm.txt" \
-    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" \
-    || { tail -n 60 "$TMP/log/smoke-slurm.txt" >&2; fail "SLURM smoke run failed (or hit the ${SMOKE_TIMEOUT}s limit)"; }
-T_SLURM=$(secs "$t" "$(now)")
-NJOBS=$(grep -c "has been submitted with SLURM jobid" "$TMP/log/smoke-slurm.txt" || true)
-
-"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/slurm" \
-    || fail "outputs of the local and the SLURM run differ"
-
-say "set-up $(secs "$T0" "$T_UP") s (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s);" \
-    "smoke local ${T_LOCAL} s, SLURM ${T_SLURM} s ($NJOBS SLURM jobs)," \
-    "overhead $(awk -v a="$T_LOCAL" -v b="$T_SLURM" 'BEGIN { printf "%.1f", b - a }') s"
-pass "the smoke workflow's outputs through SLURM equal the local run's"
-
-# ---------------------------------------------------------------- failure and resume, real workflow
-# In a copy of the SLURM run's directory, rules $FAIL_RULE and $OTHER_RULE
-# (independent of each other) are rerun; $FAIL_RULE's job fails on purpose:
-# a sitecustomize.py on PYTHONPATH (jobs inherit the environment) exits from
-# its script (Snakemake runs it as .snakemake/scripts/tmp*.<script>.py).
-# $OTHER_RULE must complete, the failure must be reported with the job's
-# outputs, rule log and SLURM log, and a rerun without the fault must redo
-# $FAIL_RULE (and what needs it) but none of the completed jobs.
-FAIL_RULE=${FAIL_RULE:-fig6}
-FAIL_SCRIPT=${FAIL_SCRIPT:-$FAIL_RULE.py}
-OTHER_RULE=${OTHER_RULE:-fig10}
-mkdir -p "$TMP/failhook"
-cat >"$TMP/failhook/sitecustomize.py" <<'EOF'
+if [ "$SMOKE_FAULT" = 1 ]; then
+    mkdir -p "$TMP/failhook"
+    cat >"$TMP/failhook/sitecustomize.py" <<'EOF'
 import os
 import sys
 
@@ -374,34 +361,57 @@ if _script and sys.argv and os.path.basename(sys.argv[0]).endswith("." + _script
     sys.stderr.write(f"deliberate failure of {_script} (ci/slurm/run-smoke.sh)\n")
     raise SystemExit(7)
 EOF
-cp -a "$TMP/slurm" "$TMP/resume"
-t=$(now)
-rc=0
-PYTHONPATH="$TMP/failhook${PYTHONPATH:+:$PYTHONPATH}" BONDCONTACT_CI_FAIL_SCRIPT="$FAIL_SCRIPT" \
-    bounded "$TMP/log/smoke-fail-1.txt" \
-    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" \
-    --forcerun "$FAIL_RULE" "$OTHER_RULE" || rc=$?
-[ "$rc" = 137 ] && fail "failure check: Snakemake killed after ${SMOKE_TIMEOUT}s"
-[ "$rc" = 0 ] && fail "failure check: rule $FAIL_RULE was made to fail, but the run succeeded"
-err=$(sed -n "/^Error in rule $FAIL_RULE:/,/external_jobid/p" "$TMP/log/smoke-fail-1.txt")
-[ -n "$err" ] || { tail -n 40 "$TMP/log/smoke-fail-1.txt" >&2; fail "failure check: no 'Error in rule $FAIL_RULE' reported"; }
-grep -q "output: " <<<"$err" || fail "failure check: the failed job's outputs are not reported"
-slog=$(grep -Eo "[^ ,]*slurm_logs/rule_$FAIL_RULE/[^ ,]*\.log" <<<"$err" | head -n 1)
-[ -n "$slog" ] && [ -f "$slog" ] || fail "failure check: SLURM log of the failed job not reported or missing"
-grep -q "deliberate failure" "$slog" || fail "failure check: $slog does not show the job's error"
-completed=$(rules_in "$TMP/log/smoke-fail-1.txt" "$FINISHED")
-grep -qw "$OTHER_RULE" <<<"$completed" \
-    || fail "failure check: $OTHER_RULE did not complete beside the failing $FAIL_RULE (completed: ${completed:-none})"
-bounded "$TMP/log/smoke-fail-2.txt" \
-    "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/resume" \
-    || { tail -n 40 "$TMP/log/smoke-fail-2.txt" >&2; fail "failure check: rerun failed"; }
-redone=$(rules_in "$TMP/log/smoke-fail-2.txt" "$STARTED")
-grep -qw "$FAIL_RULE" <<<"$redone" || fail "failure check: rerun did not run $FAIL_RULE (ran: ${redone:-nothing})"
-for r in $completed; do
-    grep -qw "$r" <<<"$redone" && fail "failure check: rerun redid $r, which had completed"
-done
-"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/resume" \
-    || fail "failure check: outputs after the rerun differ from the local run's"
-pass "failure check: failed $FAIL_RULE reported with outputs, rule log and SLURM log" \
-    "($slog); completed beside it: $completed; the rerun ran only: $redone;" \
-    "outputs equal the local run's ($(secs "$t" "$(now)") s)"
+    say "smoke workflow, SLURM (profiles/slurm), with rule $FAIL_RULE failing on purpose"
+    t=$(now)
+    rc=0
+    PYTHONPATH="$TMP/failhook${PYTHONPATH:+:$PYTHONPATH}" BONDCONTACT_CI_FAIL_SCRIPT="$FAIL_SCRIPT" \
+        bounded "$TMP/log/smoke-slurm-1.txt" \
+        "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" || rc=$?
+    T_SLURM1=$(secs "$t" "$(now)")
+    LOG1="$TMP/log/smoke-slurm-1.txt"
+    [ "$rc" = 137 ] && { tail -n 40 "$LOG1" >&2; fail "SLURM run killed after ${SMOKE_TIMEOUT}s (SMOKE_TIMEOUT)"; }
+    [ "$rc" = 0 ] && fail "failure check: rule $FAIL_RULE was made to fail, but the run succeeded"
+    err=$(sed -n "/^Error in rule $FAIL_RULE:/,/external_jobid/p" "$LOG1")
+    [ -n "$err" ] || { tail -n 40 "$LOG1" >&2; fail "failure check: no 'Error in rule $FAIL_RULE' reported"; }
+    grep -q "output: " <<<"$err" || fail "failure check: the failed job's outputs are not reported"
+    slog=$(grep -Eo "[^ ,]*slurm_logs/rule_$FAIL_RULE/[^ ,]*\.log" <<<"$err" | head -n 1)
+    [ -n "$slog" ] && [ -f "$slog" ] || fail "failure check: SLURM log of the failed job not reported or missing"
+    grep -q "deliberate failure" "$slog" || fail "failure check: $slog does not show the job's error"
+    completed=$(rules_in "$LOG1" "$FINISHED")
+    [ -n "$completed" ] || fail "failure check: no job completed beside the failing $FAIL_RULE"
+    errors=$(grep -c "^Error in " "$LOG1" || true)
+    [ "$errors" = 1 ] || fail "failure check: $errors jobs failed, expected only $FAIL_RULE"
+
+    say "smoke workflow, SLURM: the same command again, without the fault"
+    t=$(now)
+    bounded "$TMP/log/smoke-slurm-2.txt" \
+        "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" \
+        || { tail -n 60 "$TMP/log/smoke-slurm-2.txt" >&2; fail "SLURM rerun failed"; }
+    T_SLURM2=$(secs "$t" "$(now)")
+    redone=$(rules_in "$TMP/log/smoke-slurm-2.txt" "$STARTED")
+    grep -qw "$FAIL_RULE" <<<"$redone" || fail "failure check: rerun did not run $FAIL_RULE (ran: ${redone:-nothing})"
+    for r in $completed; do
+        grep -qw "$r" <<<"$redone" && fail "failure check: rerun redid $r, which had completed"
+    done
+    pass "failure check: failed $FAIL_RULE reported with outputs, rule log and SLURM log" \
+        "($slog); completed beside it: $completed; the rerun ran only: $redone"
+    T_SLURM=$(awk -v a="$T_SLURM1" -v b="$T_SLURM2" 'BEGIN { printf "%.1f", a + b }')
+    SLURM_TIMES="SLURM ${T_SLURM} s (${T_SLURM1} s with the failure + ${T_SLURM2} s rerun)"
+else
+    say "smoke workflow, SLURM (profiles/slurm)"
+    t=$(now)
+    bounded "$TMP/log/smoke-slurm-1.txt" \
+        "${SMK_SLURM[@]}" "${COMMON[@]}" --directory "$TMP/slurm" \
+        || { tail -n 60 "$TMP/log/smoke-slurm-1.txt" >&2; fail "SLURM smoke run failed (or hit the ${SMOKE_TIMEOUT}s limit)"; }
+    T_SLURM=$(secs "$t" "$(now)")
+    SLURM_TIMES="SLURM ${T_SLURM} s (one clean run)"
+fi
+NJOBS=$(cat "$TMP"/log/smoke-slurm-*.txt | grep -c "has been submitted with SLURM jobid" || true)
+
+"$PY" "$REPO/ci/slurm/compare_outputs.py" "$TMP/local" "$TMP/slurm" \
+    --presence-only "$REPO/ci/slurm/presence-only.txt" \
+    || fail "outputs of the local and the SLURM run differ"
+say "set-up $(secs "$T0" "$T_UP") s (install $(secs "$T0" "$T_INSTALLED") s, daemons $(secs "$T_INSTALLED" "$T_UP") s);" \
+    "smoke local ${T_LOCAL} s, ${SLURM_TIMES}, $NJOBS SLURM jobs;" \
+    "overhead $(awk -v a="$T_LOCAL" -v b="$T_SLURM" 'BEGIN { printf "%.1f", b - a }') s"
+pass "the smoke workflow's outputs through SLURM equal the local run's"

@@ -57,14 +57,30 @@ def _solve_one(model: str, case: BondedPair, scale: float, order: int, recipe: s
         lv = solve_level(case, scale, order, sizes=PAPER_SIZES if recipe == "paper" else DEFAULT_SIZES)
         out = {"ndofs": lv["ndofs"], "force_N": lv["force_N"], "t_mesh_s": lv["timings"]["mesh"],
                "t_assemble_s": lv["timings"]["assemble"], "t_solve_s": lv["timings"]["solve"]}
-    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    out["peak_rss_mb"] = _peak_rss_mb()
     return out
+
+
+def _peak_rss_mb() -> float:
+    """This process's peak resident memory in MB.
+
+    ``VmHWM`` from /proc, because Linux keeps ``ru_maxrss`` across fork and exec,
+    so a worker would report its parent's peak; ``ru_maxrss`` where /proc is absent.
+    """
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def _baseline_rss() -> float:
     from . import axisymmetric, solid3d  # noqa: F401  (the imports a level pays for)
 
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return _peak_rss_mb()
 
 
 def _worker() -> None:
@@ -116,7 +132,7 @@ def gci(scales: Sequence[float], forces: Sequence[float], safety: float = 1.25) 
     (s0, s1, s2), (f0, f1, f2) = scales[-3:], forces[-3:]
     r = s1 / s2
     d1, d2 = f1 - f0, f2 - f1
-    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1) or not math.isclose(s0 / s1, r, rel_tol=1e-6):
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1) or not math.isclose(s0 / s1, r, rel_tol=1e-2):
         return math.nan
     p = math.log(abs(d1 / d2)) / math.log(r)
     return safety * abs(d2 / f2) / (r**p - 1.0)

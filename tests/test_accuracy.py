@@ -34,6 +34,7 @@ def test_level_runs_in_a_fresh_process_and_reports_cost():
     row = level_row("axisymmetric", BondedPair(0.6, 2.0), 2.0, 2)
     assert row["status"] == "ok" and row["ndofs"] > 0 and row["peak_rss_mb"] > 0
     assert row["wall_time_s"] == pytest.approx(row["t_mesh_s"] + row["t_assemble_s"] + row["t_solve_s"])
-    # a mesh the paper's uniform recipe cannot make valid (the lambda = 1 sliver) is a result, not a crash
-    bad = level_row("axisymmetric", BondedPair(1.0, 2.0), 1.0, 2, recipe="paper")
-    assert bad["status"].startswith("MeshError") and math.isnan(bad["force_N"])
+    # a level that cannot be solved is a row saying why, not a crash of the study
+    bad = level_row("axisymmetric", BondedPair(0.6, 2.0), 3.0, 2)
+    assert bad["status"].startswith("ParameterError") and "mesh_scale" in bad["status"]
+    assert math.isnan(bad["force_N"])

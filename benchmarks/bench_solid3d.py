@@ -52,11 +52,20 @@ def _child(queue, case, scale, order, sizes):
 
 def run_once(case, scale, order, sizes=solid3d.DEFAULT_SIZES) -> dict:
     """One level in a fresh process."""
+    import queue as queues
+
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()
     proc = ctx.Process(target=_child, args=(queue, case, scale, order, sizes))
     proc.start()
-    out = queue.get()
+    while True:
+        try:
+            out = queue.get(timeout=5.0)
+            break
+        except queues.Empty:
+            if not proc.is_alive():  # killed (e.g. out of memory) before it could report
+                out = {"error": f"the run died with exit code {proc.exitcode}"}
+                break
     proc.join()
     return out
 
@@ -67,8 +76,8 @@ def measure(case, scale, order, repeats, sizes=solid3d.DEFAULT_SIZES) -> dict:
     if bad:
         return {"error": bad[0]}
     med = {k: statistics.median(r["timings"][k] for r in runs) for k in ("mesh", "assemble", "solve")}
-    forces = {r["force_N"] for r in runs}
-    if len(forces) != 1:
+    forces = [r["force_N"] for r in runs]
+    if max(forces) - min(forces) > 1e-9 * abs(forces[0]):  # threaded assembly sums in any order: 1e-15
         print(f"    warning: forces differ between repeats: {sorted(forces)}", file=sys.stderr)
     first = runs[0]
     return {

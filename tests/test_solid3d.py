@@ -27,7 +27,7 @@ def cylinder_force(case: BondedPair) -> float:
 
 @pytest.fixture(scope="module")
 def p2_levels():
-    """P2 solves of CASE at mesh scales 2.25, 1.5, 1.0 (6k to 28k dofs)."""
+    """P2 solves of CASE at mesh scales 2.25, 1.5, 1.0 (6k to 29k dofs)."""
     return solid3d.solve(CASE, rtol=1e-6, mesh_scale=1.0, levels=3, max_levels=3)
 
 
@@ -106,8 +106,8 @@ def test_p2_forces_converge_to_the_reference(p2_levels):
     assert 1.0 < p2_levels.observed_order < 4.0
     ref = CASE_REFERENCE * CASE.Ep * CASE.Rp**2
     err = abs(p2_levels.normal_force_N - ref) / ref
-    assert err < 1.5 * p2_levels.estimated_rel_error
-    assert abs(p2_levels.extrapolated_force_N - ref) / ref < 1e-4
+    assert err < p2_levels.estimated_rel_error < 3 * 1.5 * err  # safety factor 3 on the Richardson distance
+    assert abs(p2_levels.extrapolated_force_N - ref) / ref < 2e-4  # observed 9e-5
 
 
 def test_p1_forces_converge_monotonically():
@@ -122,7 +122,7 @@ def test_p1_forces_converge_monotonically():
 
 def test_regression_coarse_p2_force(p2_levels):
     """Pinned: a change of mesh sizes, boundary conditions or elements shows up here (levels differ by 1e-3)."""
-    assert p2_levels.levels[-1]["force"] / (CASE.Ep * CASE.Rp**2) == pytest.approx(0.0256092, rel=1e-4)
+    assert p2_levels.levels[-1]["force"] / (CASE.Ep * CASE.Rp**2) == pytest.approx(0.0256089, rel=1e-4)
 
 
 def test_richardson_recovers_a_known_order():

@@ -69,12 +69,19 @@ PHYSICAL_GROUPS = ("sphere", "bond", "loaded", "midplane", "sym_x", "sym_y", "fr
 #: Refinement ratio between successive mesh levels of :func:`solve` (element size ratio).
 REFINEMENT_RATIO = 1.5
 
-#: Caps of :func:`solve`: refinement stops, with ``converged=False``, once the
-#: next level would exceed ``MAX_DOFS`` degrees of freedom or ``MAX_LEVELS``
-#: levels.  1.5M dofs of P2 elasticity is about 10 GB and 15 min on 2 cores
-#: (see benchmarks/bench_solid3d.py).
-MAX_DOFS = 1_500_000
+#: Caps of :func:`solve`: refinement stops, with ``converged=False``, before a
+#: level of more than ``MAX_DOFS`` dofs or beyond ``MAX_LEVELS`` levels.  For
+#: scale: the paper's mesh recipe, 1.84M P2 dofs, took 25 min (16 of them
+#: assembling) and 10.1 GB on this project's 2-core machine
+#: (benchmarks/bench_solid3d.py --paper); a 1M-dof level is about half that.
+MAX_DOFS = 1_000_000
 MAX_LEVELS = 6
+
+#: ``estimated_rel_error`` of :func:`solve` is this times the Richardson
+#: distance, the factor the axisymmetric model uses (validated there on a panel
+#: of cases), so that both models' estimates mean the same.  On the lambda =
+#: 0.6 case (P2, levels 2.25, 1.5, 1) the raw distance was 1.1 times the true error.
+SAFETY_FACTOR = 3.0
 
 #: Coarsest mesh scale accepted: beyond it the far-field elements are larger
 #: than the sphere and gmsh can fail (it does at 6.75 for Rb = Rp).
@@ -257,17 +264,21 @@ def _size_fields(gmsh, ent: dict, lam: float, gap: float, s: float, sizes: MeshS
         return
     hc = s**sizes.corner_power * min(sizes.corner, sizes.corner_per_radius * lam)
     g = s * sizes.growth
-    dc = field.add("Distance")
-    field.setNumbers(dc, "CurvesList", ent["corner"])
-    field.setNumber(dc, "Sampling", 500)
-    di = field.add("Distance")
-    field.setNumbers(di, "SurfacesList", ent["interface"])
-    field.setNumber(di, "Sampling", 120)
+    # Distances in closed form (gmsh's sampled Distance field on the interface
+    # cost 6 s per mesh for a small bond): to the corner circle, and to the
+    # interface cap, which is the radial distance to the sphere inside the
+    # cap's cone about the sphere's centre and the distance to its rim outside.
+    cos_cap = math.sqrt(1.0 - lam * lam)
+    dr, dz = f"(Sqrt(x*x + y*y) - {lam!r})", f"(z - {zc - cos_cap!r})"
+    d_corner = f"Sqrt({dr}*{dr} + {dz}*{dz})"
+    rho = f"Sqrt(x*x + y*y + (z - {zc!r})*(z - {zc!r}))"
+    in_cone = f"Step({zc!r} - z - {cos_cap!r}*{rho})"
+    d_interface = f"({in_cone}*Abs({rho} - 1) + (1 - {in_cone})*{d_corner})"
     thick = f"({zc!r} - Sqrt(1 - Min(x*x + y*y, {lam * lam!r})))"
     exprs = [
-        f"{hc!r} + {g!r}*F{dc}",
-        f"Max({hc!r}, {s * sizes.bond!r}*{thick}) + {g!r}*F{di}",
-        f"{s * sizes.bond_per_radius * lam!r} + {g!r}*F{di}",
+        f"{hc!r} + {g!r}*{d_corner}",
+        f"Max({hc!r}, {s * sizes.bond!r}*{thick}) + {g!r}*{d_interface}",
+        f"{s * sizes.bond_per_radius * lam!r} + {g!r}*{d_interface}",
     ]
     ids = []
     for expr in exprs:
@@ -283,9 +294,10 @@ def mesh_arrays(
 ) -> dict:
     """Mesh the one-eighth body with gmsh and return plain arrays, in units of ``Rp``.
 
-    Returns ``{"nodes": (3, n) float, "tets": {group: (4 or 10, m) int},
-    "tris": {group: (3, k) int}, "tet_order": gmsh local node order}``; node
-    indices refer to columns of ``nodes``.  The same input gives the same arrays.
+    Returns ``{"nodes": (3, n) float, "tets": {"sphere"|"bond": (4 or 10, m)
+    int}, "tris": {surface group: (3, k) int corner nodes}, "tet_local": gmsh's
+    reference coordinates of the tet's nodes}``; node indices are columns of
+    ``nodes``.  The same input gives the same arrays (one thread, fixed seed).
     """
     _check_options(element_order, "free", mesh_scale)
     lam, gap = case.bond_radius_ratio, case.gap_ratio
@@ -733,16 +745,18 @@ def solve(
     sizes: MeshSizes = DEFAULT_SIZES,
     solver_tol: float = 1e-8,
     direct_max_dofs: int = DIRECT_MAX_DOFS,
+    safety: float = SAFETY_FACTOR,
 ) -> FEResult:
     """Solve ``case`` on the 3D one-eighth model, refining until the force's estimated error is below ``rtol``.
 
     First ``levels`` (>= 2) levels are solved whose mesh scales end at
     ``mesh_scale`` (default 1.0), each coarser one :data:`REFINEMENT_RATIO`
-    times the next; then finer levels follow while the Richardson estimate
-    exceeds ``rtol``.  Refinement stops, with ``converged=False``, before a
-    level that would pass ``max_dofs`` (predicted from the growth between the
-    last two levels) or ``max_levels``.  ``normal_force_N`` is the finest level's force and
-    ``estimated_rel_error`` its estimated error (:func:`richardson`).
+    times the next; then finer levels follow while ``safety`` times the
+    Richardson distance (:func:`richardson`) exceeds ``rtol``.  Refinement
+    stops, with ``converged=False``, before a level that would pass
+    ``max_dofs`` (predicted from the growth between the last two levels) or
+    ``max_levels``.  ``normal_force_N`` is the finest level's force and
+    ``estimated_rel_error`` its estimated relative error.
     """
     from .case import check
 
@@ -769,7 +783,7 @@ def solve(
         est = richardson(
             [d["mesh_scale"] for d in done], [d["force_N"] for d in done], order_bounds=(0.5, 2.0 * element_order)
         )
-        if len(done) >= levels and est["rel_error"] <= rtol:
+        if len(done) >= levels and safety * est["rel_error"] <= rtol:
             converged = True
             break
         if len(done) >= levels:
@@ -783,7 +797,7 @@ def solve(
         normal_force_N=F,
         normal_force_normalised=F / (case.Ep * case.Rp**2),
         stiffness_N_per_m=F / case.h,
-        estimated_rel_error=est["rel_error"],
+        estimated_rel_error=safety * est["rel_error"],
         ndofs=fine["ndofs"],
         wall_time_s=time.perf_counter() - t_start,
         extrapolated_force_N=est["extrapolated"],

@@ -14,9 +14,9 @@ from bondcontact.fe import solve_case
 
 #: The issue's convergence case: lambda = 0.6, Ep/Eb = 2, nu = 0.25, Lc/Rp = 0.07, h/Rp = 0.04.
 CASE = BondedPair(bond_radius_ratio=0.6, modulus_ratio=2.0)
-#: Its force F/(Ep Rp^2), Richardson-extrapolated from P2 levels down to mesh_scale 0.395
-#: (321k dofs, observed order 2.28, estimated error 4e-5); P1 levels down to 0.263
-#: (130k dofs) extrapolate to 0.025599.  Replace by the axisymmetric value once it exists.
+#: Its force F/(Ep Rp^2): 3D P2 levels down to mesh scale 0.395 (321k dofs, observed order 2.3)
+#: extrapolate to 0.0256007, P1 levels to 0.0255993; the axisymmetric model gives 0.0256003
+#: (tests/test_crosscheck.py compares the two models directly).
 CASE_REFERENCE = 0.025600
 
 

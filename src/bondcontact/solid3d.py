@@ -73,7 +73,8 @@ REFINEMENT_RATIO = 1.5
 #: level of more than ``MAX_DOFS`` dofs or beyond ``MAX_LEVELS`` levels.  For
 #: scale: the paper's mesh recipe, 1.84M P2 dofs, took 25 min (16 of them
 #: assembling) and 10.1 GB on this project's 2-core machine
-#: (benchmarks/bench_solid3d.py --paper); a 1M-dof level is about half that.
+#: (benchmarks/bench_solid3d.py --paper); a 785k-dof level of this project's
+#: meshes took 4 min and 4.4 GB.
 MAX_DOFS = 1_000_000
 MAX_LEVELS = 6
 

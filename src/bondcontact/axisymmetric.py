@@ -30,7 +30,7 @@ from .fe import FEResult
 from .geometry import MAX_MESH_SCALE, AxisymmetricMesh, MeshError, MeshSizes, mesh_half_model
 
 __all__ = ["axisymmetric_elasticity", "LevelResult", "solve_mesh", "solve_level", "solve", "richardson",
-           "SAFETY_FACTOR"]
+           "SAFETY_FACTOR", "MAX_DOFS", "ConvergenceError"]
 
 
 def lame(E: float, nu: float) -> tuple[float, float]:
@@ -188,6 +188,24 @@ def richardson(forces: list[float], ratio: float, safety: float = SAFETY_FACTOR)
     return extrapolated, order, safety * abs(f2 - extrapolated) / abs(extrapolated)
 
 
+#: Refinement stops before a level predicted (from the growth between the last two levels) to pass this
+#: many dofs. With the direct solver a level of 430k P2 dofs took 45 s, one of 580k 4 min and 4 GB
+#: (2 cores; lambda = 1, Ep/Eb = 1e-3, Lc/Rp = 0.001, the case that hits it: results/tables/extremes.md).
+MAX_DOFS = 500_000
+
+
+class ConvergenceError(RuntimeError):
+    """:func:`solve` stopped refining (``max_levels`` or ``max_dofs``) before the force met ``rtol``.
+
+    The message names the case, the error reached and the limit hit; ``result``
+    is the :class:`~bondcontact.fe.FEResult` of the levels solved (``converged=False``).
+    """
+
+    def __init__(self, message: str, result: FEResult):
+        super().__init__(message)
+        self.result = result
+
+
 def solve(
     case: BondedPair,
     rtol: float = 1e-3,
@@ -197,6 +215,8 @@ def solve(
     ratio: float = 0.5,
     max_levels: int = 7,
     sizes: MeshSizes = MeshSizes(),
+    max_dofs: int = MAX_DOFS,
+    allow_unconverged: bool = False,
 ) -> FEResult:
     """Refine until the estimated relative error of the force is below ``rtol``.
 
@@ -204,18 +224,34 @@ def solve(
     levels the error of the finest force is estimated by Richardson
     extrapolation with the observed order.  The reported force is the finest
     level's (not the extrapolated value, which is reported beside it).
+    A level is accepted when that estimate and the change of the force from
+    the level before are both below ``rtol``.
+    Refinement stops after ``max_levels`` levels, or before a level predicted
+    to pass ``max_dofs``; if the force is then not accepted,
+    :class:`ConvergenceError` is raised naming the limit (with
+    ``allow_unconverged=True`` the result is returned with ``converged=False``).
     """
     rtol = check("rtol", rtol)
     start, cpu_start = time.perf_counter(), time.process_time()
     s = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
     levels: list[LevelResult] = []
-    extrapolated, order, err = math.nan, math.nan, math.inf
+    extrapolated, order, err, change = math.nan, math.nan, math.inf, math.inf
+    limit = f"max_levels={max_levels}"
     while len(levels) < max_levels:
+        if len(levels) >= 2 and (predicted := levels[-1].ndofs ** 2 / levels[-2].ndofs) > max_dofs:
+            limit = f"max_dofs={max_dofs} (the next level, mesh_scale {s:g}, would have about {predicted:.2g} dofs)"
+            break
         levels.append(solve_level(case, s, element_order, loaded_section, sizes))
         s *= ratio
+        if len(levels) >= 2:
+            change = abs(levels[-1].force / levels[-2].force - 1)
         if len(levels) >= 3:
             extrapolated, order, err = richardson([lv.force for lv in levels], ratio)
-            if err <= rtol:
+            # The estimate trusts the order observed on the last three levels; at extreme moduli the coarse
+            # levels are not yet asymptotic (Rb/Rp = 0.6, Ep/Eb = 1e-3: orders 3.4, 1.1, 1.7, 2.2 on successive
+            # triples, and the first claimed 7.3e-4 for a true 1.6e-3). So also require the last refinement to
+            # have moved the force by less than rtol, the remaining error of any order >= 1.
+            if err <= rtol and change <= rtol:
                 break
     finest = levels[-1]
     F = finest.force
@@ -226,7 +262,7 @@ def solve(
         "solve_s": sum(lv.t_solve for lv in levels),
         "cpu_s": time.process_time() - cpu_start,  # robust to other load on a shared machine
     }
-    return FEResult(
+    result = FEResult(
         model="axisymmetric",
         normal_force_N=F,
         normal_force_normalised=F / scale,
@@ -240,8 +276,17 @@ def solve(
         loaded_section=loaded_section,
         element_order=element_order,
         mesh_scale=finest.mesh_scale,
-        converged=bool(err <= rtol),
+        converged=bool(err <= rtol and change <= rtol),
         levels=[lv.as_dict() for lv in levels],
         timings=timings,
         case=case.as_dict(),
     )
+    if not result.converged and not allow_unconverged:
+        raise ConvergenceError(
+            f"the axisymmetric FE force did not converge to rtol={rtol:g} for {case.label()}: estimated relative "
+            f"error {err:.2g}, last refinement changed it by {change:.2g}, after {len(levels)} mesh levels (finest "
+            f"mesh_scale {finest.mesh_scale:g}, {finest.ndofs} dofs); refinement stopped by {limit}. Loosen rtol "
+            "or raise that limit.",
+            result,
+        )
+    return result

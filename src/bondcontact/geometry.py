@@ -23,7 +23,8 @@ on the axis.  Points (units of :math:`R_p`)::
     A (0, 0) ---------- midplane -------- B (lambda, 0)
 
 At :math:`\lambda = 1`, C coincides with E and the bond ends in a zero-angle
-sliver between the sphere and the cylinder wall.  C is a bimaterial corner
+sliver between the sphere and the cylinder wall (a triangle there that its
+curved edge inverts is made straight-sided).  C is a bimaterial corner
 (a stress singularity), so element sizes are graded toward it; in the bond and
 the sphere next to it sizes follow the local bond thickness, so thin gaps mesh
 with several elements across.
@@ -283,6 +284,7 @@ def mesh_half_model(
             gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)  # mid-nodes on the arcs
             gmsh.option.setNumber("Mesh.HighOrderOptimize", 0)
             gmsh.model.mesh.generate(2)
+            straightened = _straighten_inverted(gmsh, [sphere, bond]) if element_order == 2 else 0
             mesh, quality = _to_skfem(gmsh, groups, element_order, case.particle_radius)
     except ParameterError:
         raise
@@ -293,8 +295,38 @@ def mesh_half_model(
             f"non-positive element Jacobian (min scaled Jacobian {quality:.3g}) for {case.label()}, "
             f"mesh_scale={mesh_scale:g}"
         )
-    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1])}
+    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened}
     return AxisymmetricMesh(mesh, element_order, mesh_scale, quality, time.perf_counter() - t0, counts)
+
+
+def _straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
+    """Make the edges of every 6-node triangle with a non-positive Jacobian straight; return how many.
+
+    At lambda = 1 the bond's sliver at the equator gets thinner than the sagitta
+    of an arc edge a few 1e-3 Rp long, and gmsh sometimes closes it with a
+    triangle whose curved edge bulges past its opposite vertex (it happens at
+    some gaps and mesh scales, e.g. Lc/Rp = 0.5 at mesh scale 0.25). Moving
+    that triangle's mid-edge nodes to the chord midpoints makes it affine, so
+    its Jacobian is that of its (positively oriented) vertices; the interface
+    moves by the sagitta (~1e-6 Rp) over that one edge. Meshes without an
+    inverted element are not touched.
+    """
+    count = 0
+    for _ in range(passes):
+        bad = []
+        for tag in surfaces:
+            etags, enodes = gmsh.model.mesh.getElementsByType(9, tag)
+            quality = np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ"))
+            bad += [enodes.reshape(-1, 6)[i] for i in np.flatnonzero(quality <= 0.0)]
+        if not bad:
+            break
+        for nodes in bad:
+            corners = [np.asarray(gmsh.model.mesh.getNode(int(n))[0]) for n in nodes[:3]]
+            for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):  # gmsh's order of the mid-edge nodes
+                parametric = gmsh.model.mesh.getNode(int(nodes[3 + k]))[1]
+                gmsh.model.mesh.setNode(int(nodes[3 + k]), list(0.5 * (corners[i] + corners[j])), list(parametric))
+        count += len(bad)
+    return count
 
 
 def _to_skfem(gmsh, groups, order, scale):

@@ -14,6 +14,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/fe.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/nonlinear.smk"
+include: "workflow/rules/extremes.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -53,6 +53,9 @@ accuracy:                  # the speed-accuracy study (issue 4): error against c
   solid3d_p2_scales: [2.0, 1.414, 1.0, 0.707]
   paper_recipe: [axisymmetric]   # the 3D paper mesh is about a million dofs: benchmarks/bench_solid3d.py
 
+extremes:                  # the FE model at its extremes (README: Limits and extremes)
+  groups: [single, thin_layer, equator, wide_gap, closed_form, refused]
+
 plot:
   dpi: 300
   formats: [pdf, png]

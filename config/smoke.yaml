@@ -44,6 +44,9 @@ accuracy:
   solid3d_p2_scales: [2.0]
   paper_recipe: []
 
+extremes:                  # the cheap groups: seconds
+  groups: [closed_form, refused]
+
 plot:
   dpi: 100
   formats: [pdf, png]

@@ -63,6 +63,7 @@ def get_final_output():
         "results/tables/accuracy_vs_cost.md",
         *figure_files("accuracy_vs_cost"),
         "results/datasets/fe_nonlinear.nc", *figure_files("fig9"), "results/tables/fig9_nonlinearity.csv",  # nonlinear.smk
+        "results/tables/extremes.csv", "results/tables/extremes.md",  # extremes.smk
         "paper/build/reproduction.html",  # report.smk
         "results/manifest/ro-crate-metadata.json",  # report.smk
     ]

@@ -6,7 +6,7 @@ description: >-
   cannot express.
 type: object
 additionalProperties: false
-required: [case, analytical, fe, fields, nonlinear, accuracy, plot]
+required: [case, analytical, fe, fields, nonlinear, accuracy, extremes, plot]
 properties:
   case:
     description: The fixed scene of the paper (two equal spheres, Fig. 5, Sect. 3).
@@ -323,6 +323,25 @@ properties:
         items:
           type: string
           enum: [axisymmetric, 3d]
+
+  extremes:
+    description: >-
+      The FE model at the extremes of its parameters (bondcontact.extremes;
+      results/tables/extremes.csv and .md), every case solved at fe/rtol.
+    type: object
+    additionalProperties: false
+    required: [groups]
+    properties:
+      groups:
+        description: >-
+          Groups of cases of bondcontact.extremes.GROUPS to solve, one job each
+          (unit none, a choice); refused and closed_form take seconds, the others up to 2 minutes.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: string
+          enum: [single, thin_layer, equator, wide_gap, closed_form, refused]
 
   plot:
     description: Figure settings only; changing them re-draws figures without recomputing datasets.

@@ -1,0 +1,43 @@
+# The axisymmetric FE model at the extremes of its parameters (bondcontact.extremes): one job per group of
+# config extremes/groups, each case solved at fe/rtol, then the table with the physical checks.
+
+
+rule extremes_group:
+    input:
+        code=[package_module(m) for m in ("case", "geometry", "axisymmetric", "fe", "extremes")],
+    output:
+        rows="results/extremes/{group}.json",
+    log:
+        "logs/extremes/{group}.log",
+    benchmark:
+        "results/benchmarks/extremes/{group}.tsv"
+    params:
+        rtol=lookup(dpath="fe/rtol", within=config),
+    wildcard_constraints:
+        group="[a-z_]+",
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=20,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/extremes_group.py"
+
+
+rule extremes_table:
+    input:
+        groups=expand("results/extremes/{group}.json", group=config["extremes"]["groups"]),
+        code=package_module("extremes"),
+    output:
+        csv=report("results/tables/extremes.csv", caption="../report/extremes.rst", category="Tables"),
+        md="results/tables/extremes.md",
+    log:
+        "logs/extremes_table.log",
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/bondcontact.yaml"
+    script:
+        "../scripts/extremes_table.py"

@@ -1,0 +1,16 @@
+"""Glue for rule extremes_group: every case of one group of the extremes matrix -> its table rows (JSON)."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import json
+
+from bondcontact.dataset import write_text
+from bondcontact.extremes import matrix, run
+
+rows = []
+for case in matrix([snakemake.wildcards.group]):
+    rows.append(run(case, rtol=snakemake.params.rtol))
+    print(f"{case.name}: {rows[-1]['status']} in {rows[-1]['wall_time_s']:.1f} s {rows[-1]['message']}",
+          file=sys.stderr, flush=True)
+write_text(json.dumps(rows, indent=1), snakemake.output.rows)

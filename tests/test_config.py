@@ -174,3 +174,21 @@ def test_bad_config_stops_the_workflow_before_any_job(tmp_path, path, value, exp
     for text in expected:
         assert text in run.stderr + run.stdout
     assert not (tmp_path / "results").exists() and not (tmp_path / "logs").exists()
+
+
+@pytest.mark.parametrize("path, value, expected", [
+    ("case/gap_ratio", 0.0, "Lc/Rp >= 0.0001"),
+    ("fe/bond_radius_ratios/0", 5e-4, "fe/bond_radius_ratios[0]"),
+    ("fields/bond_radius_ratios/0", 5e-4, "fields/bond_radius_ratios[0]"),
+])
+def test_fe_mesh_limits_are_checked_before_any_job(path, value, expected):
+    # Values the analytical ranges allow but the FE meshes refuse (geometry.MIN_GAP_RATIO,
+    # MIN_BOND_RADIUS_RATIO) must stop the run at config time, not fail a job later.
+    config = copy.deepcopy(CONFIGS["config"])
+    *parents, last = path.split("/")
+    node = config
+    for key in parents:
+        node = node[key]
+    node[int(last) if last.isdigit() else last] = value
+    with pytest.raises(ParameterError, match=re.escape(expected)):
+        check_values(config)

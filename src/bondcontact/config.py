@@ -72,9 +72,30 @@ def check_values(config: Mapping) -> None:
                 check(name, value)
             except ParameterError as exc:
                 raise ParameterError(f"config field {where}: {exc}") from None
+    _check_fe_geometry(config)
     grid = config.get("analytical", {}).get("bond_radius_ratio_grid", {})
     if "start" in grid and "stop" in grid and not grid["start"] < grid["stop"]:
         raise ParameterError(
             f"config field analytical/bond_radius_ratio_grid: start ({grid['start']!r}) must be below stop "
             f"({grid['stop']!r})"
         )
+
+
+#: config paths of the Rb/Rp values that finite-element jobs mesh
+FE_BOND_RADIUS_PATHS = ("fe/bond_radius_ratios/*", "fields/bond_radius_ratios/*", "accuracy/cases/*/bond_radius_ratio",
+                        "nonlinear/bond_radius_ratio")
+
+
+def _check_fe_geometry(config: Mapping) -> None:
+    """The FE meshes' own limits (tighter than the analytical ranges), checked before any job starts."""
+    from .geometry import MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO
+
+    gap = config.get("case", {}).get("gap_ratio")
+    if isinstance(gap, (int, float)) and gap < MIN_GAP_RATIO:
+        raise ParameterError(f"config field case/gap_ratio = {gap:g}: the finite-element jobs need Lc/Rp >= "
+                             f"{MIN_GAP_RATIO:g} (at Lc = 0 the spheres touch at a point)")
+    for path in FE_BOND_RADIUS_PATHS:
+        for where, value in lookup(config, path):
+            if isinstance(value, (int, float)) and value < MIN_BOND_RADIUS_RATIO:
+                raise ParameterError(f"config field {where} = {value:g}: the finite-element meshes need "
+                                     f"Rb/Rp >= {MIN_BOND_RADIUS_RATIO:g}")

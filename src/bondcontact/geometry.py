@@ -79,7 +79,8 @@ class MeshSizes:
     (Sect. 4.1): ``fine`` inside a "fictive sphere" of radius
     ``max(fine_radius, lambda + fine_radius - 0.2)`` about the contact point
     (enlarged for large bonds, as the paper says), ``far`` elsewhere; the same
-    rule as :data:`bondcontact.solid3d.PAPER_SIZES`.
+    rule as :data:`bondcontact.solid3d.PAPER_SIZES` (whose ``fine_radius`` is 0.44, chosen there to match
+    the paper's element count in 3D; the 2D recipe here keeps 0.3).
     """
 
     far: float = 0.25

@@ -57,9 +57,10 @@ done
 if [ "$need_apt" = 1 ]; then
     say "installing slurmctld slurmd slurm-client munge (apt-get)"
     export DEBIAN_FRONTEND=noninteractive
+    apt_log=$(mktemp -t run-smoke-apt.XXXXXX)   # in $TMPDIR (default /tmp)
     { apt-get update -qq && apt-get install -y -qq --no-install-recommends \
-        slurmctld slurmd slurm-client munge; } >/tmp/run-smoke-apt.log 2>&1 \
-        || { tail -n 20 /tmp/run-smoke-apt.log >&2; fail "apt-get install failed (log: /tmp/run-smoke-apt.log)"; }
+        slurmctld slurmd slurm-client munge; } >"$apt_log" 2>&1 \
+        || { tail -n 20 "$apt_log" >&2; fail "apt-get install failed (log: $apt_log)"; }
 fi
 for b in slurmctld slurmd munged sbatch; do
     command -v "$b" >/dev/null || fail "$b still missing after apt-get install"
@@ -79,7 +80,7 @@ fi
 T_INSTALLED=$(now)
 
 # ---------------------------------------------------------------- temp dir, cleanup
-TMP=$(mktemp -d /tmp/bondcontact-slurm.XXXXXX)
+TMP=$(mktemp -d -t bondcontact-slurm.XXXXXX)   # in $TMPDIR (default /tmp)
 chmod 755 "$TMP"      # munged wants the socket's directories traversable
 mkdir -p "$TMP"/{munge,state,spool,log,bin,run}
 PIDS=()               # daemons started here, in start order

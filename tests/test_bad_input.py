@@ -17,6 +17,7 @@ command's output.)
 import argparse
 import copy
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -295,21 +296,32 @@ def test_mesher_refusal_names_the_case_and_the_limit():
 
 @pytest.mark.workflow
 def test_failing_fe_job_names_the_case_and_leaves_no_output(tmp_path):
-    # Rb/Rp = 5e-4 passes the config checks (the analytical models take it) but the FE mesher refuses it:
-    # the job fails, its message names the case and the limit, and no file stands under the output's name.
+    # A mesher failure inside a real fe_batch job (injected through sitecustomize, so no code under test
+    # changes; values the FE meshes refuse are now stopped by the config checks before any job): the job
+    # fails, its message names the case and the cause, and no file stands under the output's name.
+    site = tmp_path / "inject"
+    site.mkdir()
+    (site / "sitecustomize.py").write_text(
+        "import sys\n"
+        "if sys.argv and sys.argv[0].endswith('.fe_batch.py'):\n"
+        "    import bondcontact.geometry as g\n"
+        "    def broken(case, *a, **k):\n"
+        "        raise g.MeshError('injected mesher failure for ' + case.label())\n"
+        "    g.mesh_half_model = broken\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (str(site), os.environ.get("PYTHONPATH", "")) if p))
     config = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
-    config["fe"]["bond_radius_ratios"] = [5e-4]
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
     target = "results/fe/axisymmetric/mr2_free.nc"
     run = subprocess.run(
         [sys.executable, "-m", "snakemake", target, "--cores", "1", "--snakefile", str(REPO / "Snakefile"),
          "--directory", str(tmp_path), "--configfile", "config.yaml"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=300,
+        cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env,
     )
     assert run.returncode != 0
     log = (tmp_path / "logs" / "fe" / "axisymmetric" / "mr2_free.log").read_text()
-    assert "CaseFailed: FE case failed: Rb/Rp=0.0005, Ep/Eb=2" in log
-    assert "the finite-element models need Rb/Rp >= 0.001" in log
+    first = config["fe"]["bond_radius_ratios"][0]
+    assert f"CaseFailed: FE case failed: Rb/Rp={first:g}, Ep/Eb=2" in log
+    assert "injected mesher failure" in log
     out_dir = tmp_path / "results" / "fe" / "axisymmetric"
     assert not (tmp_path / target).exists()
     assert not out_dir.exists() or list(out_dir.iterdir()) == []  # no partial or temporary file either

@@ -289,7 +289,7 @@ def _sha(path) -> str:
 
 def write_manifest(output: str | os.PathLike, artefacts: Sequence[str], **kwargs) -> Path:
     """Build the crate (:func:`build_crate`) and write it to ``output`` (``.../ro-crate-metadata.json``) atomically."""
-    import tempfile
+    from .dataset import write_text
 
     output = Path(output)
     if output.name != "ro-crate-metadata.json":
@@ -297,13 +297,5 @@ def write_manifest(output: str | os.PathLike, artefacts: Sequence[str], **kwargs
     output.parent.mkdir(parents=True, exist_ok=True)
     crate = build_crate(artefacts, crate_dir=output.parent, **kwargs)
     text = json.dumps(crate.metadata.generate(), indent=2, sort_keys=False, default=str)
-    fd, tmp = tempfile.mkstemp(prefix=".ro-crate-metadata.", suffix=".tmp", dir=output.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text + "\n")
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, output)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_text(text + "\n", output)
     return output

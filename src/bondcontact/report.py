@@ -33,7 +33,6 @@ import math
 import os
 import platform
 import re
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
@@ -339,21 +338,9 @@ def render(frame: str | os.PathLike, sections: Sequence[Section], output: str | 
     rst = env.get_template(frame.name).render(**context, sections=rendered, registry=registry, data=data,
                                                active={s.key for s in sections})
     page = to_html(rst, stylesheets, source_path=str(frame))
-    return _write_atomic(Path(output), page)
+    from .dataset import write_text
 
-
-def _write_atomic(path: Path, text: str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_text(page, output)
 
 
 _EXTERNAL = re.compile(r"""<(?:img|script|link|iframe|source|video|audio)\b[^>]*?\b(?:src|href)\s*=\s*["']([^"']+)""",

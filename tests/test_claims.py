@@ -10,8 +10,8 @@ import xarray as xr
 
 from bondcontact.analytical import equal_sphere_forces
 from bondcontact.studies.claims import (PAPER_CLAIMS, PRIMARY, claim_rows, fit_rows, reading_rows, readings,
-                                        reference_rows, robustness_dataset, robustness_rows, to_markdown,
-                                        write_claims, write_robustness)
+                                        reference_rows, to_markdown, write_claims)
+from bondcontact.studies.claims_robustness import robustness_dataset, robustness_rows, write_robustness
 
 CASE = dict(particle_radius=7.5e-3, particle_modulus=6e10, gap_ratio=0.07, overlap_ratio=0.04, poisson=0.25)
 LAMS = np.array(sorted({c.bond_radius_ratio for c in PAPER_CLAIMS}))

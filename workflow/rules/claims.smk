@@ -35,7 +35,7 @@ rule claims:
 
 rule claims_robustness:
     input:
-        code=code_of("studies.claims", "studies.sweep", "studies.fe_dataset"),
+        code=code_of("studies.claims_robustness", "studies.sweep", "studies.fe_dataset"),
     output:
         dataset=report(
             "results/datasets/claims_robustness.nc",
@@ -64,7 +64,7 @@ rule claims_robustness:
 rule claims_robustness_table:
     input:
         dataset=rules.claims_robustness.output.dataset,
-        code=code_of("studies.claims"),
+        code=code_of("studies.claims_robustness"),
     output:
         csv=report(
             "results/tables/claims_robustness.csv",

@@ -5,7 +5,7 @@ sys.stderr = open(snakemake.log[0], "w")
 
 from bondcontact.output.dataset import write_netcdf
 from bondcontact.output.provenance import attach_provenance
-from bondcontact.studies.claims import robustness_study
+from bondcontact.studies.claims_robustness import robustness_study
 
 p = snakemake.params
 r = p.robustness

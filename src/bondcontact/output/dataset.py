@@ -9,6 +9,7 @@ and :data:`bondcontact.analytical.MODELS`).
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from contextlib import contextmanager
@@ -21,7 +22,8 @@ import xarray as xr
 from ..case import PARAMETERS, ParameterError, check
 
 __all__ = ["CONVENTIONS", "QUANTITIES", "PAPER_FORCE_COMMENT", "parameter_attrs", "set_cf_attrs", "missing_cf_attrs",
-           "atomic_path", "netcdf_encoding", "check_cf", "write_netcdf", "write_text", "write_csv"]
+           "atomic_path", "netcdf_encoding", "check_cf", "write_netcdf", "write_text", "write_csv", "csv_text",
+           "markdown_cell", "markdown_table"]
 
 #: the CF version every netCDF file of the project follows (its ``Conventions`` attribute); tests/test_outside_tools.py
 #: runs the IOOS compliance checker for this version on every file the smoke workflow writes.
@@ -154,13 +156,43 @@ def write_text(text: str, path: str | os.PathLike) -> Path:
     return Path(path)
 
 
-def write_csv(rows: Sequence[Mapping], path: str | os.PathLike, digits: int = 10) -> Path:
-    """Write ``rows`` (dicts with the same keys) as CSV atomically; floats with ``digits`` significant digits."""
+def csv_text(rows: Sequence[Mapping], digits: int = 10, nan: str | None = None) -> str:
+    """``rows`` (dicts with the same keys) as CSV text: floats with ``digits`` significant digits, NaN as ``nan``
+    if given (else as the float format writes it, ``nan``)."""
     import csv
     import io
+
+    def cell(v):
+        if not isinstance(v, float):
+            return v
+        return nan if nan is not None and math.isnan(v) else f"{v:.{digits}g}"
 
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
-    writer.writerows({k: (f"{v:.{digits}g}" if isinstance(v, float) else v) for k, v in row.items()} for row in rows)
-    return write_text(buffer.getvalue(), path)
+    writer.writerows({k: cell(v) for k, v in row.items()} for row in rows)
+    return buffer.getvalue()
+
+
+def write_csv(rows: Sequence[Mapping], path: str | os.PathLike, digits: int = 10, nan: str | None = None) -> Path:
+    """Write ``rows`` as CSV (:func:`csv_text`) atomically."""
+    return write_text(csv_text(rows, digits, nan), path)
+
+
+def markdown_cell(value, fmt: str = "{:.4g}") -> str:
+    """One Markdown table cell: ``yes``/``no`` for a bool, ``–`` for NaN, ``fmt`` for another float, else ``str``."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return "–" if math.isnan(value) else fmt.format(value)
+    return str(value)
+
+
+def markdown_table(rows: Sequence[Mapping], columns: Sequence[str] | None = None, fmt: Mapping | None = None,
+                   default: str = "{:.4g}") -> list[str]:
+    """The lines of a Markdown table of ``rows`` (dicts): ``columns`` (default: the first row's keys), each float
+    formatted by ``fmt[column]`` or ``default`` (:func:`markdown_cell`)."""
+    columns = list(rows[0]) if columns is None else list(columns)
+    fmt = fmt or {}
+    return ["| " + " | ".join(columns) + " |", "|" + "|".join("---" for _ in columns) + "|",
+            *("| " + " | ".join(markdown_cell(row[c], fmt.get(c, default)) for c in columns) + " |" for row in rows)]

@@ -211,17 +211,6 @@ def cost_ratios(best: Sequence[dict], targets: Sequence[float] = TARGETS) -> lis
     return out
 
 
-def _csv(rows: Sequence[dict]) -> str:
-    import csv
-    import io
-
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows({k: (f"{v:.8g}" if isinstance(v, float) else v) for k, v in row.items()} for row in rows)
-    return buffer.getvalue()
-
-
 def to_markdown(rows, references, best, ratios) -> str:
     def table(items, cols, fmt):
         lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
@@ -258,9 +247,9 @@ def to_markdown(rows, references, best, ratios) -> str:
 
 def write_study(rows, references, csv_path, summary_path, md_path) -> None:
     """The level table, the cheapest-setting table and a Markdown summary, each written atomically."""
-    from ..output.dataset import write_text
+    from ..output.dataset import write_csv, write_text
 
     best = summary(rows)
-    write_text(_csv(rows), csv_path)
-    write_text(_csv(best), summary_path)
+    write_csv(rows, csv_path, digits=8)
+    write_csv(best, summary_path, digits=8)
     write_text(to_markdown(rows, references, best, cost_ratios(best)), md_path)

@@ -40,7 +40,7 @@ out (diagnostics, not models to adopt): the particle-stiffness factor
 the FE force.  Each is fitted to the three primary claims (Rb/Rp = 1, 0.6,
 0.2) by least squares, on the magnitudes or on the signed differences.
 
-:func:`robustness_rows` asks whether any gap Lc/Rp or Poisson's ratio of a
+:mod:`bondcontact.studies.claims_robustness` asks whether any gap Lc/Rp or Poisson's ratio of a
 small FE grid brings the alpha = 4 models within reach of the claims.
 """
 
@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,10 +57,11 @@ from scipy.optimize import minimize_scalar
 
 from ..analytical import (equal_sphere_forces, interface_stiffness, parallel_bond_stiffness,
                           unbonded_stiffness)
+from ..output.dataset import markdown_table, write_csv, write_text
 
 __all__ = ["Claim", "PAPER_CLAIMS", "PRIMARY", "Reading", "readings", "claim_rows", "reading_rows", "fit_rows",
-           "reference_rows", "robustness_study", "robustness_rows", "to_markdown", "robustness_markdown", "write_claims",
-           "write_robustness", "robustness_dataset"]
+           "reference_rows", "to_markdown", "write_claims", "fe_forces", "reading_forces", "lam_key", "signed_pct",
+           "with_case_scalars"]
 
 
 @dataclass(frozen=True)
@@ -134,7 +135,7 @@ def _case_scalars(ds: xr.Dataset) -> dict:
     return {k: float(ds[k]) for k in ("particle_radius", "particle_modulus", "gap_ratio", "overlap_ratio", "poisson")}
 
 
-def _fe(ds: xr.Dataset, lams, modulus_ratio: float, section: str) -> np.ndarray:
+def fe_forces(ds: xr.Dataset, lams, modulus_ratio: float, section: str) -> np.ndarray:
     """The FE force (N) at each of ``lams``, or a KeyError naming what the dataset lacks."""
     for name, values in (("bond_radius_ratio", lams), ("modulus_ratio", [modulus_ratio]),
                          ("loaded_section", [section])):
@@ -149,7 +150,7 @@ def _fe(ds: xr.Dataset, lams, modulus_ratio: float, section: str) -> np.ndarray:
 
 def _analytical(ds: xr.Dataset, model: str, lams, modulus_ratio: float, alpha: float) -> np.ndarray:
     """The analytical force (N) of ``model`` at each of ``lams`` for the case of ``ds``."""
-    scalars = ds.attrs.get("_claims_scalars") or _case_scalars(ds)  # a fit calls this often: see _with_scalars
+    scalars = ds.attrs.get("_claims_scalars") or _case_scalars(ds)  # a fit calls this often: see with_case_scalars
     R, E = scalars["particle_radius"], scalars["particle_modulus"]
     lam, Eb, h = np.asarray(lams, dtype=float), E / modulus_ratio, scalars["overlap_ratio"] * R
     if model == "pc":
@@ -164,14 +165,14 @@ def _analytical(ds: xr.Dataset, model: str, lams, modulus_ratio: float, alpha: f
     return np.asarray(K, dtype=float) * h
 
 
-def _with_scalars(ds: xr.Dataset) -> xr.Dataset:
+def with_case_scalars(ds: xr.Dataset) -> xr.Dataset:
     """``ds`` (a shallow copy) carrying its case scalars as floats, so repeated evaluations skip xarray."""
     out = ds.copy()
     out.attrs["_claims_scalars"] = _case_scalars(ds)
     return out
 
 
-def _forces(ds, reading: Reading, lams, modulus_ratio, alpha, fe_factor=None, fe=None):
+def reading_forces(ds, reading: Reading, lams, modulus_ratio, alpha, fe_factor=None, fe=None):
     """(compared, reference, denominator) forces in N at each of ``lams`` under ``reading``.
 
     ``fe_factor`` overrides the reading's; ``fe`` (the FE forces at ``lams``)
@@ -183,12 +184,13 @@ def _forces(ds, reading: Reading, lams, modulus_ratio, alpha, fe_factor=None, fe
         ref = _analytical(ds, "pkn", lams, modulus_ratio, alpha) * scale
     else:
         factor = reading.fe_factor if fe_factor is None else fe_factor
-        ref = (_fe(ds, lams, modulus_ratio, reading.loaded_section) if fe is None else fe) * factor
+        ref = (fe_forces(ds, lams, modulus_ratio, reading.loaded_section) if fe is None else fe) * factor
     den = model if reading.denominator == reading.compared else ref
     return model, ref, den
 
 
-def _signed_pct(model, ref, den) -> np.ndarray:
+def signed_pct(model, ref, den) -> np.ndarray:
+    """The signed difference (model - reference) / denominator in %."""
     return 100.0 * (np.asarray(model) - np.asarray(ref)) / np.asarray(den)
 
 
@@ -198,15 +200,15 @@ def _signed_pct(model, ref, den) -> np.ndarray:
 
 def claim_rows(ds: xr.Dataset, tolerance_pp: float = 2.0, modulus_ratios: Sequence[float] = (2.0,)) -> list[dict]:
     """One row per Ep/Eb, claim and reading: the signed and unsigned difference and both verdicts."""
-    ds = _with_scalars(ds)
+    ds = with_case_scalars(ds)
     alpha = float(ds["alpha"])
     scale = float(ds["particle_modulus"]) * float(ds["particle_radius"]) ** 2
     lams = [c.bond_radius_ratio for c in PAPER_CLAIMS]
     rows = []
     for mr in modulus_ratios:
         for reading in readings([str(s) for s in ds["loaded_section"].values]):
-            model, ref, den = _forces(ds, reading, lams, mr, alpha)
-            signed = _signed_pct(model, ref, den)
+            model, ref, den = reading_forces(ds, reading, lams, mr, alpha)
+            signed = signed_pct(model, ref, den)
             for claim, m, r, d in zip(PAPER_CLAIMS, model, ref, signed):
                 rows.append({
                     "modulus_ratio": float(mr), "bond_radius_ratio": claim.bond_radius_ratio,
@@ -224,7 +226,8 @@ def claim_rows(ds: xr.Dataset, tolerance_pp: float = 2.0, modulus_ratios: Sequen
     return rows
 
 
-def _lam_key(lam: float) -> str:
+def lam_key(lam: float) -> str:
+    """The column-name suffix of a bond radius ratio: 0.6 -> ``Rb0.6``."""
     return f"Rb{lam:g}"
 
 
@@ -241,7 +244,7 @@ def reading_rows(rows: list[dict]) -> list[dict]:
         k = tuple(r[c] for c in keys)
         row = out.setdefault(k, {**dict(zip(keys, k)), "primary_reproduced": 0, "primary_reproduced_signed": 0,
                                  "max_deviation_pp": 0.0, "small_bonds_reproduced": 0})
-        row[f"signed_difference_pct_{_lam_key(r['bond_radius_ratio'])}"] = r["signed_difference_pct"]
+        row[f"signed_difference_pct_{lam_key(r['bond_radius_ratio'])}"] = r["signed_difference_pct"]
         if r["bond_radius_ratio"] in [c.bond_radius_ratio for c in PRIMARY]:
             row["primary_reproduced"] += r["reproduced"]
             row["primary_reproduced_signed"] += r["reproduced_signed"]
@@ -271,7 +274,7 @@ def fit_rows(ds: xr.Dataset, tolerance_pp: float = 2.0, modulus_ratios: Sequence
     claims; the differences at Rb/Rp = 0.1 and 0.05 show whether "Rb/Rp < 0.2
     ... about 40 %" then holds.
     """
-    ds = _with_scalars(ds)
+    ds = with_case_scalars(ds)
     alpha0 = float(ds["alpha"])
     lams = [c.bond_radius_ratio for c in PAPER_CLAIMS]
     primary = np.array([c.bond_radius_ratio in [p.bond_radius_ratio for p in PRIMARY] for c in PAPER_CLAIMS])
@@ -280,15 +283,15 @@ def fit_rows(ds: xr.Dataset, tolerance_pp: float = 2.0, modulus_ratios: Sequence
     for mr, parameter, model, section, signs in itertools.product(
             modulus_ratios, ("alpha", "fe_factor"), ANALYTICAL_MODELS, [str(s) for s in ds["loaded_section"].values],
             ("magnitude", "signed")):
-        fe = _fe(ds, lams, mr, section)
+        fe = fe_forces(ds, lams, mr, section)
         base = _analytical(ds, model, lams, mr, alpha0)
         for denominator in ("fe", model):
             reading = Reading(model, denominator, section)
 
             def differences(x):
                 if parameter == "alpha":
-                    return _signed_pct(*_forces(ds, reading, lams, mr, x, fe=fe))
-                return _signed_pct(base, x * fe, base if denominator == model else x * fe)
+                    return signed_pct(*reading_forces(ds, reading, lams, mr, x, fe=fe))
+                return signed_pct(base, x * fe, base if denominator == model else x * fe)
 
             def rms(log_x):
                 d = differences(math.exp(log_x))
@@ -303,7 +306,7 @@ def fit_rows(ds: xr.Dataset, tolerance_pp: float = 2.0, modulus_ratios: Sequence
                 "modulus_ratio": float(mr), "parameter": parameter, "signs": signs, "model": model,
                 "denominator": denominator, "loaded_section": section, "best_value": best,
                 "rms_residual_pp": float(np.sqrt(np.mean(deviation**2))), "max_deviation_pp": float(deviation.max()),
-                **{f"signed_difference_pct_{_lam_key(lam)}": float(d) for lam, d in zip(lams, at_best)},
+                **{f"signed_difference_pct_{lam_key(lam)}": float(d) for lam, d in zip(lams, at_best)},
                 "same_sign": bool(np.all(at_best[primary] > 0) or np.all(at_best[primary] < 0)),
                 "all_three_within_tolerance": bool(np.all(deviation <= tolerance_pp)),
             })
@@ -327,116 +330,7 @@ def reference_rows(ds: xr.Dataset) -> list[dict]:
 
 
 # --------------------------------------------------------------------------------------------------------------
-# robustness over the gap and Poisson's ratio
-
-
-def robustness_dataset(batches: Sequence[xr.Dataset]) -> xr.Dataset:
-    """FE datasets (one merged batch each) of several gaps and Poisson's ratios, stacked.
-
-    Each batch holds one Ep/Eb, one loaded section and the claim's Rb/Rp; the
-    result has the dimensions ``gap_ratio`` and ``poisson`` beside them.
-    """
-    by_case = {}
-    for b in batches:
-        key = (float(b["gap_ratio"]), float(b["poisson"]))
-        if key in by_case:
-            raise ValueError(f"two robustness batches for Lc/Rp = {key[0]:g}, nu = {key[1]:g}")
-        by_case[key] = b
-    gaps, nus = sorted({k[0] for k in by_case}), sorted({k[1] for k in by_case})
-    missing = [(g, n) for g in gaps for n in nus if (g, n) not in by_case]
-    if missing:
-        raise ValueError(f"the robustness grid lacks (Lc/Rp, nu) = {missing}")
-    rows = [xr.concat([by_case[(g, n)].drop_vars(["gap_ratio", "poisson", "poisson_bond"]) for n in nus],
-                      dim=xr.DataArray(nus, dims="poisson", name="poisson")) for g in gaps]
-    ds = xr.concat(rows, dim=xr.DataArray(gaps, dims="gap_ratio", name="gap_ratio"), combine_attrs="drop_conflicts")
-    ds["gap_ratio"].attrs.update(long_name="gap between the sphere surfaces on the axis over particle radius, Lc/Rp",
-                                 units="1")
-    ds["poisson"].attrs.update(long_name="Poisson's ratio of the particles and the bond", units="1")
-    ds.attrs["title"] = "FE normal force over a grid of gaps and Poisson's ratios (robustness of the claim check)"
-    return ds
-
-
-def robustness_study(case: Mapping, gap_ratios: Sequence[float], poissons: Sequence[float], *,
-                     modulus_ratio: float = 2.0, loaded_section: str = "free", rtol: float = 1e-3, alpha: float = 4.0,
-                     log=None) -> xr.Dataset:
-    """FE at the primary claims' Rb/Rp for every gap Lc/Rp and Poisson's ratio nu (particles and bond) of the grid.
-
-    ``case`` holds the other scalars of :class:`~bondcontact.case.BondedPair`
-    (``particle_radius``, ``particle_modulus``, ``overlap_ratio``); each point is
-    one :func:`bondcontact.studies.sweep.fe_batch` with the analytical models
-    added (:func:`bondcontact.studies.fe_dataset.merge`).
-    """
-    from .fe_dataset import merge
-    from .sweep import fe_batch
-
-    fixed = {k: v for k, v in case.items() if k not in ("gap_ratio", "poisson", "poisson_bond")}
-    batches = []
-    for gap, nu in itertools.product(gap_ratios, poissons):
-        batch = fe_batch(modulus_ratio, [c.bond_radius_ratio for c in PRIMARY],
-                         {**fixed, "gap_ratio": gap, "poisson": nu, "poisson_bond": nu},
-                         loaded_section=loaded_section, rtol=rtol)
-        batches.append(merge([batch], alpha=alpha))  # with the analytical models at the same points
-        if log is not None:
-            print(f"Lc/Rp = {gap:g}, nu = {nu:g}: F/(Ep Rp^2) = {batches[-1]['force_normalised_fe'].values.ravel()}",
-                  file=log, flush=True)
-    return robustness_dataset(batches)
-
-
-def robustness_rows(ds: xr.Dataset, tolerance_pp: float = 2.0) -> list[dict]:
-    """Per (Lc/Rp, nu) of :func:`robustness_dataset`: the alpha = 4 readings' closest approach to the claims.
-
-    Readings are every :class:`Reading` with an FE force (fe_factor 1); the
-    row gives the FE force at each primary Rb/Rp, the reading with the smallest
-    largest deviation and its signed differences, and how many readings
-    reproduce all three claims (in magnitude, and with their sign).
-    """
-    rows = []
-    lams = [c.bond_radius_ratio for c in PRIMARY]
-    paper = np.array([c.difference_pct for c in PRIMARY])
-    for gap, nu in itertools.product(ds["gap_ratio"].values, ds["poisson"].values):
-        point = ds.sel(gap_ratio=gap, poisson=nu)
-        point = _with_scalars(point.assign_coords(gap_ratio=float(gap), poisson=float(nu)))
-        alpha = float(point["alpha"])
-        scale = float(point["particle_modulus"]) * float(point["particle_radius"]) ** 2
-        mr = float(point["modulus_ratio"].values[0])
-        sections = [str(s) for s in point["loaded_section"].values]
-        tried = [r for r in readings(sections) if r.reference == "fe" and r.fe_factor == 1.0]
-        results = []
-        for reading in tried:
-            d = _signed_pct(*_forces(point, reading, lams, mr, alpha))
-            results.append((float(np.max(np.abs(np.abs(d) - paper))), float(np.max(np.abs(d - paper))), reading, d))
-        best = min(results, key=lambda t: t[0])
-        fe = _fe(point, lams, mr, sections[0])
-        rows.append({
-            "gap_ratio": float(gap), "poisson": float(nu), "modulus_ratio": mr, "loaded_section": sections[0],
-            **{f"fe_force_normalised_{_lam_key(lam)}": f / scale for lam, f in zip(lams, fe)},
-            "readings_tried": len(results),
-            "readings_reproducing_all_three": sum(t[0] <= tolerance_pp for t in results),
-            "readings_reproducing_all_three_signed": sum(t[1] <= tolerance_pp for t in results),
-            "closest_reading": best[2].label(), "closest_max_deviation_pp": best[0],
-            **{f"closest_signed_difference_pct_{_lam_key(lam)}": float(d) for lam, d in zip(lams, best[3])},
-        })
-    return rows
-
-
-# --------------------------------------------------------------------------------------------------------------
 # Markdown and files
-
-
-def _cell(value, fmt: str = "{:.4g}") -> str:
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return "–" if math.isnan(value) else fmt.format(value)
-    return str(value)
-
-
-def _table(rows: list[dict], columns: list[str], fmt: dict | None = None) -> list[str]:
-    fmt = fmt or {}
-    lines = ["| " + " | ".join(columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
-    for row in rows:
-        lines.append("| " + " | ".join(_cell(row[c], fmt.get(c, "{:.4g}")) for c in columns) + " |")
-    return lines
 
 
 def _closest(readings_: list[dict]) -> dict:
@@ -446,7 +340,7 @@ def _closest(readings_: list[dict]) -> dict:
 def to_markdown(rows: list[dict], fits: list[dict], references: list[dict], tolerance_pp: float = 2.0) -> str:
     """The readings table per Ep/Eb, the fits and the reference curves, with the verdicts computed from them."""
     pivot = reading_rows(rows)
-    lam_cols = [f"signed_difference_pct_{_lam_key(c.bond_radius_ratio)}" for c in PAPER_CLAIMS]
+    lam_cols = [f"signed_difference_pct_{lam_key(c.bond_radius_ratio)}" for c in PAPER_CLAIMS]
     pct = {c: "{:+.1f}" for c in lam_cols} | {"max_deviation_pp": "{:.1f}", "fe_factor": "{:g}"}
     out = [
         "# The paper's FE-versus-analytical claim (Sect. 4.2) under every reading tried",
@@ -477,12 +371,12 @@ def to_markdown(rows: list[dict], fits: list[dict], references: list[dict], tole
             + f" against {', '.join(f'{c.difference_pct:g} %' for c in PRIMARY)} (largest deviation "
             f"{closest['max_deviation_pp']:.1f} pp).",
             "",
-            *_table(these, ["model", "denominator", "loaded_section", "analytical_overlap", "fe_factor", *lam_cols,
-                            "primary_reproduced", "primary_reproduced_signed", "small_bonds_reproduced",
-                            "max_deviation_pp"], pct),
+            *markdown_table(these, ["model", "denominator", "loaded_section", "analytical_overlap", "fe_factor",
+                                    *lam_cols, "primary_reproduced", "primary_reproduced_signed",
+                                    "small_bonds_reproduced", "max_deviation_pp"], pct),
             "",
         ]
-    fit_cols = [f"signed_difference_pct_{_lam_key(c.bond_radius_ratio)}" for c in PAPER_CLAIMS]
+    fit_cols = [f"signed_difference_pct_{lam_key(c.bond_radius_ratio)}" for c in PAPER_CLAIMS]
     out += [
         "## Diagnostic: one constant fitted to the three numbers",
         "",
@@ -491,76 +385,30 @@ def to_markdown(rows: list[dict], fits: list[dict], references: list[dict], tole
         "(model above FE). Least squares on Rb/Rp = 1, 0.6, 0.2; the columns at 0.1 and 0.05 are what the fit then "
         "gives there (the paper: about 40 %). Signed differences, in %.",
         "",
-        *_table(fits, ["modulus_ratio", "parameter", "signs", "model", "denominator", "loaded_section", "best_value",
-                       "rms_residual_pp", "max_deviation_pp", *fit_cols, "same_sign", "all_three_within_tolerance"],
-                {"best_value": "{:.3g}", "rms_residual_pp": "{:.2f}", "max_deviation_pp": "{:.2f}",
-                 "modulus_ratio": "{:g}", **{c: "{:+.1f}" for c in fit_cols}}),
+        *markdown_table(fits, ["modulus_ratio", "parameter", "signs", "model", "denominator", "loaded_section",
+                               "best_value", "rms_residual_pp", "max_deviation_pp", *fit_cols, "same_sign",
+                               "all_three_within_tolerance"],
+                        {"best_value": "{:.3g}", "rms_residual_pp": "{:.2f}", "max_deviation_pp": "{:.2f}",
+                         "modulus_ratio": "{:g}", **{c: "{:+.1f}" for c in fit_cols}}),
         "",
         "## Reference curves against FE (not from the paper)",
         "",
         "model / FE − 1 in %, at every FE point. `neck` is the rigid-punch constriction estimate; it matches FE "
         "in the small-neck limit only.",
         "",
-        *_table(references, list(references[0]), {"modulus_ratio": "{:g}", "bond_radius_ratio": "{:g}",
+        *markdown_table(references, list(references[0]), {"modulus_ratio": "{:g}", "bond_radius_ratio": "{:g}",
                                                   **{k: "{:+.1f}" for k in references[0] if k.endswith("_pct")}}),
     ]
     return "\n".join(out) + "\n"
 
 
-def robustness_markdown(rows: list[dict], tolerance_pp: float = 2.0) -> str:
-    n_any = sum(r["readings_reproducing_all_three"] > 0 for r in rows)
-    best = min(rows, key=lambda r: r["closest_max_deviation_pp"])
-    lam_cols = [k for k in rows[0] if k.startswith("closest_signed_difference")]
-    fe_cols = [k for k in rows[0] if k.startswith("fe_force_normalised")]
-    out = [
-        "# Robustness of the verdict: gap and Poisson's ratio (alpha = 4)",
-        "",
-        f"FE (axisymmetric, loaded section {rows[0]['loaded_section']}) at Ep/Eb = {rows[0]['modulus_ratio']:g} on "
-        f"a grid of Lc/Rp and nu (particles and bond); each of the {rows[0]['readings_tried']} alpha = 4 readings "
-        f"with an FE force is checked against 5.5 / 11 / 40 % at Rb/Rp = 1 / 0.6 / 0.2, ±{tolerance_pp:g} pp.",
-        "",
-        f"Grid points where some reading reproduces all three numbers: **{n_any} of {len(rows)}**. Closest "
-        f"approach: Lc/Rp = {best['gap_ratio']:g}, nu = {best['poisson']:g}, {best['closest_reading']}, largest "
-        f"deviation {best['closest_max_deviation_pp']:.1f} pp.",
-        "",
-        *_table(rows, ["gap_ratio", "poisson", *fe_cols, "readings_reproducing_all_three",
-                       "readings_reproducing_all_three_signed", "closest_reading", "closest_max_deviation_pp",
-                       *lam_cols],
-                {"gap_ratio": "{:g}", "poisson": "{:g}", "closest_max_deviation_pp": "{:.1f}",
-                 **{c: "{:+.1f}" for c in lam_cols}, **{c: "{:.4g}" for c in fe_cols}}),
-    ]
-    return "\n".join(out) + "\n"
-
-
-def _csv(table: list[dict]) -> str:
-    import csv
-    import io
-
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(table[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()} for row in table)
-    return buffer.getvalue()
-
-
 def write_claims(ds: xr.Dataset, csv_path, readings_path, fits_path, references_path, md_path,
                  tolerance_pp: float = 2.0, modulus_ratios: Sequence[float] = (2.0,)) -> None:
     """Write the claim rows, the readings pivot, the fits and the reference curves (CSV) and all as Markdown."""
-    from ..output.dataset import write_text
-
     rows = claim_rows(ds, tolerance_pp, modulus_ratios)
     fits = fit_rows(ds, tolerance_pp, modulus_ratios)
     references = reference_rows(ds)
     for path, table in ((csv_path, rows), (readings_path, reading_rows(rows)), (fits_path, fits),
                         (references_path, references)):
-        write_text(_csv(table), path)
+        write_csv(table, path)
     write_text(to_markdown(rows, fits, references, tolerance_pp), md_path)
-
-
-def write_robustness(ds: xr.Dataset, csv_path, md_path, tolerance_pp: float = 2.0) -> list[dict]:
-    from ..output.dataset import write_text
-
-    rows = robustness_rows(ds, tolerance_pp)
-    write_text(_csv(rows), csv_path)
-    write_text(robustness_markdown(rows, tolerance_pp), md_path)
-    return rows

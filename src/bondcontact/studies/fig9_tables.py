@@ -159,17 +159,10 @@ def cylinder_limit_rows(case: BondedPair, overlap_ratio: float = 0.04) -> list[d
              "relative_difference_pct": 100.0 * (F / linear - 1.0)} for law, F in forces.items()]
 
 
-def _cell(value) -> str:
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return "–" if math.isnan(value) else f"{value:.4g}"
-    return str(value)
-
-
 def _md_table(rows: list[dict]) -> list[str]:
-    return ["| " + " | ".join(rows[0]) + " |", "|" + "|".join("---" for _ in rows[0]) + "|",
-            *("| " + " | ".join(_cell(v) for v in row.values()) + " |" for row in rows)]
+    from ..output.dataset import markdown_table
+
+    return markdown_table(rows)
 
 
 def nonlinearity_markdown(ds, rows: list[dict], at: float = 0.04) -> str:

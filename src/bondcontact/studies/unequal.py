@@ -32,8 +32,6 @@ lateral matrix.  The paper has no equation for these loads.
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from collections.abc import Mapping, Sequence
 
@@ -44,7 +42,8 @@ from scipy.optimize import brentq
 from ..analytical import MODELS, pair_forces, particle_stiffness, rod_compliance, rod_stiffness
 from ..case import BondedPair
 from ..fem.models import solve_case
-from ..output.dataset import PAPER, QUANTITIES, parameter_attrs, set_cf_attrs, write_text
+from ..output.dataset import (PAPER, QUANTITIES, markdown_table, parameter_attrs, set_cf_attrs, write_csv,
+                              write_text)
 from ..quantities import force_quantities
 from .sweep import FE_VARIABLES, CaseFailed, diagnostics
 
@@ -325,29 +324,15 @@ def summary_rows(rows: Sequence[dict]) -> list[dict]:
 
 
 def _markdown(table: Sequence[dict]) -> str:
-    cols = list(table[0])
-    lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
-    lines += ["| " + " | ".join(f"{r[c]:.4g}" if isinstance(r[c], float) else str(r[c]) for c in cols) + " |"
-              for r in table]
-    return "\n".join(lines) + "\n"
-
-
-def _csv(table: Sequence[dict]) -> str:
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(table[0]), lineterminator="\n")
-    writer.writeheader()
-    for r in table:
-        writer.writerow({k: ("" if isinstance(v, float) and math.isnan(v) else f"{v:.6g}" if isinstance(v, float)
-                             else v) for k, v in r.items()})
-    return buffer.getvalue()
+    return "\n".join(markdown_table(table)) + "\n"
 
 
 def write_rule_tables(ds: xr.Dataset, csv_path, summary_csv_path, md_path) -> list[dict]:
     """Write every row (CSV), the per-pair summary (CSV) and both as Markdown; return the rows."""
     rows = rule_rows(ds)
     summary = summary_rows(rows)
-    write_text(_csv(rows), csv_path)
-    write_text(_csv(summary), summary_csv_path)
+    write_csv(rows, csv_path, digits=6, nan="")
+    write_csv(summary, summary_csv_path, digits=6, nan="")
     legend = "\n".join(f"- `{k}`: {v}" for k, v in SUMMARY_COLUMNS.items())
     write_text("# Unequal pairs: the paper's rules against FE\n\n"
                f"Per pair, ranges over lambda = {', '.join(f'{x:g}' for x in ds['bond_radius_ratio'].values)} "

@@ -40,8 +40,9 @@ smoke: setup
 	$(BIN)/python ci/unlock_stale.py results/smoke-run
 	$(SNAKEMAKE) --configfile config/smoke.yaml --directory results/smoke-run --snakefile Snakefile
 
+# Two pytest-xdist workers on CI's 2 cores; the workflow tests share one worker (tests/conftest.py).
 test: setup
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(CORES) --dist loadgroup
 
 # Issue 13's cost goals, each beside its target (before/after where the old code can be rebuilt): minutes.
 bench: setup

@@ -11,6 +11,7 @@
 The browser test of the reproduction report is in tests/test_report_browser.py.
 """
 
+import contextlib
 import io
 import json
 import re
@@ -155,6 +156,33 @@ def seed_validator_cache(cache: Path) -> str:
     return url
 
 
+@contextlib.contextmanager
+def prepared_sparql_queries():
+    """rdflib parses and translates a SPARQL query string anew on every ``Graph.query``; pyshacl runs each of the
+    profiles' SPARQL constraints once per focus node, so parsing took 88 s of 138 s of validating the smoke crate
+    (cProfile, 2,619 parses of a few distinct strings). Within this block each distinct query is prepared once,
+    as rdflib's own ``prepareQuery`` does for reuse with other bindings, and evaluated as before. With and
+    without it the two profiles report the same issues (checked when it was written: 1 and 8 issues, equal)."""
+    from rdflib.plugins.sparql import processor
+
+    original = processor.SPARQLProcessor.query
+    prepared: dict = {}
+
+    def query(self, strOrQuery, initBindings=None, initNs=None, base=None, DEBUG=False):  # noqa: N803 (rdflib's names)
+        if isinstance(strOrQuery, str):
+            key = (strOrQuery, base, tuple(sorted((initNs or {}).items(), key=lambda kv: kv[0])))
+            if key not in prepared:
+                prepared[key] = processor.translateQuery(processor.parseQuery(strOrQuery), base, initNs)
+            strOrQuery = prepared[key]
+        return original(self, strOrQuery, initBindings, initNs, base, DEBUG)
+
+    processor.SPARQLProcessor.query = query
+    try:
+        yield
+    finally:
+        processor.SPARQLProcessor.query = original
+
+
 def validate_crate(crate: Path, cache: Path, profile: str, skip: tuple = ()) -> list[tuple[str, str, str]]:
     """``(severity, check id, message)`` of every REQUIRED and RECOMMENDED issue roc-validator finds, offline."""
     from rocrate_validator import services
@@ -163,7 +191,8 @@ def validate_crate(crate: Path, cache: Path, profile: str, skip: tuple = ()) -> 
     settings = services.ValidationSettings(rocrate_uri=str(crate), profile_identifier=profile,
                                            requirement_severity="RECOMMENDED", skip_checks=list(skip) or None,
                                            offline=True, cache_path=str(cache))
-    result = services.validate(settings)
+    with prepared_sparql_queries():
+        result = services.validate(settings)
     return sorted({(i.severity.name, i.check.identifier, i.message or "")
                    for i in result.get_issues(min_severity=Severity.RECOMMENDED)})
 

@@ -1,7 +1,5 @@
 """The smoke workflow end to end in a temporary directory: the dataset's values, attributes and figures."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,24 +10,23 @@ import yaml
 from bondcontact import analytical as an
 from bondcontact.output.dataset import missing_cf_attrs
 from bondcontact.output.provenance import config_sha256
+from workflow_runs import clean_run
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.workflow
-def test_smoke_workflow(tmp_path):
-    configfile = REPO / "config" / "smoke.yaml"
-    run = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", "--snakefile", str(REPO / "Snakefile"),
-         "--directory", str(tmp_path), "--configfile", str(configfile)],
-        capture_output=True, text=True, timeout=600,
-    )
-    assert run.returncode == 0, run.stderr[-3000:]
+def test_smoke_workflow(tmp_path_factory):
+    # the session's one clean smoke run (tests/workflow_runs.py), which the report, crate and determinism
+    # tests read too: a run of its own here cost a third smoke run per `make test`
+    run = clean_run(tmp_path_factory)
+    configfile = run / "config.yaml"
+    assert configfile.read_text() == (REPO / "config" / "smoke.yaml").read_text()
     config = yaml.safe_load(configfile.read_text())
     case, analytical = config["case"], config["analytical"]
     grid = analytical["bond_radius_ratio_grid"]
 
-    with xr.open_dataset(tmp_path / "results" / "datasets" / "analytical.nc") as ds:
+    with xr.open_dataset(run / "results" / "datasets" / "analytical.nc") as ds:
         np.testing.assert_allclose(ds.modulus_ratio, analytical["modulus_ratios"])
         np.testing.assert_allclose(ds.bond_radius_ratio, np.linspace(grid["start"], grid["stop"], grid["num"]))
         forces = an.equal_sphere_forces(modulus_ratio=ds.modulus_ratio.values[:, None],
@@ -46,6 +43,6 @@ def test_smoke_workflow(tmp_path):
         assert ds.attrs["version_bondcontact"] and "analytical" in ds.attrs["command"]
 
     for ext in config["plot"]["formats"]:
-        figure = tmp_path / "results" / "figures" / f"fig6.{ext}"
+        figure = run / "results" / "figures" / f"fig6.{ext}"
         assert figure.stat().st_size > 1000, figure
-    assert (tmp_path / "logs" / "analytical.log").exists()
+    assert (run / "logs" / "analytical.log").exists()

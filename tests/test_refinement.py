@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from bondcontact.case import BondedPair, ParameterError
-from bondcontact.fem.refinement import (GCI_SAFETY_FACTOR, SAFETY_FACTOR, Budget, Estimate, conclude, estimate, refine,
-                                        richardson)
+from bondcontact.fem.refinement import (GCI_SAFETY_FACTOR, SAFETY_FACTOR, Budget, Estimate, conclude, estimate,
+                                        predicted_dofs, refine, refine_many, richardson)
 from bondcontact.fem.result import ConvergenceError, Level
 
 
@@ -200,6 +200,19 @@ def test_dof_budget_stops_before_a_level_predicted_to_exceed_it():
     ladder = FakeLadder(lambda s: 1 + 0.1 * s)
     ref = refine(ladder, 1.0, 0.5, RTOL, Budget(max_dofs=1600))  # a prediction equal to the budget is allowed
     assert [lv.ndofs for lv in ref.levels] == [100, 400, 1600] and ref.limit.startswith("max_dofs=1600")
+
+
+def test_dof_budget_stops_after_the_first_level_too():
+    # after one level of 100 dofs the second is predicted at 100 / 0.5^2 = 400 (the least a 2D mesh refined by 0.5
+    # grows; FakeLadder grows x4): a budget of 399 stops the ladder there instead of solving a level past it.
+    ladder = FakeLadder(lambda s: 1 + 0.1 * s)
+    ref = refine(ladder, 1.0, 0.5, RTOL, Budget(max_dofs=399))
+    assert ladder.scales == [1.0] and not ref.converged
+    assert ref.limit == "max_dofs=399 (the next level, mesh_scale 0.5, would have about 4e+02 dofs)"
+    many = refine_many(lambda s, keys: {k: FakeLadder(lambda s: 1 + 0.1 * s)(s) for k in keys}, ["a", "b"],
+                       1.0, 0.5, RTOL, Budget(max_dofs=399))
+    assert all(len(r.levels) == 1 and r.limit == ref.limit for r in many.values())
+    assert predicted_dofs([], 0.5) != predicted_dofs([], 0.5)  # nan: nothing to predict from
 
 
 @pytest.mark.parametrize("kwargs, name", [({"max_levels": 0}, "max_levels"), ({"max_dofs": True}, "max_dofs"),

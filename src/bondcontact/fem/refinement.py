@@ -19,7 +19,7 @@ the last difference.  The Grid Convergence Index (Roache 1998, safety factor
 second condition guards against an order observed on pre-asymptotic levels
 (at Rb/Rp = 0.6, Ep/Eb = 1e-3 the orders of successive triples were 3.4, 1.1,
 1.7, 2.2, and the first claimed 7.3e-4 where the truth was 1.6e-3).  It stops
-before a level predicted (from the growth between the last two) to exceed the
+before a level predicted (:func:`predicted_dofs`) to exceed the
 :class:`Budget`'s dofs, or after its levels; :func:`conclude` then raises
 :class:`~bondcontact.fem.result.ConvergenceError` naming the case, the error
 reached and the limit hit, unless the caller allows an unconverged answer.
@@ -35,7 +35,7 @@ from dataclasses import dataclass
 from .result import LOADS, STIFFNESS_UNITS, ConvergenceError, FEResult, Level, check_choice, stiffness_scale
 
 __all__ = ["SAFETY_FACTOR", "GCI_SAFETY_FACTOR", "Estimate", "estimate", "richardson", "Budget", "Refinement",
-           "refine", "refine_many", "conclude", "conclude_many"]
+           "refine", "refine_many", "conclude", "conclude_many", "predicted_dofs"]
 
 #: Factor on the Richardson distance (Roache's conservative value). On a panel of cases (lambda 0.05-1,
 #: Ep/Eb 0.2-5) the true error of the finest of three levels was at most 2.7 times the raw distance
@@ -148,6 +148,29 @@ class Refinement:
     rtol: float
 
 
+def predicted_dofs(levels: Sequence[Level], ratio: float) -> float:
+    """The dofs the next level of a ladder refined by ``ratio`` is expected to have (nan before the first).
+
+    From two levels on, the growth between the last two continues (``n[-1]**2 / n[-2]``); after one level,
+    the least growth a mesh refined by ``ratio`` has, ``ratio**-2`` (a 2D mesh whose sizes all scale with the
+    mesh scale; a 3D mesh grows faster), so the first prediction never overstates what a 2D level costs.
+    """
+    if not levels:
+        return math.nan
+    if len(levels) == 1:
+        return levels[0].ndofs / ratio**2
+    return levels[-1].ndofs ** 2 / levels[-2].ndofs
+
+
+def _over_budget(levels: Sequence[Level], ratio: float, budget: Budget, s: float) -> str:
+    """The limit message if the next level (of scale ``s``) is predicted past ``budget.max_dofs``, else ""."""
+    predicted = predicted_dofs(levels, ratio)
+    if predicted > budget.max_dofs:
+        return (f"max_dofs={budget.max_dofs} (the next level, mesh_scale {s:g}, would have about "
+                f"{predicted:.2g} dofs)")
+    return ""
+
+
 def refine(level_at: Callable[[float], Level], start: float, ratio: float, rtol: float,
            budget: Budget = Budget(), min_levels: int = 3, safety: float = SAFETY_FACTOR) -> Refinement:
     """Solve ``level_at(start * ratio**k)`` for k = 0, 1, ... until a level is accepted or the budget is spent."""
@@ -158,9 +181,8 @@ def refine(level_at: Callable[[float], Level], start: float, ratio: float, rtol:
     s = float(start)
     limit = f"max_levels={budget.max_levels}"
     while len(levels) < budget.max_levels:
-        if len(levels) >= 2 and (predicted := levels[-1].ndofs ** 2 / levels[-2].ndofs) > budget.max_dofs:
-            limit = (f"max_dofs={budget.max_dofs} (the next level, mesh_scale {s:g}, would have about "
-                     f"{predicted:.2g} dofs)")
+        if over := _over_budget(levels, ratio, budget, s):
+            limit = over
             break
         levels.append(level_at(s))
         s *= ratio
@@ -206,9 +228,8 @@ def refine_many(level_at_many: Callable[[float, list], dict], keys: Sequence, st
             lv = levels[k]
             if len(lv) >= budget.max_levels:
                 stop(k)
-            elif len(lv) >= 2 and (predicted := lv[-1].ndofs ** 2 / lv[-2].ndofs) > budget.max_dofs:
-                limit[k] = (f"max_dofs={budget.max_dofs} (the next level, mesh_scale {s:g}, would have about "
-                            f"{predicted:.2g} dofs)")
+            elif over := _over_budget(lv, ratio, budget, s):
+                limit[k] = over
                 stop(k)
             else:
                 going.append(k)

@@ -60,6 +60,7 @@ the core that vanishes at :math:`\beta \le 1` and against the neck as :math:`\la
 from __future__ import annotations
 
 import json
+import math
 from functools import lru_cache
 from pathlib import Path
 
@@ -105,8 +106,8 @@ def constants(load: str) -> list[float]:
 
 def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
     r""":math:`\psi_n(u) = \int_0^1 t^n/(1+ut)\,dt` for n = 0..n_max (u > -1): the recurrence
-    :math:`\psi_n = (1/n - \psi_{n-1})/u` from :math:`\psi_0 = \ln(1+u)/u` where :math:`|u| \ge 1/2`, the series
-    :math:`\sum_k (-u)^k/(n+k+1)` below (the recurrence cancels there)."""
+    :math:`\psi_n = (1/n - \psi_{n-1})/u` from :math:`\psi_0 = \ln(1+u)/u` where :math:`|u| \ge 1/2`; below, where
+    it cancels, the same recurrence run downward, :math:`\psi_{n-1} = 1/n - u\psi_n`."""
     u = np.asarray(u, dtype=float)
     out = [np.empty_like(u) for _ in range(n_max + 1)]
     small = np.abs(u) < 0.5
@@ -119,14 +120,18 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
             rec = (1.0 / n - rec) / ub
             out[n][big] = rec
     if small.any():
+        # below: the recurrence run downward, psi_{m-1} = 1/m - u psi_m, from psi_N = 0, N = n_max + K; its
+        # error shrinks by |u| per step, so K steps with max|u|^K < 1e-17 reach round-off (K = 57 at |u| = 1/2)
         us = u[small]
-        for n in range(n_max + 1):
-            series = np.zeros_like(us)
-            term = np.ones_like(us)
-            for k in range(60):  # |u| < 1/2: 2^-60, below round-off
-                series += term / (n + k + 1)
-                term *= -us
-            out[n][small] = series
+        top = float(np.max(np.abs(us)))
+        steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
+        psi = np.zeros_like(us)
+        for m in range(n_max + steps, n_max, -1):
+            psi = 1.0 / m - us * psi
+        out[n_max][small] = psi
+        for n in range(n_max, 0, -1):
+            psi = 1.0 / n - us * psi
+            out[n - 1][small] = psi
     return out
 
 
@@ -215,9 +220,14 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
     eps = np.where(b > 0, 0.5 * np.sqrt(a / np.where(b > 0, b, 1.0)), np.inf)
     peaked = eps < np.minimum(w, _SPLIT)
 
-    def direct(lo, hi, a, b, gap):  # Gauss in x on [lo, hi], nodes along the first axis
-        x = lo + _GL_X[:, None] * (hi - lo)
-        return np.sum(_GL_W[:, None] * (hi - lo) * (0.5 * gap + x) ** 2 / (a + b * (x * (2.0 - x)) ** 2), axis=0)
+    def direct(lo, hi, a, b, gap):  # Gauss in x on [lo, hi], one node at a time (no (48, n) temporaries)
+        h, half = hi - lo, 0.5 * gap
+        acc = np.zeros(np.shape(h))
+        for xg, wg in zip(_GL_X, _GL_W):
+            x = lo + xg * h
+            q = x * (2.0 - x)
+            acc += wg * (half + x) ** 2 / (a + b * q * q)
+        return acc * h
 
     flat = [np.ravel(v) for v in (w, gap, a, b, eps)]
     pk = np.ravel(peaked)
@@ -228,11 +238,13 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
         w_, gap_, a_, b_, e_ = (v[pk] for v in flat)
         split = np.minimum(w_, _SPLIT)
         top = np.arctan(split / e_)
-        phi = _GL_X[:, None] * top
-        x = e_ * np.tan(phi)
-        sub = np.sum(_GL_W[:, None] * top * e_ / np.cos(phi) ** 2 * (0.5 * gap_ + x) ** 2
-                     / (a_ + b_ * (x * (2.0 - x)) ** 2), axis=0)
-        caps[pk] = sub + direct(split, w_, a_, b_, gap_)
+        sub = np.zeros(top.shape)
+        for xg, wg in zip(_GL_X, _GL_W):
+            t = np.tan(xg * top)
+            x = e_ * t
+            q = x * (2.0 - x)
+            sub += wg * (1.0 + t * t) * (0.5 * gap_ + x) ** 2 / (a_ + b_ * q * q)  # 1/cos^2 = 1 + tan^2
+        caps[pk] = sub * top * e_ + direct(split, w_, a_, b_, gap_)
     caps = 2.0 * caps.reshape(lam.shape) / I0
     return bond + caps
 

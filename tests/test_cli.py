@@ -135,3 +135,19 @@ def test_console_entry_point_exit_status():
     bad = subprocess.run([sys.executable, "-m", "bondcontact.cli", "analytical", "--bond-radius-ratio", "nan",
                           "--modulus-ratio", "2"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--bond-radius-ratio" in bad.stderr
+
+
+def test_a_reader_that_stops_early_ends_the_command_quietly():
+    # `bondcontact analytical ... --json | head -1`: 400 cases write ~160 kB, more than a pipe holds (64 kB on
+    # Linux), so the command is still writing when the reader closes; it must end with 0 and no traceback
+    ratios = ",".join(f"{x:.3f}" for x in [0.05 + 0.0475 * k for k in range(20)])
+    moduli = ",".join(f"{x:g}" for x in range(1, 21))
+    proc = subprocess.Popen([sys.executable, "-m", "bondcontact.cli", "analytical", "--bond-radius-ratio", ratios,
+                             "--modulus-ratio", moduli, "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    stderr = proc.stderr.read()
+    assert proc.wait(timeout=60) == 0, stderr
+    assert json.loads(first)["case"]["bond_radius_ratio"] == 0.05
+    assert "Traceback" not in stderr, stderr

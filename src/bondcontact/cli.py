@@ -21,6 +21,7 @@ import argparse
 import itertools
 import json
 import math
+import os
 import sys
 import time
 from collections.abc import Iterator, Sequence
@@ -174,6 +175,16 @@ def _check_solvable(cases: Sequence[BondedPair], args: argparse.Namespace) -> No
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """The ``bondcontact`` command; a reader that stops early (``| head``) ends it quietly, as the Python docs'
+    SIGPIPE note recommends: the rest of the output goes to /dev/null."""
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+
+
+def _main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)  # exits 2 with a message on bad options, before any work
     if args.command not in ("analytical", "solve"):  # dem-export, dem-check: one result each

@@ -178,16 +178,17 @@ def test_solve_through_fe_solve_case():
 
 
 def test_unconverged_finite_strain_solve_raises_naming_case_error_and_limit():
-    # Two levels (mesh scales 2 and 1: the first two are always solved), then a budget of one dof stops it; the
-    # finite-strain model raises like every model, and allow_unconverged returns the flagged result.
+    # One level (mesh scale 2: the first is always solved), then a budget of one dof stops it (the second is
+    # predicted past it: fem.refinement.predicted_dofs); the finite-strain model raises like every model, and
+    # allow_unconverged returns the flagged result.
     case = BondedPair(**FIG9, overlap_ratio=0.01)
     with pytest.raises(ConvergenceError) as info:
         nl.solve(case, rtol=1e-6, mesh_scale=2.0, max_dofs=1)
     msg = str(info.value)
     assert f"{case.label()} (finite strain)" in msg and "rtol=1e-06" in msg
-    assert "estimated relative error inf" in msg  # two levels give no estimate
-    assert "refinement stopped by max_dofs=1 (the next level, mesh_scale 0.5" in msg
-    assert info.value.result.kinematics == "nonlinear" and len(info.value.result.levels) == 2
+    assert "estimated relative error inf" in msg  # one level gives no estimate
+    assert "refinement stopped by max_dofs=1 (the next level, mesh_scale 1," in msg
+    assert info.value.result.kinematics == "nonlinear" and len(info.value.result.levels) == 1
     flagged = nl.solve(case, rtol=1e-6, mesh_scale=2.0, max_dofs=1, allow_unconverged=True)
     assert not flagged.converged and flagged.normal_force_N == pytest.approx(info.value.result.normal_force_N,
                                                                               rel=1e-12)

@@ -203,14 +203,16 @@ def test_dof_budget_stops_before_a_level_predicted_to_exceed_it():
 
 
 def test_dof_budget_stops_after_the_first_level_too():
-    # after one level of 100 dofs the second is predicted at 100 / 0.5^2 = 400 (the least a 2D mesh refined by 0.5
-    # grows; FakeLadder grows x4): a budget of 399 stops the ladder there instead of solving a level past it.
+    # after one level of 100 dofs the second is predicted at 100 / 0.5 = 200 (the least a mesh refined by 0.5
+    # grows; FakeLadder grows x4): a budget of 199 stops the ladder there instead of solving a level past it
     ladder = FakeLadder(lambda s: 1 + 0.1 * s)
-    ref = refine(ladder, 1.0, 0.5, RTOL, Budget(max_dofs=399))
+    ref = refine(ladder, 1.0, 0.5, RTOL, Budget(max_dofs=199))
     assert ladder.scales == [1.0] and not ref.converged
-    assert ref.limit == "max_dofs=399 (the next level, mesh_scale 0.5, would have about 4e+02 dofs)"
+    assert ref.limit == "max_dofs=199 (the next level, mesh_scale 0.5, would have about 2e+02 dofs)"
+    ladder = FakeLadder(lambda s: 1 + 0.1 * s)  # 200 is within the budget: the second level is solved
+    assert refine(ladder, 1.0, 0.5, RTOL, Budget(max_dofs=200)).levels[1].ndofs == 400
     many = refine_many(lambda s, keys: {k: FakeLadder(lambda s: 1 + 0.1 * s)(s) for k in keys}, ["a", "b"],
-                       1.0, 0.5, RTOL, Budget(max_dofs=399))
+                       1.0, 0.5, RTOL, Budget(max_dofs=199))
     assert all(len(r.levels) == 1 and r.limit == ref.limit for r in many.values())
     assert predicted_dofs([], 0.5) != predicted_dofs([], 0.5)  # nan: nothing to predict from
 

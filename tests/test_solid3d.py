@@ -206,8 +206,9 @@ def test_curved_tet_folded_by_a_mid_edge_node_is_rejected():
 
 
 def test_dof_cap_raises_naming_the_case_the_error_and_the_limit():
-    # Levels at mesh scales 2.25 and 1.5 (the first two are always solved: no growth is known before them), then
-    # the next is predicted from the growth between the last two, n1^2 / n0, past max_dofs: the 3D model raises
+    # Levels at mesh scales 2.25 and 1.5 (5.7k dofs, so the second is predicted at 5.7k * 1.5 < max_dofs:
+    # fem.refinement.predicted_dofs), then the next is predicted from the growth between the last two, n1^2 / n0,
+    # past max_dofs: the 3D model raises
     # like every model, and allow_unconverged returns the same result flagged.
     with pytest.raises(ConvergenceError) as info:
         solve_case(CASE, rtol=1e-6, model="3d", mesh_scale=1.0, levels=3, max_dofs=10_000)

@@ -151,14 +151,16 @@ class Refinement:
 def predicted_dofs(levels: Sequence[Level], ratio: float) -> float:
     """The dofs the next level of a ladder refined by ``ratio`` is expected to have (nan before the first).
 
-    From two levels on, the growth between the last two continues (``n[-1]**2 / n[-2]``); after one level,
-    the least growth a mesh refined by ``ratio`` has, ``ratio**-2`` (a 2D mesh whose sizes all scale with the
-    mesh scale; a 3D mesh grows faster), so the first prediction never overstates what a 2D level costs.
+    From two levels on, the growth between the last two continues (``n[-1]**2 / n[-2]``).  After one level,
+    the least a mesh refined by ``ratio`` grows, ``1/ratio`` (its boundaries alone get that many more
+    elements): a second level predicted past the budget exceeds it.  (Not ``ratio**-2`` or ``**-3``: coarse
+    meshes are held by the geometry and grow less; the 3D model at Rb/Rp = 0.6 grew 2.11x from mesh scale
+    2.25 to 1.5, against 1.5**2 = 2.25.)
     """
     if not levels:
         return math.nan
     if len(levels) == 1:
-        return levels[0].ndofs / ratio**2
+        return levels[0].ndofs / ratio
     return levels[-1].ndofs ** 2 / levels[-2].ndofs
 
 

@@ -178,3 +178,32 @@ def test_a_sweep_returns_the_ladders_that_did_not_converge_in_their_place():
         assert all(isinstance(r, ConvergenceError) and "max_levels=2" in str(r) for r in swept)
     with pytest.raises(ConvergenceError, match="max_levels=2"):
         ax.solve_moduli(case, [0.5], rtol=1e-2, max_levels=2)
+
+
+def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypatch):
+    # Large levels of a sweep solve a modulus next to the one factorised last by CG preconditioned with its
+    # factors (linalg.Constrained.solve_many(spread=...)). On a small bending level (the size floor lowered
+    # so that CG is taken) the forces must agree with a fresh factorisation to round-off: 1e-11 relative
+    # (CG stops at a relative residual of 1e-14, measured differences of the forces 6e-12 at 180k dofs),
+    # and CG must take no more steps than its bound for the spread (Ep/Eb 1 -> 3, spread 3: rate
+    # (sqrt 3 - 1)/(sqrt 3 + 1), 2 rate**k <= 1e-14 at k = 25). A spread above the limit refactorises.
+    from dataclasses import replace
+
+    from bondcontact.fem import fourier, linalg
+
+    monkeypatch.setattr(linalg, "PCG_MIN_DOFS", 0)
+    case = BondedPair(0.3, 1.0, gap_ratio=0.05)
+    level = fourier._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes())
+    level.solve(case, ("shear", "bending"))
+    near, far = replace(case, modulus_ratio=3.0), replace(case, modulus_ratio=10.0)
+    cg = level.solve(near, ("shear", "bending"))
+    assert all(level._class(p)[1].last == "cg" for p in ("shear", "bending"))
+    steps = [n for p in ("shear", "bending") for n in level._class(p)[1].iterations]
+    assert steps and max(steps) <= 25
+    fresh = fourier._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes()).solve(near, ("shear", "bending"))
+    for p in ("shear", "bending"):
+        for key, value in fresh[p]["forces"].items():
+            assert cg[p]["forces"][key] == pytest.approx(value, rel=1e-11, abs=1e-11 * abs(fresh[p]["forces"][
+                ("w", "w")]))
+    level.solve(far, ("shear",))  # the last factorisation is Ep/Eb = 1's: spread 10 > PCG_MAX_SPREAD
+    assert level._class("shear")[1].last == "factorised"

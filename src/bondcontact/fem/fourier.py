@@ -535,6 +535,7 @@ class _SharedLevel:
                                         self.problem, element_order)
         self.loaded_section = loaded_section
         self._classes: dict = {}
+        self._factored: dict = {}  # class -> (Ep, Eb) of its solver's factorisation
 
     def _class(self, problem: str):
         if problem not in self._classes:
@@ -543,13 +544,27 @@ class _SharedLevel:
         return self._classes[problem]
 
     def solve(self, case: BondedPair, problems) -> dict:
-        """:func:`solve_class`'s ``forces`` and ``midplane`` of each of ``problems`` at ``case``'s moduli."""
+        """:func:`solve_class`'s ``forces`` and ``midplane`` of each of ``problems`` at ``case``'s moduli.
+
+        A class whose solver was factorised at other moduli is given the spectral spread between the two:
+        ``K = Ep K_sphere + Eb K_bond`` with both parts positive semi-definite, so the eigenvalues of
+        ``K'^-1 K`` lie between Ep/Ep' and Eb/Eb' (a Rayleigh quotient of two positive sums), and on large
+        levels :class:`~bondcontact.fem.linalg.Constrained` solves neighbouring moduli by CG on the factors
+        it has instead of refactorising."""
+        moduli = (case.Ep, case.Eb)
         data = self.stiffness.data({"sphere": case.Ep, "bond": case.Eb})
         out = {}
         for problem in problems:
             c, solver = self._class(problem)
+            spread = None
+            if problem in self._factored:
+                ratios = [a / b for a, b in zip(moduli, self._factored[problem])]
+                spread = max(ratios) / min(ratios)
+            solved = solver.solve_many(data, list(c.motions.values()), spread=spread)
+            if solver.last == "factorised":
+                self._factored[problem] = moduli
             forces, midplane = {}, {}
-            for j, (_, reaction) in zip(c.motions, solver.solve_many(data, list(c.motions.values()))):
+            for j, (_, reaction) in zip(c.motions, solved):
                 for i, m in c.motions.items():
                     forces[(i, j)] = float(m @ reaction)
                 for i, m in c.midplane.items():

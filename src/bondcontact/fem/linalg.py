@@ -15,6 +15,7 @@ rigid-body modes (:func:`rigid_body_modes`), and checks the residual.
 
 from __future__ import annotations
 
+import math
 import resource
 from contextlib import contextmanager
 
@@ -27,6 +28,17 @@ __all__ = ["Pattern", "Constrained", "DIRECT_MAX_DOFS", "SolverError", "rigid_bo
 
 #: Systems with fewer unknowns than this are solved directly (SuperLU).
 DIRECT_MAX_DOFS = 5_000
+#: :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix whose
+#: spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16; at 10, CG needs ~43
+#: steps and saves little on a refactorisation)...
+PCG_MAX_SPREAD = 4.0
+#: ...and which has at least this many unknowns (below, a refactorisation costs about as much as ~20 CG steps:
+#: measured 1.5 s against 0.04 s per step at 99k unknowns, 5.8 s against 0.1 s at 194k; 26k: 0.13 s)...
+PCG_MIN_DOFS = 40_000
+#: ...to this relative residual on the free dofs, about a direct solve's own (1e-14 measured at 99k-194k
+#: unknowns): the section forces then agree with a refactorisation's within 6e-12 relative at 180k unknowns
+#: (1e-12 left differences of 1e-10: a reaction is linear in the solution's error).
+PCG_RTOL = 1e-14
 
 
 class SolverError(RuntimeError):
@@ -82,8 +94,10 @@ class Constrained:
     matrix does not need): the first solve computes the fill-reducing (AMD)
     ordering and the elimination tree, later solves on the same pattern (other
     moduli on one mesh) refactorise the numbers only, and give bit for bit what
-    a first solve would.  Raises :class:`SolverError` if the relative residual
-    on the free dofs exceeds ``tol``.
+    a first solve would -- or, given a bound on their spectral spread against the
+    last factorised matrix (:meth:`solve_many`), are solved by CG preconditioned
+    with its factors, which agrees with a factorisation to round-off.  Raises
+    :class:`SolverError` if the relative residual on the free dofs exceeds ``tol``.
     """
 
     def __init__(self, pattern: Pattern, prescribed: np.ndarray, tol: float = 1e-9):
@@ -101,32 +115,105 @@ class Constrained:
         counts = np.bincount(new_index[row[keep]], minlength=self.size)
         self.indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
         self._factor = None
+        self._block = None  # the free block's sparsity for CG, and its entries' positions in K's data
+        self.last = ""
+        self.iterations: list[int] = []  # CG steps of each preconditioned solve
 
     def solve(self, data: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(x, K x)``: ``x`` given on the prescribed dofs, ``K x = 0`` on the free ones (``data``: ``K``'s)."""
         return self.solve_many(data, [x])[0]
 
-    def solve_many(self, data: np.ndarray, xs) -> list[tuple[np.ndarray, np.ndarray]]:
-        """:meth:`solve` for each of ``xs`` (prescribed values on the same dofs), factorising ``K`` once."""
+    def solve_many(self, data: np.ndarray, xs, spread: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
+        """:meth:`solve` for each of ``xs`` (prescribed values on the same dofs), factorising ``K`` once.
+
+        ``spread``: a bound on the ratio of the largest to the smallest eigenvalue of ``F^-1 K``, ``F`` the
+        matrix factorised last (for ``K = sum_m E_m K_m`` with positive semi-definite ``K_m`` and ``F`` the same
+        sum at moduli ``E'_m``, the largest over the smallest of ``E_m / E'_m``).  If it is given, at most
+        :data:`PCG_MAX_SPREAD` and the system has at least :data:`PCG_MIN_DOFS` unknowns, ``K`` is not
+        factorised: each solve is conjugate gradients preconditioned by ``F``'s factors (about 22 iterations
+        at a spread of 3.16, each a pair of triangular solves, against a refactorisation 60 times dearer
+        than one at 190k unknowns), to a relative residual :data:`PCG_RTOL`, so the answer is that of a
+        factorisation to round-off.  If CG does not get there, ``K`` is factorised after all (``self.last``
+        says which way each call went).
+        """
+        K = self.pattern.matrix(data)
+        if (spread is not None and self._factor is not None and spread <= PCG_MAX_SPREAD
+                and self.size >= PCG_MIN_DOFS):
+            solved = [self._solve_preconditioned(K, x, spread) for x in xs]
+            if all(s is not None for s in solved):
+                self.last = "cg"
+                return solved
+        self.factorise(data)
+        self.last = "factorised"
+        return [self._solve_factored(K, x) for x in xs]
+
+    def factorise(self, data: np.ndarray) -> None:
+        """L D L^T of the free block of ``data`` (the symbolic part made at the first call, reused after)."""
         import qdldl
 
-        K = self.pattern.matrix(data)
         upper = sp.csc_matrix((data[self.keep], self.indices, self.indptr), shape=(self.size, self.size))
         if self._factor is None:
             self._factor = qdldl.Solver(upper, upper=True)
         else:
             self._factor.update(upper, upper=True)
-        return [self._solve_factored(K, x) for x in xs]
+
+    def _rhs(self, K, x: np.ndarray) -> np.ndarray:
+        return -(K @ np.where(self.free, 0.0, x))[self.free]
+
+    def _solve_preconditioned(self, K, x: np.ndarray, spread: float) -> tuple[np.ndarray, np.ndarray] | None:
+        """CG on the free block preconditioned by the last factors; None if it misses PCG_RTOL in its iterations."""
+        b = self._rhs(K, x)
+        nb = np.linalg.norm(b)
+        if nb == 0.0:
+            return self._finish(K, x, np.zeros_like(b), b)
+        A = self._free_block(K)
+        # CG's error after k steps is at most 2 ((sqrt(c) - 1) / (sqrt(c) + 1))**k (c the condition number,
+        # here at most spread): twice that many steps before giving up
+        rate = (math.sqrt(spread) - 1.0) / (math.sqrt(spread) + 1.0)
+        maxiter = 10 if rate == 0.0 else 2 * int(math.ceil(math.log(PCG_RTOL / 2.0) / math.log(rate))) + 10
+        xf = self._factor.solve(b)
+        r = b - A @ xf
+        z = self._factor.solve(r)
+        p = z.copy()
+        rz = float(r @ z)
+        for k in range(maxiter):
+            if np.linalg.norm(r) <= PCG_RTOL * nb:
+                self.iterations.append(k)
+                return self._finish(K, x, xf, b)
+            Ap = A @ p
+            alpha = rz / float(p @ Ap)
+            xf += alpha * p
+            r -= alpha * Ap
+            z = self._factor.solve(r)
+            rz, rz_old = float(r @ z), rz
+            p = z + (rz / rz_old) * p
+        self.iterations.append(maxiter)
+        return self._finish(K, x, xf, b) if np.linalg.norm(r) <= PCG_RTOL * nb else None
+
+    def _free_block(self, K) -> sp.csr_matrix:
+        """The free block of ``K`` (CSR); the positions of its entries in ``K.data`` are found once."""
+        if self._block is None:
+            # each entry's value is its position (+1, so that none is an explicit zero that indexing might drop)
+            marked = sp.csr_matrix((np.arange(1.0, K.nnz + 1.0), K.indices, K.indptr), shape=K.shape)
+            block = marked[self.free][:, self.free].tocsr()
+            block.sort_indices()
+            self._block = (block.data.astype(np.int64) - 1, block.indices, block.indptr)
+        positions, indices, indptr = self._block
+        return sp.csr_matrix((K.data[positions], indices, indptr), shape=(self.size, self.size))
 
     def _solve_factored(self, K, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        b = -(K @ np.where(self.free, 0.0, x))[self.free]
+        b = self._rhs(K, x)
+        return self._finish(K, x, self._factor.solve(b), b)
+
+    def _finish(self, K, x: np.ndarray, xf: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = np.array(x, dtype=float)
-        out[self.free] = self._factor.solve(b)
+        out[self.free] = xf
         Kx = K @ out
         nb = np.linalg.norm(b)
         rel = float(np.linalg.norm(Kx[self.free]) / nb) if nb > 0 else float(np.linalg.norm(Kx[self.free]))
         if not rel <= self.tol:
-            raise SolverError(f"relative residual {rel:.2e} > {self.tol:.0e} after the LDL^T solve")
+            raise SolverError(f"relative residual {rel:.2e} > {self.tol:.0e} after the LDL^T solve"
+                              f"{' (CG preconditioned by it)' if self.last == 'cg' else ''}")
         return out, Kx
 
 

@@ -184,14 +184,25 @@ def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], 
         return solve_moduli(case, ratios, rtol=rtol, loaded_section="free", errors="return")
     from .fourier import solve_moduli
 
+    # lateral=False: a sweep's consumers read the load's own value and, for the coupling, the shear class's
+    # own moment (:func:`_coupling`), never the other class's entries of the lateral matrix, whose one more
+    # factorisation on each modulus's finest level was a third of a bending sweep (benchmarks/bench_atlas_batch.py)
     if load == "shear":
         key = (case, ratios, rtol)
         if key not in _LAST_SHEAR_SWEEP:
             _LAST_SHEAR_SWEEP.clear()
             _LAST_SHEAR_SWEEP[key] = solve_moduli(case, "shear", ratios, rtol=rtol, loaded_section="free",
-                                                  errors="return")
+                                                  errors="return", lateral=False)
         return _LAST_SHEAR_SWEEP[key]
-    return solve_moduli(case, load, ratios, rtol=rtol, loaded_section="free", errors="return")
+    return solve_moduli(case, load, ratios, rtol=rtol, loaded_section="free", errors="return", lateral=False)
+
+
+def _coupling(result) -> float:
+    """The coupling (N) of a shear result from its finest level's shear-class forces: the moment conjugate to
+    the rotation ``w`` per unit translation ``t``, halved as every load's value is (per relative motion) --
+    the ``coupling`` of :func:`bondcontact.fem.fourier.lateral_summary`, ``S[1, 0] / 2``, which needs no
+    bending-class solve."""
+    return 0.5 * result.levels[-1]["info"]["section_forces"]["shear"]["w,t"]
 
 
 def _fe_many(case: BondedPair, load: str, modulus_ratios: Sequence[float], rtol: float) -> list:
@@ -210,7 +221,7 @@ def _fe_many(case: BondedPair, load: str, modulus_ratios: Sequence[float], rtol:
         if isinstance(result, ConvergenceError):
             out.append(result)
         elif load == "coupling":
-            out.append((result.lateral_stiffness_matrix["coupling"] / (c.Ep * c.Rp**2), math.nan))
+            out.append((_coupling(result) / (c.Ep * c.Rp**2), math.nan))
         elif load == "normal":
             out.append((result.stiffness_N_per_m / (c.Ep * c.Rp), result.estimated_rel_error))
         else:

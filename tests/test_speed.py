@@ -184,7 +184,8 @@ def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypat
     # Large levels of a sweep solve a modulus next to the one factorised last by CG preconditioned with its
     # factors (linalg.Constrained.solve_many(spread=...)). On a small bending level (the size floor lowered
     # so that CG is taken) the forces must agree with a fresh factorisation to round-off: 1e-11 relative
-    # (CG stops at a relative residual of 1e-14, measured differences of the forces 6e-12 at 180k dofs),
+    # (CG stops at a relative residual of 1e-14; measured differences of the forces 6e-12 at 180k dofs, at most
+    # 8.4e-10 on the atlas job of benchmarks/bench_atlas_batch.py, where two direct solvers differ by 1.5e-9),
     # and CG must take no more steps than its bound for the spread (Ep/Eb 1 -> 3, spread 3: rate
     # (sqrt 3 - 1)/(sqrt 3 + 1), 2 rate**k <= 1e-14 at k = 25). A spread above the limit refactorises.
     from dataclasses import replace

@@ -36,8 +36,10 @@ PCG_MAX_SPREAD = 4.0
 #: measured 1.5 s against 0.04 s per step at 99k unknowns, 5.8 s against 0.1 s at 194k; 26k: 0.13 s)...
 PCG_MIN_DOFS = 40_000
 #: ...to this relative residual on the free dofs, about a direct solve's own (1e-14 measured at 99k-194k
-#: unknowns): the section forces then agree with a refactorisation's within 6e-12 relative at 180k unknowns
-#: (1e-12 left differences of 1e-10: a reaction is linear in the solution's error).
+#: unknowns): the section forces then agree with a refactorisation's within 6e-12 relative at Rb/Rp 0.27
+#: (180k unknowns) and 8.4e-10 at Rb/Rp 0.045, Ep/Eb 0.0316 (99k; there QDLDL and CHOLMOD, two direct
+#: solvers, differ by 1.5e-9 on the same force).  A stop at 1e-12 left 1e-10 at 0.27: a reaction is
+#: linear in the solution's error.
 PCG_RTOL = 1e-14
 
 

@@ -29,12 +29,14 @@ __all__ = ["Pattern", "Constrained", "DIRECT_MAX_DOFS", "SolverError", "rigid_bo
 #: Systems with fewer unknowns than this are solved directly (SuperLU).
 DIRECT_MAX_DOFS = 5_000
 #: :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix whose
-#: spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16; at 10, CG needs ~43
-#: steps and saves little on a refactorisation)...
+#: spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16, 8-19 CG steps
+#: measured; at 10, 11 steps at 99k unknowns took 1.35 s against 1.56 s for a refactorisation)...
 PCG_MAX_SPREAD = 4.0
-#: ...and which has at least this many unknowns (below, a refactorisation costs about as much as ~20 CG steps:
-#: measured 1.5 s against 0.04 s per step at 99k unknowns, 5.8 s against 0.1 s at 194k; 26k: 0.13 s)...
-PCG_MIN_DOFS = 40_000
+#: ...and which has at least this many unknowns per right-hand side (each right-hand side is one CG run,
+#: a refactorisation serves them all): at 99k unknowns one right-hand side (bending) took 1.1 s by CG against
+#: 2.0 s refactorised, at 42k two (shear, 15-19 steps each) made a shear sweep at Lc/Rp 0.001 slower (0.97 ->
+#: 1.35 CPU-s per case with PCG_MIN_DOFS 40k); a refactorisation is 17 times a CG step at 99k, 58 times at 194k...
+PCG_MIN_DOFS = 80_000
 #: ...to this relative residual on the free dofs, about a direct solve's own (1e-14 measured at 99k-194k
 #: unknowns): the section forces then agree with a refactorisation's within 6e-12 relative at Rb/Rp 0.27
 #: (180k unknowns) and 8.4e-10 at Rb/Rp 0.045, Ep/Eb 0.0316 (99k; there QDLDL and CHOLMOD, two direct
@@ -131,19 +133,20 @@ class Constrained:
         ``spread``: a bound on the ratio of the largest to the smallest eigenvalue of ``F^-1 K``, ``F`` the
         matrix factorised last (for ``K = sum_m E_m K_m`` with positive semi-definite ``K_m`` and ``F`` the same
         sum at moduli ``E'_m``, the largest over the smallest of ``E_m / E'_m``).  If it is given, at most
-        :data:`PCG_MAX_SPREAD` and the system has at least :data:`PCG_MIN_DOFS` unknowns, ``K`` is not
-        factorised: each solve is conjugate gradients preconditioned by ``F``'s factors (about 22 iterations
-        at a spread of 3.16, each a pair of triangular solves, against a refactorisation 60 times dearer
-        than one at 190k unknowns), to a relative residual :data:`PCG_RTOL`, so the answer is that of a
-        factorisation to round-off.  If CG does not get there, ``K`` is factorised after all (``self.last``
-        says which way each call went).
+        :data:`PCG_MAX_SPREAD` and the system has at least :data:`PCG_MIN_DOFS` unknowns per right-hand side,
+        ``K`` is not factorised: each solve is conjugate gradients preconditioned by ``F``'s factors (at most
+        22 steps at a spread of 3.16 by CG's bound, 8-19 measured, each a pair of triangular solves, against a
+        refactorisation 58 times dearer than one at 194k unknowns), to a relative residual :data:`PCG_RTOL`,
+        so the answer is that of a factorisation to round-off.  If CG does not get there, ``K`` is factorised
+        after all (``self.last`` says which way each call went).
         """
         K = self.pattern.matrix(data)
+        xs = list(xs)
         if (spread is not None and self._factor is not None and spread <= PCG_MAX_SPREAD
-                and self.size >= PCG_MIN_DOFS):
+                and self.size >= PCG_MIN_DOFS * len(xs)):
+            self.last = "cg"
             solved = [self._solve_preconditioned(K, x, spread) for x in xs]
             if all(s is not None for s in solved):
-                self.last = "cg"
                 return solved
         self.factorise(data)
         self.last = "factorised"

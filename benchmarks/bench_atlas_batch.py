@@ -43,17 +43,23 @@ def floats(text: str) -> list[float]:
     return [float(x) for x in text.split(",")]
 
 
-def before(c: BondedPair, load: str, moduli: list[float], rtol: float) -> list:
-    """The sweep before: refactorised per modulus, the lateral matrix completed (normalised as loads._fe)."""
+def before(c: BondedPair, load: str, moduli: list[float], rtol: float, shear: dict) -> list:
+    """The sweep before: refactorised per modulus, the lateral matrix completed (normalised as loads._fe);
+    the coupling read from the shear sweep of the same geometry, kept in ``shear`` (as the batches did)."""
     if load == "normal":
         return L.fe_stiffness_moduli(c, load, moduli, rtol)  # unchanged (no CG, no lateral matrix)
-    spread = linalg.PCG_MAX_SPREAD
-    linalg.PCG_MAX_SPREAD = 0.0
-    try:
-        results = fourier.solve_moduli(c, "shear" if load == "coupling" else load, moduli, rtol=rtol,
-                                       loaded_section="free", errors="return", lateral=True)
-    finally:
-        linalg.PCG_MAX_SPREAD = spread
+    if load == "coupling" and c.bond_radius_ratio in shear:
+        results = shear[c.bond_radius_ratio]
+    else:
+        spread = linalg.PCG_MAX_SPREAD
+        linalg.PCG_MAX_SPREAD = 0.0
+        try:
+            results = fourier.solve_moduli(c, "shear" if load == "coupling" else load, moduli, rtol=rtol,
+                                           loaded_section="free", errors="return", lateral=True)
+        finally:
+            linalg.PCG_MAX_SPREAD = spread
+        if load == "shear":
+            shear[c.bond_radius_ratio] = results
     out = []
     for m, r in zip(moduli, results):
         cm = replace(c, modulus_ratio=m)
@@ -83,17 +89,24 @@ def main() -> None:
     n = len(lam) * len(mr)
     L.fe_stiffness_moduli(case(0.5, 1.0, g), "bending", [1.0], args.rtol)  # gmsh's and the imports' start-up
     totals = {"before": 0.0, "after": 0.0}
-    for load in args.loads.split(","):
-        runs = {}
-        for name, sweep in (("before", lambda c: before(c, load, mr, args.rtol)),
-                            ("after", lambda c: L.fe_stiffness_moduli(c, load, mr, args.rtol))):
+    loads = args.loads.split(",")
+    # geometry by geometry, each load's sweep timed alone: the coupling right after the shear of its geometry
+    # reads that sweep's results (in a batch it costs nothing), before and after alike
+    values = {(name, load): {} for name in ("before", "after") for load in loads}
+    cpu = {(name, load): 0.0 for name in ("before", "after") for load in loads}
+    shear: dict = {}
+    for x in lam:
+        for name in ("before", "after"):
             ax.LEVELS.clear()
-            L._LAST_SHEAR_SWEEP.clear()  # the coupling re-solves the shear sweep in both (an upper bound)
-            t = time.process_time()
-            values = {}
-            for x in lam:
-                values.update({(x, m): v for m, v in zip(mr, pairs(sweep(case(x, mr[0], g))))})
-            runs[name] = (values, time.process_time() - t)
+            for load in loads:
+                t = time.process_time()
+                c = case(x, mr[0], g)
+                results = before(c, load, mr, args.rtol, shear) if name == "before" else \
+                    L.fe_stiffness_moduli(c, load, mr, args.rtol)
+                cpu[(name, load)] += time.process_time() - t
+                values[(name, load)].update({(x, m): v for m, v in zip(mr, pairs(results))})
+    for load in loads:
+        runs = {name: (values[(name, load)], cpu[(name, load)]) for name in ("before", "after")}
         if args.per_case:
             ax.LEVELS.clear()
             t = time.process_time()

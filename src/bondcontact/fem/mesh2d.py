@@ -54,7 +54,7 @@ from .sizing import PAPER_SIZES, MeshSizes, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
-           "to_skfem", "MIN_GAP_RATIO",
+           "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
            "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry"]
 
 #: Smallest gap and bond radius the meshes are verified on (tests/test_extremes.py).
@@ -69,6 +69,26 @@ MAX_MESH_SCALE = PARAMETERS["mesh_scale"].hi
 #: and moves nodes by about 1e-5 Rp where the triangulation is the same; the 48 paper cases and the
 #: extremes panel keep their forces within their estimates: benchmarks/compare_forces.py).
 LC_INTEGRATION_PRECISION = 1e-5
+
+
+#: gmsh's CAD kernels that can build the meridian: its built-in one ("geo") and OpenCASCADE ("occ").
+KERNELS = ("geo", "occ")
+#: The kernel the 2D meshers use unless told: the built-in kernel meshes this meridian's few lines and arcs
+#: faster than OpenCASCADE (no B-rep to build and query per mesh; benchmarks/bench_goals.py prints both).
+KERNEL = "geo"
+
+
+def check_kernel(kernel: str | None) -> str:
+    """``kernel``, or :data:`KERNEL` if None; a :class:`ParameterError` naming the allowed ones otherwise."""
+    kernel = KERNEL if kernel is None else kernel
+    if kernel not in KERNELS:
+        raise ParameterError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}")
+    return kernel
+
+
+def cad_kernel(gmsh, kernel: str):
+    """gmsh's API of ``kernel`` (``gmsh.model.geo`` or ``gmsh.model.occ``): both take the same calls here."""
+    return gmsh.model.geo if kernel == "geo" else gmsh.model.occ
 
 
 @dataclass
@@ -154,8 +174,9 @@ def mesh_half_model(
     sizes: MeshSizes = MeshSizes(),
     grade_loaded_edge: bool = False,
     fillet_ratio: float = 0.0,
+    kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric half model of ``case`` with gmsh (OCC kernel).
+    """Mesh the axisymmetric half model of ``case`` with gmsh (its built-in kernel unless ``kernel="occ"``).
 
     ``fillet_ratio > 0`` rounds the bond's edge with a meniscus of that
     radius (units of Rp, :func:`fillet_points`); 0, the default, is the
@@ -163,10 +184,14 @@ def mesh_half_model(
     Deterministic: the same arguments give the same mesh.  Raises
     :class:`MeshError` if gmsh fails or any element has a non-positive
     Jacobian (gmsh's scaled Jacobian, sampled over the curved element).
+    ``kernel`` is the CAD kernel that builds the meridian (:data:`KERNELS`;
+    default :data:`KERNEL`): both give the same curves and groups, the meshes
+    differ at round-off in the nodes' placement and so in their triangulations.
     """
     import time
 
     check_geometry(case)
+    kernel = check_kernel(kernel)
     fillet = fillet_points(case, fillet_ratio) if fillet_ratio != 0.0 else None
     if element_order not in (1, 2):
         raise ParameterError(f"element_order must be 1 or 2, got {element_order!r}")
@@ -176,34 +201,36 @@ def mesh_half_model(
     t0 = time.perf_counter()
     try:
         with gmsh_session("half_model") as gmsh:
-            occ = gmsh.model.occ
+            cad = cad_kernel(gmsh, kernel)
             zc = geo.zc
-            A = occ.addPoint(0.0, 0.0, 0.0)
-            B = occ.addPoint(geo.lam, 0.0, 0.0)
-            C = occ.addPoint(geo.cx, geo.cy, 0.0) if not (full or fillet) else None
-            D = occ.addPoint(0.0, 0.5 * geo.gap, 0.0)
-            E = occ.addPoint(1.0, zc, 0.0)
-            O = occ.addPoint(0.0, zc, 0.0)
+            A = cad.addPoint(0.0, 0.0, 0.0)
+            B = cad.addPoint(geo.lam, 0.0, 0.0)
+            C = cad.addPoint(geo.cx, geo.cy, 0.0) if not (full or fillet) else None
+            D = cad.addPoint(0.0, 0.5 * geo.gap, 0.0)
+            E = cad.addPoint(1.0, zc, 0.0)
+            O = cad.addPoint(0.0, zc, 0.0)
             if full:
                 C = E
-            midplane = occ.addLine(A, B)
+            midplane = cad.addLine(A, B)
             if fillet:  # the meniscus: B -> foot on r = Rb -> arc -> foot on the sphere, which replaces C
-                Q, F_, C = (occ.addPoint(*xy, 0.0) for xy in fillet)
-                bond_free = [occ.addLine(B, F_), occ.addCircleArc(F_, Q, C)]
-                occ.remove([(0, Q)])  # the arc's centre only builds the arc
+                Q, F_, C = (cad.addPoint(*xy, 0.0) for xy in fillet)
+                bond_free = [cad.addLine(B, F_), cad.addCircleArc(F_, Q, C)]
+                if cad is gmsh.model.occ:  # the arc's centre only builds the arc (the geo kernel's arc keeps it)
+                    cad.remove([(0, Q)])
             else:
-                bond_free = [occ.addLine(B, C)]
-            interface = occ.addCircleArc(D, O, C)
-            axis_bond = occ.addLine(D, A)
-            loaded = occ.addLine(E, O)
-            axis_sphere = occ.addLine(O, D)
-            free = None if full else occ.addCircleArc(C, O, E)
-            bond_loop = occ.addCurveLoop([midplane, *bond_free, -interface, axis_bond])
+                bond_free = [cad.addLine(B, C)]
+            interface = cad.addCircleArc(D, O, C)
+            axis_bond = cad.addLine(D, A)
+            loaded = cad.addLine(E, O)
+            axis_sphere = cad.addLine(O, D)
+            free = None if full else cad.addCircleArc(C, O, E)
+            # both loops counter-clockwise in (r, z), each curve signed by its direction along the loop
+            bond_loop = cad.addCurveLoop([midplane, *bond_free, -interface, axis_bond])
             sphere_curves = [interface] + ([free] if free else []) + [loaded, axis_sphere]
-            sphere_loop = occ.addCurveLoop(sphere_curves)
-            bond = occ.addPlaneSurface([bond_loop])
-            sphere = occ.addPlaneSurface([sphere_loop])
-            occ.synchronize()
+            sphere_loop = cad.addCurveLoop(sphere_curves)
+            bond = cad.addPlaneSurface([bond_loop])
+            sphere = cad.addPlaneSurface([sphere_loop])
+            cad.synchronize()
 
             groups = {
                 (2, "sphere"): [sphere], (2, "bond"): [bond],

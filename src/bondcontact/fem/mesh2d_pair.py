@@ -47,7 +47,7 @@ import numpy as np
 from ..case import BondedPair, ParameterError, check
 from .sizing import set_background
 from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, size_law,
-                     straighten_inverted, to_skfem)
+                     cad_kernel, check_kernel, straighten_inverted, to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets
 
 __all__ = ["SURFACES", "check_pair_geometry", "pair_size", "mesh_pair_model", "mirror_half_mesh"]
@@ -100,14 +100,17 @@ def mesh_pair_model(
     element_order: int = 2,
     sizes: MeshSizes = MeshSizes(),
     grade_loaded_edge: bool = False,
+    kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric full pair of ``case`` with gmsh (OCC kernel); deterministic.
+    """Mesh the axisymmetric full pair of ``case`` with gmsh (its built-in kernel unless ``kernel="occ"``).
 
+    Deterministic; ``kernel`` as in :func:`~bondcontact.fem.mesh2d.mesh_half_model`.
     Raises :class:`~bondcontact.case.ParameterError` (before any mesh) for a
     geometry outside the meshes' limits, :class:`MeshError` if gmsh fails or an
     element has a non-positive Jacobian.
     """
     check_pair_geometry(case)
+    kernel = check_kernel(kernel)
     if element_order not in (1, 2):
         raise ParameterError(f"element_order must be 1 or 2, got {element_order!r}")
     mesh_scale = check("mesh_scale", mesh_scale)
@@ -118,23 +121,23 @@ def mesh_pair_model(
     t0 = time.perf_counter()
     try:
         with gmsh_session("pair_model") as gmsh:
-            occ = gmsh.model.occ
-            Oi, Ei, Di = occ.addPoint(0.0, zi, 0.0), occ.addPoint(1.0, zi, 0.0), occ.addPoint(0.0, -0.5 * g, 0.0)
-            Oj, Ej, Dj = occ.addPoint(0.0, zj, 0.0), occ.addPoint(rho, zj, 0.0), occ.addPoint(0.0, 0.5 * g, 0.0)
-            Ci = Ei if cusp_i else occ.addPoint(b, zi + math.sqrt(1.0 - b * b), 0.0)
-            Cj = Ej if cusp_j else occ.addPoint(b, zj - math.sqrt(rho * rho - b * b), 0.0)
-            loaded_i, loaded_j = occ.addLine(Oi, Ei), occ.addLine(Ej, Oj)
-            free_i = None if cusp_i else occ.addCircleArc(Ei, Oi, Ci)
-            free_j = None if cusp_j else occ.addCircleArc(Cj, Oj, Ej)
-            interface_i, interface_j = occ.addCircleArc(Ci, Oi, Di), occ.addCircleArc(Dj, Oj, Cj)
-            bond_free = occ.addLine(Ci, Cj)
-            axis_i, axis_bond, axis_j = occ.addLine(Di, Oi), occ.addLine(Dj, Di), occ.addLine(Oj, Dj)
-            sphere_i = occ.addPlaneSurface([occ.addCurveLoop(
+            cad = cad_kernel(gmsh, kernel)
+            Oi, Ei, Di = cad.addPoint(0.0, zi, 0.0), cad.addPoint(1.0, zi, 0.0), cad.addPoint(0.0, -0.5 * g, 0.0)
+            Oj, Ej, Dj = cad.addPoint(0.0, zj, 0.0), cad.addPoint(rho, zj, 0.0), cad.addPoint(0.0, 0.5 * g, 0.0)
+            Ci = Ei if cusp_i else cad.addPoint(b, zi + math.sqrt(1.0 - b * b), 0.0)
+            Cj = Ej if cusp_j else cad.addPoint(b, zj - math.sqrt(rho * rho - b * b), 0.0)
+            loaded_i, loaded_j = cad.addLine(Oi, Ei), cad.addLine(Ej, Oj)
+            free_i = None if cusp_i else cad.addCircleArc(Ei, Oi, Ci)
+            free_j = None if cusp_j else cad.addCircleArc(Cj, Oj, Ej)
+            interface_i, interface_j = cad.addCircleArc(Ci, Oi, Di), cad.addCircleArc(Dj, Oj, Cj)
+            bond_free = cad.addLine(Ci, Cj)
+            axis_i, axis_bond, axis_j = cad.addLine(Di, Oi), cad.addLine(Dj, Di), cad.addLine(Oj, Dj)
+            sphere_i = cad.addPlaneSurface([cad.addCurveLoop(
                 [loaded_i] + ([free_i] if free_i else []) + [interface_i, axis_i])])
-            sphere_j = occ.addPlaneSurface([occ.addCurveLoop(
+            sphere_j = cad.addPlaneSurface([cad.addCurveLoop(
                 [axis_j, interface_j] + ([free_j] if free_j else []) + [loaded_j])])
-            bond = occ.addPlaneSurface([occ.addCurveLoop([-interface_i, bond_free, -interface_j, axis_bond])])
-            occ.synchronize()
+            bond = cad.addPlaneSurface([cad.addCurveLoop([-interface_i, bond_free, -interface_j, axis_bond])])
+            cad.synchronize()
 
             groups = {
                 (2, "sphere_i"): [sphere_i], (2, "sphere_j"): [sphere_j], (2, "bond"): [bond],

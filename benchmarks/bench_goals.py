@@ -5,11 +5,14 @@ warm-up solve (gmsh's and OpenCASCADE's start-up, lazy imports), then the timed
 runs.  Times are medians; CPU seconds (what one core spends) are printed beside
 wall seconds because the machines this runs on are shared, and the load
 average is printed with them.  The "before" code is :data:`baseline.BASELINE`
-(benchmarks/baseline.py), the code before issue 13.
+(benchmarks/baseline.py), the code before issue 13.  The "occ" column is this
+checkout with the 2D meridian built by OpenCASCADE (``mesh2d.KERNEL = "occ"``,
+the kernel before the built-in one became the default), so that change is
+measured by itself in the same run.
 
     .venv/bin/python benchmarks/bench_goals.py            # every goal, 3 repeats
     .venv/bin/python benchmarks/bench_goals.py --quick    # 1 repeat, fewer cases
-    .venv/bin/python benchmarks/bench_goals.py --no-baseline
+    .venv/bin/python benchmarks/bench_goals.py --no-baseline --no-occ
 
 Goals (issue 13): one case at rtol 1e-3 <= 0.08 s (stretch 0.04 s), the hardest
 paper case (Rb/Rp = 0.05, Ep/Eb = 0.2) <= 0.5 s, ten moduli on one geometry
@@ -37,6 +40,8 @@ job = json.load(sys.stdin)
 pkg = job["package"]
 case_mod = importlib.import_module(pkg + ".case")
 ax = importlib.import_module(pkg + ".fem.axisymmetric")
+if job.get("kernel"):
+    importlib.import_module(pkg + ".fem.mesh2d").KERNEL = job["kernel"]
 Pair = case_mod.BondedPair
 
 def clear():
@@ -119,6 +124,7 @@ def main(argv=None) -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--no-occ", action="store_true", help="skip the run with the OpenCASCADE meridian")
     ap.add_argument("--baseline", default=BASELINE)
     args = ap.parse_args(argv)
     repeat = 1 if args.quick else args.repeat
@@ -130,42 +136,55 @@ def main(argv=None) -> None:
     load0 = os.getloadavg()[0]
     new = measure("bondcontact", payload, args.baseline)
     old = None if args.no_baseline else measure("bondcontact_base", payload, args.baseline)
+    occ = None if args.no_occ else measure("bondcontact", {**payload, "kernel": "occ"}, args.baseline)
 
     def med(res, key):
         return statistics.median(c[key] for c in res["one_case"])
 
-    rows = []  # (goal, before, after, unit, target text, met)
+    rows = []  # (goal, before, occ, after, unit, target text, met)
 
-    def add(goal, before, after, unit, target, met):
-        rows.append((goal, before, after, unit, target, met))
+    def add(goal, before, after, unit, target, met, of=None):
+        """One row; ``of(result)`` is its figure, taken from the OCC run too when there is one."""
+        rows.append((goal, before, of(occ) if of and occ else None, after, unit, target, met))
 
     add("one case, median CPU (rtol 1e-3)", old and med(old, "cpu"), med(new, "cpu"), "s", "<= 0.08 (0.04)",
-        med(new, "cpu") <= 0.08)
-    add("one case, median wall", old and med(old, "wall"), med(new, "wall"), "s", "<= 0.08", med(new, "wall") <= 0.08)
+        med(new, "cpu") <= 0.08, of=lambda r: med(r, "cpu"))
+    add("one case, median wall", old and med(old, "wall"), med(new, "wall"), "s", "<= 0.08", med(new, "wall") <= 0.08,
+        of=lambda r: med(r, "wall"))
     add("hardest paper case (0.05, 0.2), CPU", old and old["hardest"]["cpu"], new["hardest"]["cpu"], "s", "<= 0.5",
-        new["hardest"]["cpu"] <= 0.5)
+        new["hardest"]["cpu"] <= 0.5, of=lambda r: r["hardest"]["cpu"])
     for k, s in enumerate(new["sweep"]):
         o = old["sweep"][k] if old else None
         add(f"ten moduli / one case (Ep/Eb=2), Rb/Rp={s['lam']:g}", o and o["cpu"] / o["one_cpu"],
-            s["cpu"] / s["one_cpu"], "x", "<= 1.5", s["cpu"] / s["one_cpu"] <= 1.5)
+            s["cpu"] / s["one_cpu"], "x", "<= 1.5", s["cpu"] / s["one_cpu"] <= 1.5,
+            of=lambda r: r["sweep"][k]["cpu"] / r["sweep"][k]["one_cpu"])
         add(f"ten moduli / costliest single, Rb/Rp={s['lam']:g}", o and o["cpu"] / o["costliest_single_cpu"],
-            s["cpu"] / s["costliest_single_cpu"], "x", "<= 1.5", s["cpu"] / s["costliest_single_cpu"] <= 1.5)
-    tp = new["throughput"]["cases"] / new["throughput"]["wall"]
-    tp_old = old and old["throughput"]["cases"] / old["throughput"]["wall"]
-    add(f"throughput, {new['throughput']['cases']} mixed cases, 2 processes", tp_old, tp, "cases/s", ">= 20", tp >= 20)
-    tpc = new["throughput"]["cases"] / new["throughput"]["cpu_max"]
-    tpc_old = old and old["throughput"]["cases"] / old["throughput"]["cpu_max"]
-    add("  the same, from CPU time (the busier process)", tpc_old, tpc, "cases/s", ">= 20", tpc >= 20)
+            s["cpu"] / s["costliest_single_cpu"], "x", "<= 1.5", s["cpu"] / s["costliest_single_cpu"] <= 1.5,
+            of=lambda r: r["sweep"][k]["cpu"] / r["sweep"][k]["costliest_single_cpu"])
+
+    def rate(r, key):
+        return r["throughput"]["cases"] / r["throughput"][key]
+
+    tp, tp_old = rate(new, "wall"), old and rate(old, "wall")
+    add(f"throughput, {new['throughput']['cases']} mixed cases, 2 processes", tp_old, tp, "cases/s", ">= 20", tp >= 20,
+        of=lambda r: rate(r, "wall"))
+    tpc, tpc_old = rate(new, "cpu_max"), old and rate(old, "cpu_max")
+    add("  the same, from CPU time (the busier process)", tpc_old, tpc, "cases/s", ">= 20", tpc >= 20,
+        of=lambda r: rate(r, "cpu_max"))
     h = help_time(5 if args.quick else 10)
     add("bondcontact --help, median wall", None, h, "s", "<= 0.3", h <= 0.3)
 
     print(f"bench_goals: {os.cpu_count()} cores, load average {load0:.1f} at the start, "
-          f"{os.getloadavg()[0]:.1f} at the end; medians of {repeat} run(s); before = {args.baseline}")
-    print(f"{'goal':<48} {'before':>9} {'after':>9} {'after/before':>12} {'unit':>8}  {'target':<15} met")
-    for goal, before, after, unit, target, met in rows:
+          f"{os.getloadavg()[0]:.1f} at the end; medians of {repeat} run(s); before = {args.baseline}; "
+          "occ = this checkout with the OpenCASCADE meridian")
+    print(f"{'goal':<48} {'before':>9} {'occ':>9} {'after':>9} {'after/before':>12} {'after/occ':>9} {'unit':>8}  "
+          f"{'target':<15} met")
+    for goal, before, o, after, unit, target, met in rows:
         b = f"{before:9.3f}" if before is not None else f"{'-':>9}"
+        oc = f"{o:9.3f}" if o is not None else f"{'-':>9}"
         r = f"{after / before:12.3f}" if before else f"{'-':>12}"
-        print(f"{goal:<48} {b} {after:9.3f} {r} {unit:>8}  {target:<15} {'yes' if met else 'NO'}")
+        ro = f"{after / o:9.3f}" if o else f"{'-':>9}"
+        print(f"{goal:<48} {b} {oc} {after:9.3f} {r} {ro} {unit:>8}  {target:<15} {'yes' if met else 'NO'}")
     print("\nper case (after): " + ", ".join(f"({c['lam']:g}, {c['m']:g}) {c['cpu']:.3f} s/{c['levels']} levels"
                                           for c in new["one_case"]))
 

@@ -302,8 +302,11 @@ def to_skfem(gmsh, groups, order, scale):
     tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
     line_type = 1 if order == 1 else 8
     node_tags, coords, _ = gmsh.model.mesh.getNodes()
-    xyz = coords.reshape(-1, 3)[:, :2]
-    index_of = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
+    # coordinates by node tag: gmsh's tags need not come sorted (the geo kernel numbers the node of a point
+    # that bounds no curve, such as a fillet arc's centre, last)
+    xy_of = np.zeros((int(node_tags.max()) + 1, 2))
+    xy_of[node_tags.astype(np.int64)] = coords.reshape(-1, 3)[:, :2]
+    index_of = np.zeros(len(xy_of), dtype=np.int64)
 
     cells, subdomain_of, elem_tags = [], [], []
     for (dim, name), tags in groups.items():
@@ -322,8 +325,7 @@ def to_skfem(gmsh, groups, order, scale):
     other_tags = np.setdiff1d(np.unique(cells), vertex_tags)
     ordered = np.concatenate([vertex_tags, other_tags])
     index_of[ordered] = np.arange(len(ordered))
-    pos = np.searchsorted(node_tags, ordered)
-    p = (xyz[pos] * scale).T
+    p = (xy_of[ordered] * scale).T
     t = index_of[cells].T
     cls = MeshTri1 if order == 1 else MeshTri2
     # sort_t=False: MeshTri1 would otherwise sort each element's vertices and lose the orientation

@@ -1,0 +1,88 @@
+"""The 2D meshers' CAD kernels: gmsh's built-in one (the default) and OpenCASCADE build the same meridian.
+
+The kernel only builds the lines and arcs that gmsh then meshes with the same
+size law, so both must give the same named groups, the same curved boundaries
+(the arcs' nodes on the sphere) and the same areas, and forces that agree
+within their estimated errors.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from bondcontact.case import BondedPair, ParameterError
+from bondcontact.fem import axisymmetric as ax
+from bondcontact.fem import mesh2d, mesh2d_pair
+
+
+def _area(mesh, name: str, Rp: float) -> float:
+    from skfem import Basis, ElementTriP2, Functional
+
+    basis = Basis(mesh, ElementTriP2(), intorder=4, elements=mesh.subdomains[name])
+    return Functional(lambda w: 1.0 + 0 * w.x[0]).assemble(basis) / Rp**2
+
+
+@pytest.mark.parametrize("lam", [0.6, 1.0])  # a bond with a free sphere surface beside it, and the cusp
+@pytest.mark.parametrize("kernel", mesh2d.KERNELS)
+def test_each_kernel_meshes_the_meridian_of_the_closed_form(kernel, lam):
+    # Areas in units of Rp^2: the sphere's meridian is a quarter disc (pi/4); the bond's is
+    # int_0^lam (zc - sqrt(1 - r^2)) dr = zc lam - (lam sqrt(1 - lam^2) + asin lam)/2.  P2 elements
+    # interpolate the arcs quadratically: measured 1.6e-6 (sphere) and 2.3e-6 (bond, lam = 1) at mesh
+    # scale 1 with either kernel; 1e-5 allows 4x that, while an arc meshed as its chord or about a wrong
+    # centre errs by more than 1e-3.
+    case = BondedPair(lam, 2.0)
+    zc = 1.0 + 0.5 * case.gap_ratio
+    bond = zc * lam - 0.5 * (lam * math.sqrt(1.0 - lam * lam) + math.asin(lam))
+    half = mesh2d.mesh_half_model(case, 1.0, kernel=kernel).mesh
+    names = {"axis", "bond_free", "interface", "loaded", "midplane"} | ({"free"} if lam < 1 else set())
+    assert set(half.boundaries) == names and set(half.subdomains) == {"sphere", "bond"}
+    assert _area(half, "bond", case.Rp) == pytest.approx(bond, rel=1e-5)
+    assert _area(half, "sphere", case.Rp) == pytest.approx(math.pi / 4, rel=1e-5)
+    # every node of the interface (vertices and mid-edge nodes) on the sphere, to round-off
+    p = half.doflocs / case.Rp
+    nodes = np.unique(half.facets[:, half.boundaries["interface"]])
+    assert np.abs(np.hypot(p[0, nodes], p[1, nodes] - zc) - 1.0).max() < 1e-12
+    full = mesh2d_pair.mesh_pair_model(case, 1.0, kernel=kernel).mesh
+    assert set(full.subdomains) == {"sphere_i", "sphere_j", "bond"}
+    assert _area(full, "bond", case.Rp) == pytest.approx(2 * bond, rel=1e-5)
+    for sphere in ("sphere_i", "sphere_j"):
+        assert _area(full, sphere, case.Rp) == pytest.approx(math.pi / 4, rel=1e-5)
+
+
+def test_a_fillet_meshes_with_either_kernel():
+    # The geo kernel keeps the fillet arc's centre as a model point; it must not become a mesh node (the
+    # half model's nodes all lie in r >= 0, z >= 0 inside the sphere's bounding box; the centre is outside).
+    case = BondedPair(0.6, 2.0)
+    centre, _, _ = mesh2d.fillet_points(case, 0.05)
+    for kernel in mesh2d.KERNELS:
+        m = mesh2d.mesh_half_model(case, 1.0, fillet_ratio=0.05, kernel=kernel).mesh
+        p = m.doflocs / case.Rp
+        assert np.min(np.hypot(p[0] - centre[0], p[1] - centre[1])) > 0.05 * (1 - 1e-9)  # none inside the arc
+        assert set(m.boundaries) == {"axis", "bond_free", "free", "interface", "loaded", "midplane"}
+
+
+@pytest.mark.parametrize("lam", [0.6, 1.0])
+def test_the_kernels_forces_agree_within_their_estimates(lam):
+    # The meshes differ (nodes placed by each kernel's curve parametrisation), so the forces at rtol 1e-3
+    # may differ by the discretisation error: by no more than the sum of the two estimated errors (the
+    # criterion of benchmarks/compare_forces.py; measured 0.03 and 0.015 of that sum).
+    forces = {}
+    before = mesh2d.KERNEL
+    try:
+        for kernel in mesh2d.KERNELS:
+            mesh2d.KERNEL = kernel
+            ax.LEVELS.clear()
+            forces[kernel] = ax.solve(BondedPair(lam, 2.0), rtol=1e-3)
+    finally:
+        mesh2d.KERNEL = before
+        ax.LEVELS.clear()
+    geo, occ = forces["geo"], forces["occ"]
+    assert abs(geo.normal_force_N / occ.normal_force_N - 1) <= geo.estimated_rel_error + occ.estimated_rel_error
+
+
+def test_a_kernel_outside_the_choices_is_refused():
+    with pytest.raises(ParameterError, match=r"kernel must be one of geo, occ, got 'built-in'"):
+        mesh2d.mesh_half_model(BondedPair(0.6, 2.0), 1.0, kernel="built-in")
+    with pytest.raises(ParameterError, match="kernel must be one of"):
+        mesh2d_pair.mesh_pair_model(BondedPair(0.6, 2.0), 1.0, kernel="OCC")

@@ -3,7 +3,9 @@
 The kernel only builds the lines and arcs that gmsh then meshes with the same
 size law, so both must give the same named groups, the same curved boundaries
 (the arcs' nodes on the sphere) and the same areas, and forces that agree
-within their estimated errors.
+within their estimated errors.  At the lambda = 1 cusp, where a curved
+element's Jacobian can vanish at a vertex whichever kernel placed the nodes,
+such an element is made straight-sided (:func:`mesh2d.straighten_degenerate`).
 """
 
 import math
@@ -14,6 +16,7 @@ import pytest
 from bondcontact.case import BondedPair, ParameterError
 from bondcontact.fem import axisymmetric as ax
 from bondcontact.fem import mesh2d, mesh2d_pair
+from bondcontact.fem.mesher import MeshError, check_jacobians, min_jacobians
 
 
 def _area(mesh, name: str, Rp: float) -> float:
@@ -86,3 +89,38 @@ def test_a_kernel_outside_the_choices_is_refused():
         mesh2d.mesh_half_model(BondedPair(0.6, 2.0), 1.0, kernel="built-in")
     with pytest.raises(ParameterError, match="kernel must be one of"):
         mesh2d_pair.mesh_pair_model(BondedPair(0.6, 2.0), 1.0, kernel="OCC")
+
+
+def test_an_element_whose_jacobian_vanishes_at_a_vertex_is_made_straight():
+    # Two 6-node triangles; the first's mid-edge node on (0,0)-(1,0) sits at (0.25, 0.25), so its edge leaves
+    # (0,0) along (4 m - 3 v0 - v1) = (0, 1), parallel to the edge to (0,1): the Jacobian there is exactly 0
+    # (the cusp's degenerate vertex in miniature). Made affine, each triangle's Jacobian is twice its area, 1.
+    from skfem import MeshTri2
+
+    p = np.array([[0, 1, 0, 1, 0.25, 0.5, 0.0, 1.0, 0.5], [0, 0, 1, 1, 0.25, 0.5, 0.5, 0.5, 1.0]], dtype=float)
+    t = np.array([[0, 1, 2, 4, 5, 6], [1, 3, 2, 7, 8, 5]]).T
+    mesh = MeshTri2(p, t, sort_t=False)
+    worst = min_jacobians(mesh, 5)  # returned, not raised (scikit-fem's detDF raises on an exact zero)
+    assert worst[0] == 0.0 and worst[1] == pytest.approx(1.0, rel=1e-12)
+    with pytest.raises(MeshError, match="1 of 2 elements"):
+        check_jacobians(mesh, 5)
+    fixed, count = mesh2d.straighten_degenerate(mesh)
+    assert count == 1
+    np.testing.assert_allclose(min_jacobians(fixed, 5), [1.0, 1.0], rtol=1e-12)
+    # only the bent edge's mid-node moved (the first element's other two already sat on their chords)
+    moved = np.flatnonzero(np.any(fixed.doflocs != mesh.doflocs, axis=0))
+    assert len(moved) == 1 and fixed.doflocs[:, moved[0]].tolist() == [0.5, 0.0]
+    same, none = mesh2d.straighten_degenerate(fixed)
+    assert none == 0 and same is fixed
+
+
+@pytest.mark.slow  # an 80k-element mesh: about 5 s
+def test_the_cusp_mesh_that_had_a_zero_jacobian_is_accepted():
+    # Rb/Rp = 1, Lc/Rp = 0.5 at mesh scale 0.03125 (the extremes panel's "Rb/Rp=1 Lc/Rp=0.5 Ep/Eb=1e-3" reaches
+    # it): the built-in kernel's mesh had an element with a Jacobian of exactly 0 at the cusp vertex, which
+    # gmsh's quality (min scaled Jacobian 9e-9) did not flag and the solver's check refused.
+    from bondcontact.fem import axisymmetric as ax
+
+    am = mesh2d.mesh_half_model(BondedPair(1.0, 1e-3, gap_ratio=0.5), 0.03125, kernel="geo")
+    assert am.counts["cusp_straightened"] >= 1
+    assert ax.assemble(am.mesh, {"sphere": 0.25, "bond": 0.25}).min_jacobian > 0

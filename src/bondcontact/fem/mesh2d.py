@@ -24,7 +24,8 @@ on the axis.  Points (units of :math:`R_p`)::
 
 At :math:`\lambda = 1`, C coincides with E and the bond ends in a zero-angle
 sliver between the sphere and the cylinder wall (a triangle there that its
-curved edge inverts is made straight-sided).  C is a bimaterial corner
+curved edge inverts is made straight-sided, and so is one whose Jacobian
+vanishes at the cusp: :func:`straighten_degenerate`).  C is a bimaterial corner
 (a stress singularity), so element sizes are graded toward it; in the bond and
 the sphere next to it sizes follow the local bond thickness, so thin gaps mesh
 with several elements across.
@@ -49,11 +50,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, match_facets
+from .mesher import MeshError, gmsh_session, match_facets, min_jacobians
 from .sizing import PAPER_SIZES, MeshSizes, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
+           "straighten_degenerate", "make_affine",
            "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
            "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry"]
 
@@ -198,6 +200,7 @@ def mesh_half_model(
     mesh_scale = check("mesh_scale", mesh_scale)
     geo = _Geometry(case.bond_radius_ratio, case.gap_ratio, grade_loaded_edge)
     full = case.bond_radius_ratio >= 1.0
+    cusp = 0
     t0 = time.perf_counter()
     try:
         with gmsh_session("half_model") as gmsh:
@@ -252,6 +255,8 @@ def mesh_half_model(
             gmsh.model.mesh.generate(2)
             straightened = straighten_inverted(gmsh, [sphere, bond]) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
+        if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
+            mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
         raise
     except Exception as exc:  # gmsh raises plain Exceptions
@@ -261,8 +266,19 @@ def mesh_half_model(
             f"non-positive element Jacobian (min scaled Jacobian {quality:.3g}) for {case.label()}, "
             f"mesh_scale={mesh_scale:g}"
         )
-    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened}
+    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened,
+              "cusp_straightened": cusp}
     return AxisymmetricMesh(mesh, element_order, mesh_scale, quality, time.perf_counter() - t0, counts)
+
+
+def make_affine(gmsh, elements) -> int:
+    """Move the mid-edge nodes of each 6-node triangle (rows of its 6 gmsh node tags) to its chords' midpoints."""
+    for nodes in elements:
+        corners = [np.asarray(gmsh.model.mesh.getNode(int(n))[0]) for n in nodes[:3]]
+        for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):  # gmsh's order of the mid-edge nodes
+            parametric = gmsh.model.mesh.getNode(int(nodes[3 + k]))[1]
+            gmsh.model.mesh.setNode(int(nodes[3 + k]), list(0.5 * (corners[i] + corners[j])), list(parametric))
+    return len(elements)
 
 
 def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
@@ -286,13 +302,43 @@ def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
             bad += [enodes.reshape(-1, 6)[i] for i in np.flatnonzero(quality <= 0.0)]
         if not bad:
             break
-        for nodes in bad:
-            corners = [np.asarray(gmsh.model.mesh.getNode(int(n))[0]) for n in nodes[:3]]
-            for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):  # gmsh's order of the mid-edge nodes
-                parametric = gmsh.model.mesh.getNode(int(nodes[3 + k]))[1]
-                gmsh.model.mesh.setNode(int(nodes[3 + k]), list(0.5 * (corners[i] + corners[j])), list(parametric))
-        count += len(bad)
+        count += make_affine(gmsh, bad)
     return count
+
+
+def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
+    r"""``(mesh, count)``: ``mesh`` with every 6-node triangle whose Jacobian is not positive made straight-sided.
+
+    At lambda = 1 the bond ends at the equator E in a zero-angle cusp between
+    the sphere and the cylinder wall, both vertical there.  A 6-node triangle
+    with its vertex at E and its edges on the two has, its interface edge
+    interpolated quadratically through three points of the circle, an angle at
+    E of about :math:`\theta^3/32` (:math:`\theta` the arc that edge spans):
+    on fine levels its Jacobian at E is at round-off and can come out zero or
+    negative, which gmsh's sampled quality does not see (Rb/Rp = 1,
+    Lc/Rp = 0.5 at mesh scale 0.03125 with the built-in kernel, at 0.015625
+    with OpenCASCADE).  The Jacobian is evaluated as the solver checks it
+    (:func:`~bondcontact.fem.mesher.min_jacobians` at the nodes and the
+    quadrature points); such a triangle's mid-edge nodes (and so its
+    neighbours' on those edges) are moved to the chords' midpoints, as
+    :func:`straighten_inverted` does, which makes its angle at E the chord's,
+    about :math:`\theta/2`.  A mesh without such a triangle is returned as it is.
+    """
+    from dataclasses import replace
+
+    from .axisymmetric import intorder
+
+    count = 0
+    for _ in range(passes):
+        bad = np.flatnonzero(~(min_jacobians(mesh, intorder(2)) > 0.0))
+        if bad.size == 0:
+            break
+        edges = np.unique(mesh.t2f[:, bad])
+        doflocs = mesh.doflocs.copy()
+        doflocs[:, mesh.nvertices + edges] = 0.5 * (mesh.p[:, mesh.facets[0, edges]] + mesh.p[:, mesh.facets[1, edges]])
+        mesh = replace(mesh, doflocs=doflocs)
+        count += bad.size
+    return mesh, count
 
 
 def to_skfem(gmsh, groups, order, scale):

@@ -47,7 +47,8 @@ import numpy as np
 from ..case import BondedPair, ParameterError, check
 from .sizing import set_background
 from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, size_law,
-                     cad_kernel, check_kernel, straighten_inverted, to_skfem)
+                     cad_kernel, check_kernel, straighten_degenerate, straighten_inverted,
+                     to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets
 
 __all__ = ["SURFACES", "check_pair_geometry", "pair_size", "mesh_pair_model", "mirror_half_mesh"]
@@ -163,6 +164,9 @@ def mesh_pair_model(
             surfaces = [sphere_i, sphere_j, bond]
             straightened = straighten_inverted(gmsh, surfaces) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
+        cusp = 0
+        if element_order == 2 and (cusp_i or cusp_j):  # the half model's rule at a zero-angle cusp
+            mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
         raise
     except Exception as exc:  # gmsh raises plain Exceptions
@@ -171,7 +175,8 @@ def mesh_pair_model(
     if quality <= 0.0:
         raise MeshError(f"non-positive element Jacobian (min scaled Jacobian {quality:.3g}) in the full pair for "
                         f"{case.label()}, mesh_scale={mesh_scale:g}")
-    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened}
+    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened,
+              "cusp_straightened": cusp}
     return AxisymmetricMesh(mesh, element_order, mesh_scale, quality, time.perf_counter() - t0, counts)
 
 
@@ -234,6 +239,7 @@ def mirror_half_mesh(am: AxisymmetricMesh) -> AxisymmetricMesh:
     mesh = mesh.with_boundaries({k: np.unique(np.concatenate(v)).astype(np.int32) for k, v in boundaries.items()})
     mesh = mesh.with_subdomains({k: np.sort(np.concatenate(v)).astype(np.int32) for k, v in subdomains.items()})
     counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]),
-              "straightened": 2 * am.counts.get("straightened", 0)}
+              "straightened": 2 * am.counts.get("straightened", 0),
+              "cusp_straightened": 2 * am.counts.get("cusp_straightened", 0)}
     return AxisymmetricMesh(mesh, am.element_order, am.mesh_scale, am.min_scaled_jacobian,
                             am.meshing_time_s + time.perf_counter() - t0, counts)

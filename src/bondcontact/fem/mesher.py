@@ -97,11 +97,19 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     # a fresh mapping, built as Mesh.mapping() builds it (that one is cached on the mesh, and moved nodes would
     # be checked with their old Jacobians)
     mapping = MappingAffine(mesh) if mesh.affine else MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
+    dim = mesh.dim()
     with np.errstate(all="ignore"):
-        try:
-            det = np.atleast_2d(mapping.detDF(pts, tind=elements))
-        except ValueError as err:  # scikit-fem raises on an exactly zero determinant
-            raise MeshError(str(err)) from err
+        if mesh.affine:  # the same Jacobian at every point of an element
+            A = mapping.A if elements is None else mapping.A[:, :, elements]
+            J = [[np.repeat(A[i, j][:, None], pts.shape[1], axis=1) for j in range(dim)] for i in range(dim)]
+        else:
+            J = [[np.atleast_2d(mapping.J(i, j, pts, tind=elements)) for j in range(dim)] for i in range(dim)]
+    # the determinant as scikit-fem's detDF forms it, which raises on an exact zero instead of returning it
+    if dim == 2:
+        det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
+    else:
+        det = (J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0])
+               + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]))
     return det.min(axis=1)
 
 

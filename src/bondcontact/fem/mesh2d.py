@@ -55,7 +55,7 @@ from .sizing import PAPER_SIZES, MeshSizes, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
-           "straighten_degenerate", "make_affine",
+           "straighten_degenerate",
            "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
            "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry"]
 
@@ -187,8 +187,10 @@ def mesh_half_model(
     :class:`MeshError` if gmsh fails or any element has a non-positive
     Jacobian (gmsh's scaled Jacobian, sampled over the curved element).
     ``kernel`` is the CAD kernel that builds the meridian (:data:`KERNELS`;
-    default :data:`KERNEL`): both give the same curves and groups, the meshes
-    differ at round-off in the nodes' placement and so in their triangulations.
+    default :data:`KERNEL`): both give the same curves and groups; each places
+    the nodes along the curves by its own parametrisation, so the
+    triangulations differ and the forces agree within their estimates
+    (tests/test_kernel.py, benchmarks/compare_forces.py).
     """
     import time
 

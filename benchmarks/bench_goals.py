@@ -5,14 +5,14 @@ warm-up solve (gmsh's and OpenCASCADE's start-up, lazy imports), then the timed
 runs.  Times are medians; CPU seconds (what one core spends) are printed beside
 wall seconds because the machines this runs on are shared, and the load
 average is printed with them.  The "before" code is :data:`baseline.BASELINE`
-(benchmarks/baseline.py), the code before issue 13.  The "occ" column is this
-checkout with the 2D meridian built by OpenCASCADE (``mesh2d.KERNEL = "occ"``,
-the kernel before the built-in one became the default), so that change is
-measured by itself in the same run.
+(benchmarks/baseline.py), the code before issue 13.  The "other kernel" column
+is this checkout with the 2D meridian built by the CAD kernel that is not
+``mesh2d.KERNEL`` (gmsh's built-in one while OpenCASCADE is the default), so
+the kernel's share is measured in the same run.
 
     .venv/bin/python benchmarks/bench_goals.py            # every goal, 3 repeats
     .venv/bin/python benchmarks/bench_goals.py --quick    # 1 repeat, fewer cases
-    .venv/bin/python benchmarks/bench_goals.py --no-baseline --no-occ
+    .venv/bin/python benchmarks/bench_goals.py --no-baseline --no-other-kernel
 
 Goals (issue 13): one case at rtol 1e-3 <= 0.08 s (stretch 0.04 s), the hardest
 paper case (Rb/Rp = 0.05, Ep/Eb = 0.2) <= 0.5 s, ten moduli on one geometry
@@ -124,7 +124,7 @@ def main(argv=None) -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-baseline", action="store_true")
-    ap.add_argument("--no-occ", action="store_true", help="skip the run with the OpenCASCADE meridian")
+    ap.add_argument("--no-other-kernel", action="store_true", help="skip the run with the other CAD kernel's meridian")
     ap.add_argument("--baseline", default=BASELINE)
     args = ap.parse_args(argv)
     repeat = 1 if args.quick else args.repeat
@@ -136,16 +136,19 @@ def main(argv=None) -> None:
     load0 = os.getloadavg()[0]
     new = measure("bondcontact", payload, args.baseline)
     old = None if args.no_baseline else measure("bondcontact_base", payload, args.baseline)
-    occ = None if args.no_occ else measure("bondcontact", {**payload, "kernel": "occ"}, args.baseline)
+    from bondcontact.fem.mesh2d import KERNEL, KERNELS
+
+    other = next(k for k in KERNELS if k != KERNEL)
+    alt = None if args.no_other_kernel else measure("bondcontact", {**payload, "kernel": other}, args.baseline)
 
     def med(res, key):
         return statistics.median(c[key] for c in res["one_case"])
 
-    rows = []  # (goal, before, occ, after, unit, target text, met)
+    rows = []  # (goal, before, other kernel, after, unit, target text, met)
 
     def add(goal, before, after, unit, target, met, of=None):
-        """One row; ``of(result)`` is its figure, taken from the OCC run too when there is one."""
-        rows.append((goal, before, of(occ) if of and occ else None, after, unit, target, met))
+        """One row; ``of(result)`` is its figure, taken from the other kernel's run too when there is one."""
+        rows.append((goal, before, of(alt) if of and alt else None, after, unit, target, met))
 
     add("one case, median CPU (rtol 1e-3)", old and med(old, "cpu"), med(new, "cpu"), "s", "<= 0.08 (0.04)",
         med(new, "cpu") <= 0.08, of=lambda r: med(r, "cpu"))
@@ -176,14 +179,15 @@ def main(argv=None) -> None:
 
     print(f"bench_goals: {os.cpu_count()} cores, load average {load0:.1f} at the start, "
           f"{os.getloadavg()[0]:.1f} at the end; medians of {repeat} run(s); before = {args.baseline}; "
-          "occ = this checkout with the OpenCASCADE meridian")
-    print(f"{'goal':<48} {'before':>9} {'occ':>9} {'after':>9} {'after/before':>12} {'after/occ':>9} {'unit':>8}  "
+          f"kernel {other} = this checkout with gmsh's {other} kernel building the meridian ({KERNEL} otherwise)")
+    print(f"{'goal':<48} {'before':>9} {'kernel ' + other:>10} {'after':>9} {'after/before':>12} {other + '/after':>9} "
+          f"{'unit':>8}  "
           f"{'target':<15} met")
     for goal, before, o, after, unit, target, met in rows:
         b = f"{before:9.3f}" if before is not None else f"{'-':>9}"
-        oc = f"{o:9.3f}" if o is not None else f"{'-':>9}"
+        oc = f"{o:10.3f}" if o is not None else f"{'-':>10}"
         r = f"{after / before:12.3f}" if before else f"{'-':>12}"
-        ro = f"{after / o:9.3f}" if o else f"{'-':>9}"
+        ro = f"{o / after:9.3f}" if o else f"{'-':>9}"
         print(f"{goal:<48} {b} {oc} {after:9.3f} {r} {ro} {unit:>8}  {target:<15} {'yes' if met else 'NO'}")
     print("\nper case (after): " + ", ".join(f"({c['lam']:g}, {c['m']:g}) {c['cpu']:.3f} s/{c['levels']} levels"
                                           for c in new["one_case"]))

@@ -1,4 +1,4 @@
-"""The 2D meshers' CAD kernels: gmsh's built-in one (the default) and OpenCASCADE build the same meridian.
+"""The 2D meshers' CAD kernels: gmsh's built-in one and OpenCASCADE (the default) build the same meridian.
 
 The kernel only builds the lines and arcs that gmsh then meshes with the same
 size law, so both must give the same named groups, the same curved boundaries

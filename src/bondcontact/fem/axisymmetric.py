@@ -28,7 +28,7 @@ import numpy as np
 from ..case import BondedPair, check
 from .linalg import Constrained, Pattern
 from .mesh2d import MAX_MESH_SCALE, AxisymmetricMesh, MeshSizes, mesh_half_model
-from .mesher import check_jacobians
+from .mesher import check_jacobians, intorder
 from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
@@ -58,11 +58,6 @@ def axisymmetric_elasticity(E: float, nu: float):
         return 2.0 * np.pi * r * work
 
     return form
-
-
-def intorder(element_order: int) -> int:
-    """Quadrature degree: 2p + 1 integrates the 1/r-weighted hoop term of degree-p elements well enough."""
-    return 2 * element_order + 1
 
 
 def element(element_order: int):

@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, match_facets, min_jacobians
+from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians
 from .sizing import PAPER_SIZES, MeshSizes, set_background
 from .sizing import Geometry as _Geometry
 
@@ -75,9 +75,13 @@ LC_INTEGRATION_PRECISION = 1e-5
 
 #: gmsh's CAD kernels that can build the meridian: its built-in one ("geo") and OpenCASCADE ("occ").
 KERNELS = ("geo", "occ")
-#: The kernel the 2D meshers use unless told: the built-in kernel meshes this meridian's few lines and arcs
-#: faster than OpenCASCADE (no B-rep to build and query per mesh; benchmarks/bench_goals.py prints both).
-KERNEL = "geo"
+#: The kernel the 2D meshers use unless told. The built-in kernel meshes this meridian 2.4-3x faster (one case
+#: at rtol 1e-3: 0.081 s of CPU against 0.121 s; benchmarks/bench_goals.py prints both), and its forces agree
+#: with OpenCASCADE's within their estimates on the 48 paper cases and the extremes panel
+#: (benchmarks/compare_forces.py). It is not the default yet: three tests whose fixtures were measured on
+#: OpenCASCADE's coarse meshes fail on its meshes, one of them the error estimate's conservativeness at
+#: Rb/Rp = 0.6, Ep/Eb = 1e-3 (tests/test_extremes.py::test_pre_asymptotic_levels_do_not_pass_for_converged).
+KERNEL = "occ"
 
 
 def check_kernel(kernel: str | None) -> str:
@@ -178,7 +182,7 @@ def mesh_half_model(
     fillet_ratio: float = 0.0,
     kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric half model of ``case`` with gmsh (its built-in kernel unless ``kernel="occ"``).
+    """Mesh the axisymmetric half model of ``case`` with gmsh (OpenCASCADE unless ``kernel="geo"``).
 
     ``fillet_ratio > 0`` rounds the bond's edge with a meniscus of that
     radius (units of Rp, :func:`fillet_points`); 0, the default, is the
@@ -327,8 +331,6 @@ def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
     about :math:`\theta/2`.  A mesh without such a triangle is returned as it is.
     """
     from dataclasses import replace
-
-    from .axisymmetric import intorder
 
     count = 0
     for _ in range(passes):

@@ -16,7 +16,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "min_jacobians", "check_jacobians"]
+__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "intorder", "min_jacobians",
+           "check_jacobians"]
 
 
 class MeshError(RuntimeError):
@@ -85,6 +86,15 @@ def match_facets(facets: np.ndarray, nodes: np.ndarray, nvertices: int) -> np.nd
     if not np.array_equal(kf[found], kn):
         raise MeshError(f"{int(np.count_nonzero(kf[found] != kn))} boundary element(s) do not match the mesh's facets")
     return found
+
+
+def intorder(element_order: int) -> int:
+    """The 2D models' quadrature degree: 2p + 1 integrates the 1/r-weighted hoop term of degree-p elements.
+
+    Here because the 2D meshers check their cusp elements at the same points as the solvers
+    (:func:`bondcontact.fem.mesh2d.straighten_degenerate`); :mod:`bondcontact.fem.axisymmetric` re-exports it.
+    """
+    return 2 * element_order + 1
 
 
 def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:

@@ -24,7 +24,8 @@ on the axis.  Points (units of :math:`R_p`)::
 
 At :math:`\lambda = 1`, C coincides with E and the bond ends in a zero-angle
 sliver between the sphere and the cylinder wall (a triangle there that its
-curved edge inverts is made straight-sided).  C is a bimaterial corner
+curved edge inverts is made straight-sided, and so is one whose Jacobian
+vanishes at the cusp: :func:`straighten_degenerate`).  C is a bimaterial corner
 (a stress singularity), so element sizes are graded toward it; in the bond and
 the sphere next to it sizes follow the local bond thickness, so thin gaps mesh
 with several elements across.
@@ -49,12 +50,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, match_facets
+from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians
 from .sizing import PAPER_SIZES, MeshSizes, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
-           "to_skfem", "MIN_GAP_RATIO",
+           "straighten_degenerate",
+           "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
            "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry"]
 
 #: Smallest gap and bond radius the meshes are verified on (tests/test_extremes.py).
@@ -69,6 +71,30 @@ MAX_MESH_SCALE = PARAMETERS["mesh_scale"].hi
 #: and moves nodes by about 1e-5 Rp where the triangulation is the same; the 48 paper cases and the
 #: extremes panel keep their forces within their estimates: benchmarks/compare_forces.py).
 LC_INTEGRATION_PRECISION = 1e-5
+
+
+#: gmsh's CAD kernels that can build the meridian: its built-in one ("geo") and OpenCASCADE ("occ").
+KERNELS = ("geo", "occ")
+#: The kernel the 2D meshers use unless told. The built-in kernel meshes this meridian 2.4-3x faster (one case
+#: at rtol 1e-3: 0.081 s of CPU against 0.121 s; benchmarks/bench_goals.py prints both), and its forces agree
+#: with OpenCASCADE's within their estimates on the 48 paper cases and the extremes panel
+#: (benchmarks/compare_forces.py). It is not the default yet: three tests whose fixtures were measured on
+#: OpenCASCADE's coarse meshes fail on its meshes, one of them the error estimate's conservativeness at
+#: Rb/Rp = 0.6, Ep/Eb = 1e-3 (tests/test_extremes.py::test_pre_asymptotic_levels_do_not_pass_for_converged).
+KERNEL = "occ"
+
+
+def check_kernel(kernel: str | None) -> str:
+    """``kernel``, or :data:`KERNEL` if None; a :class:`ParameterError` naming the allowed ones otherwise."""
+    kernel = KERNEL if kernel is None else kernel
+    if kernel not in KERNELS:
+        raise ParameterError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}")
+    return kernel
+
+
+def cad_kernel(gmsh, kernel: str):
+    """gmsh's API of ``kernel`` (``gmsh.model.geo`` or ``gmsh.model.occ``): both take the same calls here."""
+    return gmsh.model.geo if kernel == "geo" else gmsh.model.occ
 
 
 @dataclass
@@ -154,8 +180,9 @@ def mesh_half_model(
     sizes: MeshSizes = MeshSizes(),
     grade_loaded_edge: bool = False,
     fillet_ratio: float = 0.0,
+    kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric half model of ``case`` with gmsh (OCC kernel).
+    """Mesh the axisymmetric half model of ``case`` with gmsh (OpenCASCADE unless ``kernel="geo"``).
 
     ``fillet_ratio > 0`` rounds the bond's edge with a meniscus of that
     radius (units of Rp, :func:`fillet_points`); 0, the default, is the
@@ -163,47 +190,56 @@ def mesh_half_model(
     Deterministic: the same arguments give the same mesh.  Raises
     :class:`MeshError` if gmsh fails or any element has a non-positive
     Jacobian (gmsh's scaled Jacobian, sampled over the curved element).
+    ``kernel`` is the CAD kernel that builds the meridian (:data:`KERNELS`;
+    default :data:`KERNEL`): both give the same curves and groups; each places
+    the nodes along the curves by its own parametrisation, so the
+    triangulations differ and the forces agree within their estimates
+    (tests/test_kernel.py, benchmarks/compare_forces.py).
     """
     import time
 
     check_geometry(case)
+    kernel = check_kernel(kernel)
     fillet = fillet_points(case, fillet_ratio) if fillet_ratio != 0.0 else None
     if element_order not in (1, 2):
         raise ParameterError(f"element_order must be 1 or 2, got {element_order!r}")
     mesh_scale = check("mesh_scale", mesh_scale)
     geo = _Geometry(case.bond_radius_ratio, case.gap_ratio, grade_loaded_edge)
     full = case.bond_radius_ratio >= 1.0
+    cusp = 0
     t0 = time.perf_counter()
     try:
         with gmsh_session("half_model") as gmsh:
-            occ = gmsh.model.occ
+            cad = cad_kernel(gmsh, kernel)
             zc = geo.zc
-            A = occ.addPoint(0.0, 0.0, 0.0)
-            B = occ.addPoint(geo.lam, 0.0, 0.0)
-            C = occ.addPoint(geo.cx, geo.cy, 0.0) if not (full or fillet) else None
-            D = occ.addPoint(0.0, 0.5 * geo.gap, 0.0)
-            E = occ.addPoint(1.0, zc, 0.0)
-            O = occ.addPoint(0.0, zc, 0.0)
+            A = cad.addPoint(0.0, 0.0, 0.0)
+            B = cad.addPoint(geo.lam, 0.0, 0.0)
+            C = cad.addPoint(geo.cx, geo.cy, 0.0) if not (full or fillet) else None
+            D = cad.addPoint(0.0, 0.5 * geo.gap, 0.0)
+            E = cad.addPoint(1.0, zc, 0.0)
+            O = cad.addPoint(0.0, zc, 0.0)
             if full:
                 C = E
-            midplane = occ.addLine(A, B)
+            midplane = cad.addLine(A, B)
             if fillet:  # the meniscus: B -> foot on r = Rb -> arc -> foot on the sphere, which replaces C
-                Q, F_, C = (occ.addPoint(*xy, 0.0) for xy in fillet)
-                bond_free = [occ.addLine(B, F_), occ.addCircleArc(F_, Q, C)]
-                occ.remove([(0, Q)])  # the arc's centre only builds the arc
+                Q, F_, C = (cad.addPoint(*xy, 0.0) for xy in fillet)
+                bond_free = [cad.addLine(B, F_), cad.addCircleArc(F_, Q, C)]
+                if cad is gmsh.model.occ:  # the arc's centre only builds the arc (the geo kernel's arc keeps it)
+                    cad.remove([(0, Q)])
             else:
-                bond_free = [occ.addLine(B, C)]
-            interface = occ.addCircleArc(D, O, C)
-            axis_bond = occ.addLine(D, A)
-            loaded = occ.addLine(E, O)
-            axis_sphere = occ.addLine(O, D)
-            free = None if full else occ.addCircleArc(C, O, E)
-            bond_loop = occ.addCurveLoop([midplane, *bond_free, -interface, axis_bond])
+                bond_free = [cad.addLine(B, C)]
+            interface = cad.addCircleArc(D, O, C)
+            axis_bond = cad.addLine(D, A)
+            loaded = cad.addLine(E, O)
+            axis_sphere = cad.addLine(O, D)
+            free = None if full else cad.addCircleArc(C, O, E)
+            # both loops counter-clockwise in (r, z), each curve signed by its direction along the loop
+            bond_loop = cad.addCurveLoop([midplane, *bond_free, -interface, axis_bond])
             sphere_curves = [interface] + ([free] if free else []) + [loaded, axis_sphere]
-            sphere_loop = occ.addCurveLoop(sphere_curves)
-            bond = occ.addPlaneSurface([bond_loop])
-            sphere = occ.addPlaneSurface([sphere_loop])
-            occ.synchronize()
+            sphere_loop = cad.addCurveLoop(sphere_curves)
+            bond = cad.addPlaneSurface([bond_loop])
+            sphere = cad.addPlaneSurface([sphere_loop])
+            cad.synchronize()
 
             groups = {
                 (2, "sphere"): [sphere], (2, "bond"): [bond],
@@ -225,6 +261,8 @@ def mesh_half_model(
             gmsh.model.mesh.generate(2)
             straightened = straighten_inverted(gmsh, [sphere, bond]) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
+        if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
+            mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
         raise
     except Exception as exc:  # gmsh raises plain Exceptions
@@ -234,8 +272,19 @@ def mesh_half_model(
             f"non-positive element Jacobian (min scaled Jacobian {quality:.3g}) for {case.label()}, "
             f"mesh_scale={mesh_scale:g}"
         )
-    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened}
+    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened,
+              "cusp_straightened": cusp}
     return AxisymmetricMesh(mesh, element_order, mesh_scale, quality, time.perf_counter() - t0, counts)
+
+
+def make_affine(gmsh, elements) -> int:
+    """Move the mid-edge nodes of each 6-node triangle (rows of its 6 gmsh node tags) to its chords' midpoints."""
+    for nodes in elements:
+        corners = [np.asarray(gmsh.model.mesh.getNode(int(n))[0]) for n in nodes[:3]]
+        for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):  # gmsh's order of the mid-edge nodes
+            parametric = gmsh.model.mesh.getNode(int(nodes[3 + k]))[1]
+            gmsh.model.mesh.setNode(int(nodes[3 + k]), list(0.5 * (corners[i] + corners[j])), list(parametric))
+    return len(elements)
 
 
 def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
@@ -259,13 +308,41 @@ def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
             bad += [enodes.reshape(-1, 6)[i] for i in np.flatnonzero(quality <= 0.0)]
         if not bad:
             break
-        for nodes in bad:
-            corners = [np.asarray(gmsh.model.mesh.getNode(int(n))[0]) for n in nodes[:3]]
-            for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):  # gmsh's order of the mid-edge nodes
-                parametric = gmsh.model.mesh.getNode(int(nodes[3 + k]))[1]
-                gmsh.model.mesh.setNode(int(nodes[3 + k]), list(0.5 * (corners[i] + corners[j])), list(parametric))
-        count += len(bad)
+        count += make_affine(gmsh, bad)
     return count
+
+
+def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
+    r"""``(mesh, count)``: ``mesh`` with every 6-node triangle whose Jacobian is not positive made straight-sided.
+
+    At lambda = 1 the bond ends at the equator E in a zero-angle cusp between
+    the sphere and the cylinder wall, both vertical there.  A 6-node triangle
+    with its vertex at E and its edges on the two has, its interface edge
+    interpolated quadratically through three points of the circle, an angle at
+    E of about :math:`\theta^3/32` (:math:`\theta` the arc that edge spans):
+    on fine levels its Jacobian at E is at round-off and can come out zero or
+    negative, which gmsh's sampled quality does not see (Rb/Rp = 1,
+    Lc/Rp = 0.5 at mesh scale 0.03125 with the built-in kernel, at 0.015625
+    with OpenCASCADE).  The Jacobian is evaluated as the solver checks it
+    (:func:`~bondcontact.fem.mesher.min_jacobians` at the nodes and the
+    quadrature points); such a triangle's mid-edge nodes (and so its
+    neighbours' on those edges) are moved to the chords' midpoints, as
+    :func:`straighten_inverted` does, which makes its angle at E the chord's,
+    about :math:`\theta/2`.  A mesh without such a triangle is returned as it is.
+    """
+    from dataclasses import replace
+
+    count = 0
+    for _ in range(passes):
+        bad = np.flatnonzero(~(min_jacobians(mesh, intorder(2)) > 0.0))
+        if bad.size == 0:
+            break
+        edges = np.unique(mesh.t2f[:, bad])
+        doflocs = mesh.doflocs.copy()
+        doflocs[:, mesh.nvertices + edges] = 0.5 * (mesh.p[:, mesh.facets[0, edges]] + mesh.p[:, mesh.facets[1, edges]])
+        mesh = replace(mesh, doflocs=doflocs)
+        count += bad.size
+    return mesh, count
 
 
 def to_skfem(gmsh, groups, order, scale):
@@ -275,8 +352,11 @@ def to_skfem(gmsh, groups, order, scale):
     tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
     line_type = 1 if order == 1 else 8
     node_tags, coords, _ = gmsh.model.mesh.getNodes()
-    xyz = coords.reshape(-1, 3)[:, :2]
-    index_of = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
+    # coordinates by node tag: gmsh's tags need not come sorted (the geo kernel numbers the node of a point
+    # that bounds no curve, such as a fillet arc's centre, last)
+    xy_of = np.zeros((int(node_tags.max()) + 1, 2))
+    xy_of[node_tags.astype(np.int64)] = coords.reshape(-1, 3)[:, :2]
+    index_of = np.zeros(len(xy_of), dtype=np.int64)
 
     cells, subdomain_of, elem_tags = [], [], []
     for (dim, name), tags in groups.items():
@@ -295,8 +375,7 @@ def to_skfem(gmsh, groups, order, scale):
     other_tags = np.setdiff1d(np.unique(cells), vertex_tags)
     ordered = np.concatenate([vertex_tags, other_tags])
     index_of[ordered] = np.arange(len(ordered))
-    pos = np.searchsorted(node_tags, ordered)
-    p = (xyz[pos] * scale).T
+    p = (xy_of[ordered] * scale).T
     t = index_of[cells].T
     cls = MeshTri1 if order == 1 else MeshTri2
     # sort_t=False: MeshTri1 would otherwise sort each element's vertices and lose the orientation

@@ -47,7 +47,8 @@ import numpy as np
 from ..case import BondedPair, ParameterError, check
 from .sizing import set_background
 from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, size_law,
-                     straighten_inverted, to_skfem)
+                     cad_kernel, check_kernel, straighten_degenerate, straighten_inverted,
+                     to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets
 
 __all__ = ["SURFACES", "check_pair_geometry", "pair_size", "mesh_pair_model", "mirror_half_mesh"]
@@ -100,14 +101,17 @@ def mesh_pair_model(
     element_order: int = 2,
     sizes: MeshSizes = MeshSizes(),
     grade_loaded_edge: bool = False,
+    kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric full pair of ``case`` with gmsh (OCC kernel); deterministic.
+    """Mesh the axisymmetric full pair of ``case`` with gmsh (OpenCASCADE unless ``kernel="geo"``).
 
+    Deterministic; ``kernel`` as in :func:`~bondcontact.fem.mesh2d.mesh_half_model`.
     Raises :class:`~bondcontact.case.ParameterError` (before any mesh) for a
     geometry outside the meshes' limits, :class:`MeshError` if gmsh fails or an
     element has a non-positive Jacobian.
     """
     check_pair_geometry(case)
+    kernel = check_kernel(kernel)
     if element_order not in (1, 2):
         raise ParameterError(f"element_order must be 1 or 2, got {element_order!r}")
     mesh_scale = check("mesh_scale", mesh_scale)
@@ -118,23 +122,23 @@ def mesh_pair_model(
     t0 = time.perf_counter()
     try:
         with gmsh_session("pair_model") as gmsh:
-            occ = gmsh.model.occ
-            Oi, Ei, Di = occ.addPoint(0.0, zi, 0.0), occ.addPoint(1.0, zi, 0.0), occ.addPoint(0.0, -0.5 * g, 0.0)
-            Oj, Ej, Dj = occ.addPoint(0.0, zj, 0.0), occ.addPoint(rho, zj, 0.0), occ.addPoint(0.0, 0.5 * g, 0.0)
-            Ci = Ei if cusp_i else occ.addPoint(b, zi + math.sqrt(1.0 - b * b), 0.0)
-            Cj = Ej if cusp_j else occ.addPoint(b, zj - math.sqrt(rho * rho - b * b), 0.0)
-            loaded_i, loaded_j = occ.addLine(Oi, Ei), occ.addLine(Ej, Oj)
-            free_i = None if cusp_i else occ.addCircleArc(Ei, Oi, Ci)
-            free_j = None if cusp_j else occ.addCircleArc(Cj, Oj, Ej)
-            interface_i, interface_j = occ.addCircleArc(Ci, Oi, Di), occ.addCircleArc(Dj, Oj, Cj)
-            bond_free = occ.addLine(Ci, Cj)
-            axis_i, axis_bond, axis_j = occ.addLine(Di, Oi), occ.addLine(Dj, Di), occ.addLine(Oj, Dj)
-            sphere_i = occ.addPlaneSurface([occ.addCurveLoop(
+            cad = cad_kernel(gmsh, kernel)
+            Oi, Ei, Di = cad.addPoint(0.0, zi, 0.0), cad.addPoint(1.0, zi, 0.0), cad.addPoint(0.0, -0.5 * g, 0.0)
+            Oj, Ej, Dj = cad.addPoint(0.0, zj, 0.0), cad.addPoint(rho, zj, 0.0), cad.addPoint(0.0, 0.5 * g, 0.0)
+            Ci = Ei if cusp_i else cad.addPoint(b, zi + math.sqrt(1.0 - b * b), 0.0)
+            Cj = Ej if cusp_j else cad.addPoint(b, zj - math.sqrt(rho * rho - b * b), 0.0)
+            loaded_i, loaded_j = cad.addLine(Oi, Ei), cad.addLine(Ej, Oj)
+            free_i = None if cusp_i else cad.addCircleArc(Ei, Oi, Ci)
+            free_j = None if cusp_j else cad.addCircleArc(Cj, Oj, Ej)
+            interface_i, interface_j = cad.addCircleArc(Ci, Oi, Di), cad.addCircleArc(Dj, Oj, Cj)
+            bond_free = cad.addLine(Ci, Cj)
+            axis_i, axis_bond, axis_j = cad.addLine(Di, Oi), cad.addLine(Dj, Di), cad.addLine(Oj, Dj)
+            sphere_i = cad.addPlaneSurface([cad.addCurveLoop(
                 [loaded_i] + ([free_i] if free_i else []) + [interface_i, axis_i])])
-            sphere_j = occ.addPlaneSurface([occ.addCurveLoop(
+            sphere_j = cad.addPlaneSurface([cad.addCurveLoop(
                 [axis_j, interface_j] + ([free_j] if free_j else []) + [loaded_j])])
-            bond = occ.addPlaneSurface([occ.addCurveLoop([-interface_i, bond_free, -interface_j, axis_bond])])
-            occ.synchronize()
+            bond = cad.addPlaneSurface([cad.addCurveLoop([-interface_i, bond_free, -interface_j, axis_bond])])
+            cad.synchronize()
 
             groups = {
                 (2, "sphere_i"): [sphere_i], (2, "sphere_j"): [sphere_j], (2, "bond"): [bond],
@@ -160,6 +164,9 @@ def mesh_pair_model(
             surfaces = [sphere_i, sphere_j, bond]
             straightened = straighten_inverted(gmsh, surfaces) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
+        cusp = 0
+        if element_order == 2 and (cusp_i or cusp_j):  # the half model's rule at a zero-angle cusp
+            mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
         raise
     except Exception as exc:  # gmsh raises plain Exceptions
@@ -168,7 +175,8 @@ def mesh_pair_model(
     if quality <= 0.0:
         raise MeshError(f"non-positive element Jacobian (min scaled Jacobian {quality:.3g}) in the full pair for "
                         f"{case.label()}, mesh_scale={mesh_scale:g}")
-    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened}
+    counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]), "straightened": straightened,
+              "cusp_straightened": cusp}
     return AxisymmetricMesh(mesh, element_order, mesh_scale, quality, time.perf_counter() - t0, counts)
 
 
@@ -231,6 +239,7 @@ def mirror_half_mesh(am: AxisymmetricMesh) -> AxisymmetricMesh:
     mesh = mesh.with_boundaries({k: np.unique(np.concatenate(v)).astype(np.int32) for k, v in boundaries.items()})
     mesh = mesh.with_subdomains({k: np.sort(np.concatenate(v)).astype(np.int32) for k, v in subdomains.items()})
     counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]),
-              "straightened": 2 * am.counts.get("straightened", 0)}
+              "straightened": 2 * am.counts.get("straightened", 0),
+              "cusp_straightened": 2 * am.counts.get("cusp_straightened", 0)}
     return AxisymmetricMesh(mesh, am.element_order, am.mesh_scale, am.min_scaled_jacobian,
                             am.meshing_time_s + time.perf_counter() - t0, counts)

@@ -16,7 +16,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "min_jacobians", "check_jacobians"]
+__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "intorder", "min_jacobians",
+           "check_jacobians"]
 
 
 class MeshError(RuntimeError):
@@ -87,6 +88,15 @@ def match_facets(facets: np.ndarray, nodes: np.ndarray, nvertices: int) -> np.nd
     return found
 
 
+def intorder(element_order: int) -> int:
+    """The 2D models' quadrature degree: 2p + 1 integrates the 1/r-weighted hoop term of degree-p elements.
+
+    Here because the 2D meshers check their cusp elements at the same points as the solvers
+    (:func:`bondcontact.fem.mesh2d.straighten_degenerate`); :mod:`bondcontact.fem.axisymmetric` re-exports it.
+    """
+    return 2 * element_order + 1
+
+
 def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     """Least Jacobian determinant of each element (of ``elements``, default all) over its nodes and quadrature points."""
     from skfem.mapping import MappingAffine, MappingIsoparametric
@@ -97,11 +107,19 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     # a fresh mapping, built as Mesh.mapping() builds it (that one is cached on the mesh, and moved nodes would
     # be checked with their old Jacobians)
     mapping = MappingAffine(mesh) if mesh.affine else MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
+    dim = mesh.dim()
     with np.errstate(all="ignore"):
-        try:
-            det = np.atleast_2d(mapping.detDF(pts, tind=elements))
-        except ValueError as err:  # scikit-fem raises on an exactly zero determinant
-            raise MeshError(str(err)) from err
+        if mesh.affine:  # the same Jacobian at every point of an element
+            A = mapping.A if elements is None else mapping.A[:, :, elements]
+            J = [[np.repeat(A[i, j][:, None], pts.shape[1], axis=1) for j in range(dim)] for i in range(dim)]
+        else:
+            J = [[np.atleast_2d(mapping.J(i, j, pts, tind=elements)) for j in range(dim)] for i in range(dim)]
+    # the determinant as scikit-fem's detDF forms it, which raises on an exact zero instead of returning it
+    if dim == 2:
+        det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
+    else:
+        det = (J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0])
+               + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]))
     return det.min(axis=1)
 
 

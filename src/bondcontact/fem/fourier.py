@@ -97,7 +97,8 @@ from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choi
 __all__ = ["FOURIER_LOADS", "CLASSES", "torsion_elasticity", "mode1_elasticity", "element", "strain_operators",
            "elasticity_matrix", "assemble",
            "Constraints", "constraints", "solve_columns", "solve_class", "class_matrix", "lateral_matrix",
-           "lateral_summary", "solve_mesh", "solve_level", "solve", "centre_height", "assemble_parts", "solve_moduli"]
+           "lateral_summary", "half_lateral", "solve_mesh", "solve_level", "solve", "centre_height", "assemble_parts",
+           "solve_moduli"]
 
 #: The loads of this module (the normal load is :mod:`bondcontact.fem.axisymmetric`'s).
 FOURIER_LOADS = ("torsion", "bending", "shear")
@@ -440,6 +441,15 @@ def lateral_summary(zc: float, shear_forces: dict, bending_forces: dict) -> dict
     }
 
 
+def half_lateral(case: BondedPair, load: str, loaded_section: str, out: dict) -> tuple[dict, str]:
+    """The half model's :func:`lateral_summary` from the finest level's fields ``out`` of ``load``'s ladder
+    (the other mode-1 class solved once on its matrix), and which entries that solve gave."""
+    other = "shear" if load == "bending" else "bending"
+    forces = {p: c["forces"] for p, c in out["classes"].items()}
+    forces[other] = solve_class(out["K"], out["basis"], other, loaded_section)["forces"]
+    return lateral_summary(centre_height(case), forces["shear"], forces["bending"]), f"the {other} entries"
+
+
 def solve(
     case: BondedPair,
     load: str,
@@ -453,6 +463,9 @@ def solve(
     max_dofs: int = AXISYMMETRIC_MAX_DOFS,
     allow_unconverged: bool = False,
     lateral: bool = True,
+    level=None,
+    model: str = "axisymmetric",
+    lateral_of=None,
 ) -> FEResult:
     """Refine ``load``'s stiffness until its estimated relative error is below ``rtol`` (the one refinement loop).
 
@@ -461,6 +474,8 @@ def solve(
     once more on the finest mesh (same matrix) to complete
     ``lateral_stiffness_matrix`` (:func:`lateral_summary`); its entries of the
     other class carry no estimate of their own (that class's own ladder gives one).
+    ``level`` (default :func:`solve_level`), ``model`` and ``lateral_of`` (default :func:`half_lateral`)
+    let the full pair (:func:`bondcontact.fem.fourier_pair.solve`) use the same ladder.
     """
     rtol = check("rtol", rtol)
     check_choice("load", load, FOURIER_LOADS)
@@ -469,25 +484,23 @@ def solve(
     started = time.perf_counter(), time.process_time()
     start = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
     last: dict = {}
+    level_of = solve_level if level is None else level
 
     def level_at(s: float) -> Level:
-        level, out = solve_level(case, load, s, element_order, loaded_section, sizes, return_fields=True)
-        last["out"] = out
-        return level
+        lv, last["out"] = level_of(case, load, s, element_order, loaded_section, sizes, return_fields=True)
+        return lv
 
     ref = refine(level_at, start, ratio, rtol, Budget(max_levels, max_dofs))
-    result = conclude(ref, model="axisymmetric", case=case, label=f"{case.label()}, load={load}",
+    result = conclude(ref, model=model, case=case, label=f"{case.label()}, load={load}",
                       loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,
                       load=load)
     if lateral and load in ("bending", "shear"):
         t0 = time.perf_counter()
-        out = last["out"]
-        other = "shear" if load == "bending" else "bending"
-        forces = {p: c["forces"] for p, c in out["classes"].items()}
-        forces[other] = solve_class(out["K"], out["basis"], other, loaded_section)["forces"]
+        summary, others = (half_lateral if lateral_of is None else lateral_of)(case, load, loaded_section,
+                                                                               last["out"])
         result.lateral_stiffness_matrix = {
-            **lateral_summary(centre_height(case), forces["shear"], forces["bending"]),
-            "refined": f"{load} (its estimated_rel_error); the {other} entries: one solve on the same finest mesh",
+            **summary,
+            "refined": f"{load} (its estimated_rel_error); {others}: one solve on the same finest mesh",
         }
         result.timings["solve_s"] += time.perf_counter() - t0
         result.wall_time_s = time.perf_counter() - started[0]

@@ -64,18 +64,16 @@ import time
 
 import numpy as np
 
-from ..case import BondedPair, check
+from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
 from .fourier import FOURIER_LOADS, Constraints, assemble, solve_columns
-from .mesh2d import MAX_MESH_SCALE, MeshSizes
+from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
-from .refinement import Budget, conclude, refine
-from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
+from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
-__all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "section_forces", "relative_motion", "stiffness_of",
-           "lateral_summary",
-           "solve_mesh", "solve_level", "solve"]
+__all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "section_forces", "relative_motion",
+           "stiffness_of", "lateral_summary", "pair_lateral", "solve_mesh", "solve_level", "solve"]
 
 #: The problems on the full pair: torsion (mode 0), rigid sections (mode 1, the lateral matrix) and
 #: frictionless sections in bending (mode 1, U_z prescribed).
@@ -250,56 +248,27 @@ def solve_level(case: BondedPair, load: str, mesh_scale: float = 1.0, element_or
     return (level, out) if return_fields else level
 
 
-def solve(
-    case: BondedPair,
-    load: str,
-    rtol: float = 1e-3,
-    loaded_section: str = "free",
-    element_order: int = 2,
-    mesh_scale: float | None = None,
-    ratio: float = 0.5,
-    max_levels: int = 7,
-    sizes: MeshSizes = MeshSizes(),
-    max_dofs: int = 2 * AXISYMMETRIC_MAX_DOFS,
-    allow_unconverged: bool = False,
-    lateral: bool = True,
-) -> FEResult:
+def pair_lateral(case: BondedPair, load: str, loaded_section: str, out: dict) -> tuple[dict, str]:
+    """The full pair's :func:`lateral_summary` from the finest level's fields ``out`` of ``load``'s ladder (the
+    problems that ladder did not solve, solved once on its matrix), and which entries those solves gave."""
+    needed = ("lateral", "bending_free") if loaded_section == "free" else ("lateral",)
+    forces = dict(out["forces"])
+    for p in needed:
+        if p not in forces:
+            forces[p] = section_forces(out["K"], out["basis"], p)
+    return lateral_summary(forces["lateral"], centres(case), forces.get("bending_free")), "the other entries"
+
+
+def solve(case: BondedPair, load: str, rtol: float = 1e-3, max_dofs: int = 2 * AXISYMMETRIC_MAX_DOFS,
+          **options) -> FEResult:
     """Refine ``load``'s stiffness on the full pair until its estimated relative error is below ``rtol``.
 
-    The half model's ladder and acceptance rule (:func:`bondcontact.fem.fourier.solve`), on a mesh of both
-    halves (twice the dofs budget).  For bending and shear (with ``lateral``) the problems the load's ladder did
-    not solve are solved once on the finest mesh (same matrix) to complete ``lateral_stiffness_matrix``
-    (:func:`lateral_summary`); those entries carry no estimate of their own.
+    The half model's ladder, acceptance rule and options (:func:`bondcontact.fem.fourier.solve`), on a mesh of
+    both halves (twice the dofs budget), with this module's :func:`solve_level`.  For bending and shear (with
+    ``lateral``) the problems the load's ladder did not solve are solved once on the finest mesh (same matrix)
+    to complete ``lateral_stiffness_matrix`` (:func:`pair_lateral`); those entries carry no estimate of their own.
     """
-    rtol = check("rtol", rtol)
-    check_choice("load", load, FOURIER_LOADS)
-    check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
-    check_choice("element_order", element_order, ELEMENT_ORDERS)
-    started = time.perf_counter(), time.process_time()
-    start = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
-    last: dict = {}
+    from .fourier import solve as solve_ladder
 
-    def level_at(s: float) -> Level:
-        level, last["out"] = solve_level(case, load, s, element_order, loaded_section, sizes, return_fields=True)
-        return level
-
-    ref = refine(level_at, start, ratio, rtol, Budget(max_levels, max_dofs))
-    result = conclude(ref, model="axisymmetric_pair", case=case, label=f"{case.label()}, load={load}",
-                      loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,
-                      load=load)
-    if lateral and load in ("bending", "shear"):
-        t0 = time.perf_counter()
-        out = last["out"]
-        needed = ("lateral", "bending_free") if loaded_section == "free" else ("lateral",)
-        forces = dict(out["forces"])
-        for p in needed:
-            if p not in forces:
-                forces[p] = section_forces(out["K"], out["basis"], p)
-        result.lateral_stiffness_matrix = {
-            **lateral_summary(forces["lateral"], centres(case), forces.get("bending_free")),
-            "refined": f"{load} (its estimated_rel_error); the other entries: one solve on the same finest mesh",
-        }
-        result.timings["solve_s"] += time.perf_counter() - t0
-        result.wall_time_s = time.perf_counter() - started[0]
-        result.timings["cpu_s"] = time.process_time() - started[1]
-    return result
+    return solve_ladder(case, load, rtol, max_dofs=max_dofs, level=solve_level, model="axisymmetric_pair",
+                        lateral_of=pair_lateral, **options)

@@ -25,7 +25,7 @@ from dataclasses import replace
 
 from bondcontact.case import BondedPair
 from bondcontact.fem import axisymmetric as ax
-from bondcontact.fem import fourier, linalg
+from bondcontact.fem import fourier_moduli, linalg
 from bondcontact.fem import loads as L
 from bondcontact.fem.result import ConvergenceError
 from bondcontact.studies.atlas import SCALE
@@ -54,7 +54,7 @@ def before(c: BondedPair, load: str, moduli: list[float], rtol: float, shear: di
         spread = linalg.PCG_MAX_SPREAD
         linalg.PCG_MAX_SPREAD = 0.0
         try:
-            results = fourier.solve_moduli(c, "shear" if load == "coupling" else load, moduli, rtol=rtol,
+            results = fourier_moduli.solve_moduli(c, "shear" if load == "coupling" else load, moduli, rtol=rtol,
                                            loaded_section="free", errors="return", lateral=True)
         finally:
             linalg.PCG_MAX_SPREAD = spread

@@ -133,10 +133,10 @@ def test_fourier_moduli_sweep_is_the_single_solves(load):
     # and, to round-off, the same stiffness and estimate as fourier.solve alone. The tolerance 1e-9 is
     # round-off of the two orders of summation (moduli scaling the assembled matrices vs the element
     # matrices; measured 3e-11), far below any estimate (rtol 1e-2 here, to keep the test fast).
-    from bondcontact.fem import fourier
+    from bondcontact.fem import fourier, fourier_moduli
 
     case, ratios = BondedPair(0.5, 1.0, gap_ratio=0.07), [0.3, 3.0]
-    swept = fourier.solve_moduli(case, load, ratios, rtol=1e-2)
+    swept = fourier_moduli.solve_moduli(case, load, ratios, rtol=1e-2)
     for ratio, result in zip(ratios, swept):
         alone = fourier.solve(BondedPair(0.5, ratio, gap_ratio=0.07), load, rtol=1e-2)
         assert [lv["ndofs"] for lv in result.levels] == [lv["ndofs"] for lv in alone.levels]
@@ -169,12 +169,12 @@ def test_load_registry_sweep_is_the_per_case_path_and_the_coupling_reuses_the_sh
 def test_a_sweep_returns_the_ladders_that_did_not_converge_in_their_place():
     # errors="return" (what the atlas batches use): a modulus whose ladder stops before rtol is its
     # ConvergenceError, the same one solve raises alone; two levels can never be accepted (three are needed)
-    from bondcontact.fem import fourier
+    from bondcontact.fem import fourier_moduli
     from bondcontact.fem.result import ConvergenceError
 
     case = BondedPair(0.5, 1.0, gap_ratio=0.07)
     for swept in (ax.solve_moduli(case, [0.5, 2.0], rtol=1e-2, max_levels=2, errors="return"),
-                  fourier.solve_moduli(case, "torsion", [0.5, 2.0], rtol=1e-2, max_levels=2, errors="return")):
+                  fourier_moduli.solve_moduli(case, "torsion", [0.5, 2.0], rtol=1e-2, max_levels=2, errors="return")):
         assert all(isinstance(r, ConvergenceError) and "max_levels=2" in str(r) for r in swept)
     with pytest.raises(ConvergenceError, match="max_levels=2"):
         ax.solve_moduli(case, [0.5], rtol=1e-2, max_levels=2)
@@ -190,18 +190,18 @@ def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypat
     # (sqrt 3 - 1)/(sqrt 3 + 1), 2 rate**k <= 1e-14 at k = 25). A spread above the limit refactorises.
     from dataclasses import replace
 
-    from bondcontact.fem import fourier, linalg
+    from bondcontact.fem import fourier_moduli, linalg
 
     monkeypatch.setattr(linalg, "PCG_MIN_DOFS", 0)
     case = BondedPair(0.3, 1.0, gap_ratio=0.05)
-    level = fourier._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes())
+    level = fourier_moduli._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes())
     level.solve(case, ("shear", "bending"))
     near, far = replace(case, modulus_ratio=3.0), replace(case, modulus_ratio=10.0)
     cg = level.solve(near, ("shear", "bending"))
     assert all(level._class(p)[1].last == "cg" for p in ("shear", "bending"))
     steps = [n for p in ("shear", "bending") for n in level._class(p)[1].iterations]
     assert steps and max(steps) <= 25
-    fresh = fourier._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes()).solve(near, ("shear", "bending"))
+    fresh = fourier_moduli._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes()).solve(near, ("shear", "bending"))
     for p in ("shear", "bending"):
         for key, value in fresh[p]["forces"].items():
             assert cg[p]["forces"][key] == pytest.approx(value, rel=1e-11, abs=1e-11 * abs(fresh[p]["forces"][

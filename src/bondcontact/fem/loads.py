@@ -182,7 +182,7 @@ def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], 
         from .axisymmetric import solve_moduli
 
         return solve_moduli(case, ratios, rtol=rtol, loaded_section="free", errors="return")
-    from .fourier import solve_moduli
+    from .fourier_moduli import solve_moduli
 
     # lateral=False: a sweep's consumers read the load's own value and, for the coupling, the shear class's
     # own moment (:func:`_coupling`), never the other class's entries of the lateral matrix, whose one more

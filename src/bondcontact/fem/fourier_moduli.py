@@ -1,0 +1,173 @@
+r"""Several moduli on one geometry for the Fourier loads (torsion, bending, shear): each mesh level is assembled
+once per material at unit modulus and every modulus is a sum of data arrays on one sparsity pattern
+(:func:`assemble_parts`); :func:`solve_moduli` runs the one refinement loop per modulus on shared levels
+(:func:`bondcontact.fem.refinement.refine_many`).  Split from :mod:`bondcontact.fem.fourier`, whose forms,
+constraints and class solves it uses.
+"""
+
+from __future__ import annotations
+
+import time
+
+from ..case import BondedPair, check
+from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
+from .axisymmetric import element_stiffness, intorder
+from .fourier import (CLASSES, FOURIER_LOADS, centre_height, constraints, elasticity_matrix, element, lateral_summary,
+                      level_info, own_force, strain_operators)
+from .linalg import Constrained, Pattern
+from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
+from .mesher import check_jacobians
+from .refinement import Budget
+from .result import ELEMENT_ORDERS, LOADED_SECTIONS, Level, check_choice
+
+__all__ = ["assemble_parts", "solve_moduli"]
+
+
+def assemble_parts(mesh, poissons: dict[str, float], problem: str, element_order: int = 2):
+    """:class:`~bondcontact.fem.axisymmetric.Stiffness` of ``problem`` on ``mesh``: one data array per subdomain
+    at unit Young's modulus (``poissons``: subdomain -> Poisson ratio), so ``K(E) = sum_m E_m K_m`` for any
+    moduli (:meth:`~bondcontact.fem.axisymmetric.Stiffness.data`); the integrals of :func:`assemble`."""
+    from skfem import Basis
+
+    from .axisymmetric import Stiffness
+
+    check_choice("problem", problem, CLASSES)
+    t0 = time.perf_counter()
+    kind = "torsion" if problem == "torsion" else "mode1"
+    elem, q = element(problem, element_order), intorder(element_order)
+    least = min(check_jacobians(mesh, q, mesh.subdomains[name], f"{name} subdomain") for name in poissons)
+    basis = Basis(mesh, elem, intorder=q)
+    pattern = Pattern(basis.element_dofs, basis.N)
+    B, W = strain_operators(kind, basis)
+    parts = {}
+    for name, nu in poissons.items():
+        elements = mesh.subdomains[name]
+        parts[name] = pattern.assemble(element_stiffness(B[elements], W[elements], elasticity_matrix(kind, 1.0, nu)),
+                                       elements)
+        parts[name].setflags(write=False)  # shared by every modulus solved on this level
+    return Stiffness(basis, pattern, parts, least, time.perf_counter() - t0)
+
+
+class _SharedLevel:
+    """One mesh level of ``load`` for a geometry: the mesh, the per-material stiffness, and per class its
+    constraints and the L D L^T solver (symbolic part made once, numbers refactorised per modulus)."""
+
+    def __init__(self, case: BondedPair, load: str, mesh_scale: float, element_order: int, loaded_section: str,
+                 sizes: MeshSizes):
+        grade = load == "shear" or (load == "bending" and loaded_section == "clamped")  # as solve_level
+        self.am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=grade)
+        self.problem = "torsion" if load == "torsion" else "bending"
+        self.stiffness = assemble_parts(self.am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond},
+                                        self.problem, element_order)
+        self.loaded_section = loaded_section
+        self._classes: dict = {}
+        self._factored: dict = {}  # class -> (Ep, Eb) of its solver's factorisation
+
+    def _class(self, problem: str):
+        if problem not in self._classes:
+            c = constraints(self.stiffness.basis, problem, self.loaded_section)
+            self._classes[problem] = (c, Constrained(self.stiffness.pattern, c.D))
+        return self._classes[problem]
+
+    def solve(self, case: BondedPair, problems) -> dict:
+        """:func:`solve_class`'s ``forces`` and ``midplane`` of each of ``problems`` at ``case``'s moduli.
+
+        A class whose solver was factorised at other moduli is given the spectral spread between the two:
+        ``K = Ep K_sphere + Eb K_bond`` with both parts positive semi-definite, so the eigenvalues of
+        ``K'^-1 K`` lie between Ep/Ep' and Eb/Eb' (a Rayleigh quotient of two positive sums), and on large
+        levels :class:`~bondcontact.fem.linalg.Constrained` solves neighbouring moduli by CG on the factors
+        it has instead of refactorising."""
+        moduli = (case.Ep, case.Eb)
+        data = self.stiffness.data({"sphere": case.Ep, "bond": case.Eb})
+        out = {}
+        for problem in problems:
+            c, solver = self._class(problem)
+            spread = None
+            if problem in self._factored:
+                ratios = [a / b for a, b in zip(moduli, self._factored[problem])]
+                spread = max(ratios) / min(ratios)
+            solved = solver.solve_many(data, list(c.motions.values()), spread=spread)
+            if solver.last == "factorised":
+                self._factored[problem] = moduli
+            forces, midplane = {}, {}
+            for j, (_, reaction) in zip(c.motions, solved):
+                for i, m in c.motions.items():
+                    forces[(i, j)] = float(m @ reaction)
+                for i, m in c.midplane.items():
+                    midplane[(i, j)] = float(m @ reaction)
+            out[problem] = {"forces": forces, "midplane": midplane}
+        return out
+
+
+def solve_moduli(case: BondedPair, load: str, modulus_ratios, rtol: float = 1e-3, loaded_section: str = "free",
+                 element_order: int = 2, mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
+                 sizes: MeshSizes = MeshSizes(), max_dofs: int = AXISYMMETRIC_MAX_DOFS,
+                 allow_unconverged: bool = False, lateral: bool = True, errors: str = "raise") -> list:
+    """:func:`solve` ``load`` of ``case`` at each Ep/Eb of ``modulus_ratios`` on shared mesh levels.
+
+    As :func:`bondcontact.fem.axisymmetric.solve_moduli`: one ladder for the geometry
+    (:func:`~bondcontact.fem.refinement.refine_many`), each level meshed and assembled once (per material, at
+    unit modulus) and solved for every modulus not yet accepted, until every modulus meets ``rtol`` or its
+    budget is spent; each modulus's levels, values and estimate are those of :func:`solve` alone (to
+    round-off: the moduli scale the assembled matrices instead of the element matrices; tests/test_fourier.py).
+    With ``lateral``, bending and shear complete the lateral matrix on each modulus's finest level, as
+    :func:`solve` does.  ``errors``: a ladder that does not converge raises (``"raise"``) or its
+    :class:`~bondcontact.fem.result.ConvergenceError` takes its place in the list (``"return"``).
+    """
+    from dataclasses import replace
+
+    from .refinement import conclude_many, refine_many
+    from .result import ConvergenceError
+
+    rtol = check("rtol", rtol)
+    check_choice("load", load, FOURIER_LOADS)
+    check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
+    check_choice("element_order", element_order, ELEMENT_ORDERS)
+    check_choice("errors", errors, ("raise", "return"))
+    cases = [replace(case, modulus_ratio=float(m)) for m in modulus_ratios]
+    started = time.perf_counter(), time.process_time()
+    start = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
+    current: dict = {}
+    matrices: dict = {}
+    other = {"bending": "shear", "shear": "bending"}.get(load)
+
+    def level_at_many(s: float, active: list) -> dict:
+        level = current["level"] = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
+        t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
+        out = {}
+        for n, k in enumerate(active):
+            t1 = time.perf_counter()
+            solved = level.solve(cases[k], (load,))  # the class of each load is named after it
+            value, check_value = own_force(load, solved[load])
+            out[k] = Level(mesh_scale=s, element_order=element_order, ndofs=int(level.stiffness.pattern.n),
+                           value=value, check_value=check_value, min_scaled_jacobian=level.am.min_scaled_jacobian,
+                           t_mesh_s=0.0 if n else t_mesh, t_assemble_s=0.0 if n else t_assemble,
+                           t_solve_s=time.perf_counter() - t1,
+                           info={"section_forces": level_info(solved), "reused": n > 0})
+        return out
+
+    def finish(k, ref) -> None:
+        if lateral and other is not None:
+            t0 = time.perf_counter()
+            forces = {load: _forces_of(ref.levels[-1].info["section_forces"][load])}
+            forces[other] = current["level"].solve(cases[k], (other,))[other]["forces"]
+            matrices[k] = ({**lateral_summary(centre_height(cases[k]), forces["shear"], forces["bending"]),
+                            "refined": f"{load} (its estimated_rel_error); the {other} entries: one solve on the "
+                                       "same finest mesh"}, time.perf_counter() - t0)
+
+    refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs),
+                       finish=finish)
+    current.clear()
+    out = conclude_many(refs, cases, errors, lambda c: f"{c.label()}, load={load}", model="axisymmetric",
+                        loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,
+                        load=load)
+    for k, result in enumerate(out):
+        if k in matrices and not isinstance(result, ConvergenceError):
+            result.lateral_stiffness_matrix, t_lateral = matrices[k]
+            result.timings["solve_s"] += t_lateral
+    return out
+
+
+def _forces_of(info: dict) -> dict:
+    """The ``forces`` dict of :func:`solve_class` back from :func:`level_info`'s ``"i,j"`` keys."""
+    return {tuple(key.split(",")): v for key, v in info.items()}

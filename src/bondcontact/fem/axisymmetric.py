@@ -34,7 +34,7 @@ from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choi
 
 __all__ = ["axisymmetric_elasticity", "elasticity_matrix", "strain_operators", "element_stiffness", "Stiffness",
            "assemble", "assemble_matrix", "element", "dirichlet", "solve_mesh", "LevelCache", "LEVELS", "solve_level", "solve",
-           "solve_moduli", "MAX_DOFS", "intorder"]
+           "solve_moduli", "sweep_setup", "MAX_DOFS", "intorder"]
 
 
 def axisymmetric_elasticity(E: float, nu: float):
@@ -333,6 +333,22 @@ def solve(
                     started=started, allow_unconverged=allow_unconverged)
 
 
+def sweep_setup(case: BondedPair, modulus_ratios, rtol: float, loaded_section: str, element_order: int,
+                errors: str, mesh_scale: float | None):
+    """What every sweep over Ep/Eb on one geometry checks and starts from (:func:`solve_moduli`,
+    :func:`bondcontact.fem.fourier_moduli.solve_moduli`): ``(rtol, cases, started, start)``, the cases one per
+    modulus ratio, ``started`` the clocks and ``start`` the coarsest mesh scale; a bad option raises first."""
+    from dataclasses import replace
+
+    rtol = check("rtol", rtol)
+    check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
+    check_choice("element_order", element_order, ELEMENT_ORDERS)
+    check_choice("errors", errors, ("raise", "return"))
+    cases = [replace(case, modulus_ratio=float(m)) for m in modulus_ratios]
+    started = time.perf_counter(), time.process_time()
+    return rtol, cases, started, MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
+
+
 def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, loaded_section: str = "free",
                  element_order: int = 2, mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
                  sizes: MeshSizes = MeshSizes(), max_dofs: int = MAX_DOFS, allow_unconverged: bool = False,
@@ -347,15 +363,8 @@ def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, loaded_se
     converge raises its :class:`~bondcontact.fem.result.ConvergenceError` (``errors="raise"``) or takes its
     place in the list (``errors="return"``), unless ``allow_unconverged``.
     """
-    from dataclasses import replace
-
-    rtol = check("rtol", rtol)
-    check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
-    check_choice("element_order", element_order, ELEMENT_ORDERS)
-    check_choice("errors", errors, ("raise", "return"))
-    cases = [replace(case, modulus_ratio=float(m)) for m in modulus_ratios]
-    started = time.perf_counter(), time.process_time()
-    start = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
+    rtol, cases, started, start = sweep_setup(case, modulus_ratios, rtol, loaded_section, element_order, errors,
+                                              mesh_scale)
     holder = LevelCache(max_dofs=0)  # stores nothing: the level is held here, one at a time
 
     def level_at_many(s: float, active: list) -> dict:

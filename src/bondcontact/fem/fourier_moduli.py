@@ -9,16 +9,16 @@ from __future__ import annotations
 
 import time
 
-from ..case import BondedPair, check
+from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
-from .axisymmetric import element_stiffness, intorder
+from .axisymmetric import element_stiffness, intorder, sweep_setup
 from .fourier import (CLASSES, FOURIER_LOADS, centre_height, constraints, elasticity_matrix, element, lateral_summary,
                       level_info, own_force, strain_operators)
 from .linalg import Constrained, Pattern
-from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
+from .mesh2d import MeshSizes, mesh_half_model
 from .mesher import check_jacobians
 from .refinement import Budget
-from .result import ELEMENT_ORDERS, LOADED_SECTIONS, Level, check_choice
+from .result import Level, check_choice
 
 __all__ = ["assemble_parts", "solve_moduli"]
 
@@ -114,19 +114,12 @@ def solve_moduli(case: BondedPair, load: str, modulus_ratios, rtol: float = 1e-3
     :func:`solve` does.  ``errors``: a ladder that does not converge raises (``"raise"``) or its
     :class:`~bondcontact.fem.result.ConvergenceError` takes its place in the list (``"return"``).
     """
-    from dataclasses import replace
-
     from .refinement import conclude_many, refine_many
     from .result import ConvergenceError
 
-    rtol = check("rtol", rtol)
     check_choice("load", load, FOURIER_LOADS)
-    check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
-    check_choice("element_order", element_order, ELEMENT_ORDERS)
-    check_choice("errors", errors, ("raise", "return"))
-    cases = [replace(case, modulus_ratio=float(m)) for m in modulus_ratios]
-    started = time.perf_counter(), time.process_time()
-    start = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
+    rtol, cases, started, start = sweep_setup(case, modulus_ratios, rtol, loaded_section, element_order, errors,
+                                              mesh_scale)
     current: dict = {}
     matrices: dict = {}
     other = {"bending": "shear", "shear": "bending"}.get(load)

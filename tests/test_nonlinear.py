@@ -291,7 +291,7 @@ def test_fillet_makes_the_finite_strain_difference_converge():
 
 
 def test_dataset_table_and_figure(tmp_path):
-    from bondcontact.output.plotting import fig9, fig9_convergence
+    from bondcontact.output.fig9_plots import fig9, fig9_convergence
 
     case = BondedPair(**FIG9)  # overlap_ratio 0.04: the strains are probed there
     parts = [fig9_study.curve_dataset(case, [0.02, 0.04], [2.0, 1.4142135624, 1.0], max_step_ratio=0.02, law=law,

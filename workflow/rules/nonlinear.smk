@@ -62,7 +62,7 @@ rule fe_nonlinear:
 rule fig9:
     input:
         dataset=rules.fe_nonlinear.output.dataset,
-        code=code_of("output.plotting"),
+        code=code_of("output.fig9_plots"),
     output:
         fig=report(
             figure_files("fig9"), caption="../report/fig9.rst", category="Figures"

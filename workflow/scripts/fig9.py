@@ -5,7 +5,8 @@ sys.stderr = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from bondcontact.output.plotting import fig9, fig9_convergence, save
+from bondcontact.output.fig9_plots import fig9, fig9_convergence
+from bondcontact.output.plotting import save
 
 p = snakemake.params
 with xr.open_dataset(snakemake.input.dataset) as ds:

@@ -97,7 +97,8 @@ from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choi
 __all__ = ["FOURIER_LOADS", "CLASSES", "torsion_elasticity", "mode1_elasticity", "element", "strain_operators",
            "elasticity_matrix", "assemble",
            "Constraints", "constraints", "solve_columns", "solve_class", "class_matrix", "lateral_matrix",
-           "lateral_summary", "half_lateral", "solve_mesh", "solve_level", "solve", "centre_height"]
+           "rigid_body_residual", "lateral_summary", "half_lateral", "solve_mesh", "solve_level", "solve",
+           "centre_height"]
 
 #: The loads of this module (the normal load is :mod:`bondcontact.fem.axisymmetric`'s).
 FOURIER_LOADS = ("torsion", "bending", "shear")
@@ -408,6 +409,11 @@ def centre_height(case: BondedPair) -> float:
 LATERAL_UNITS = [["N/m", "N/rad", "N/m", "N/rad"], ["N", "N m/rad", "N", "N m/rad"]] * 2
 
 
+def rigid_body_residual(K: np.ndarray, modes: dict[str, np.ndarray]) -> dict[str, float]:
+    r""":math:`\|K n\|_\infty / \||K|\,|n|\|_\infty` of each rigid-body mode ``n`` (0 for an exact null vector)."""
+    return {name: float(np.abs(K @ n).max() / (np.abs(K) @ np.abs(n)).max()) for name, n in modes.items()}
+
+
 def lateral_summary(zc: float, shear_forces: dict, bending_forces: dict) -> dict:
     r"""The pair's lateral stiffness matrix with its units, ks, kb, the coupling and its rigid-body modes.
 
@@ -424,7 +430,7 @@ def lateral_summary(zc: float, shear_forces: dict, bending_forces: dict) -> dict
     S, B = class_matrix(shear_forces), class_matrix(bending_forces)
     K = lateral_matrix(S, B)
     modes = {"translation": np.array([1.0, 0.0, 1.0, 0.0]), "rotation": np.array([zc, 1.0, -zc, 1.0])}
-    residual = {name: float(np.abs(K @ n).max() / (np.abs(K) @ np.abs(n)).max()) for name, n in modes.items()}
+    residual = rigid_body_residual(K, modes)
     return {
         "matrix": K.tolist(),
         "units": LATERAL_UNITS,

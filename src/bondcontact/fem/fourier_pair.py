@@ -67,7 +67,7 @@ import numpy as np
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
-from .fourier import FOURIER_LOADS, Constraints, assemble, solve_columns
+from .fourier import FOURIER_LOADS, Constraints, assemble, rigid_body_residual, solve_columns
 from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
@@ -188,7 +188,7 @@ def lateral_summary(lateral: np.ndarray, z: tuple[float, float], bending_free: n
         Ti = np.linalg.inv(T)
         K = Ti[:2].T @ k @ Ti[:2]
     # measured on the rigid-section solves (the free matrix has the null vectors by construction)
-    residual = {name: float(np.abs(G @ n).max() / (np.abs(G) @ np.abs(n)).max()) for name, n in modes.items()}
+    residual = rigid_body_residual(G, modes)
     return {
         "matrix": K.tolist(),
         "units": LATERAL_UNITS,

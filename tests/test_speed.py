@@ -166,6 +166,34 @@ def test_load_registry_sweep_is_the_per_case_path_and_the_coupling_reuses_the_sh
             assert (math.isnan(err) and math.isnan(e)) or err == pytest.approx(e, rel=1e-6)
 
 
+def test_the_full_pairs_coupling_reuses_every_shear_solve_of_its_geometry(monkeypatch):
+    # The full pair (Rj/Ri = 2) has no shared-level sweep: the atlas asks for the shear at every Ep/Eb of a
+    # geometry, then for the coupling at every one. The coupling must be read from those shear solves (one
+    # solve_case per modulus in all, none for the coupling), and be what that solve's lateral matrix says,
+    # exactly: it is the same FEResult. A new geometry starts afresh.
+    from dataclasses import replace
+
+    from bondcontact.fem import loads, models
+
+    solved = []
+    solve_case = models.solve_case
+    monkeypatch.setattr(models, "solve_case", lambda case, **kw: solved.append(case) or solve_case(case, **kw))
+    monkeypatch.setattr(loads, "_LAST_SHEAR", {})
+    case, ratios = BondedPair(0.3, 1.0, gap_ratio=0.07, partner_radius_ratio=2.0), [0.5, 4.0]
+    shear = loads.fe_stiffness_moduli(case, "shear", ratios, 1e-2)
+    coupling = loads.fe_stiffness_moduli(case, "coupling", ratios, 1e-2)
+    assert [c.modulus_ratio for c in solved] == ratios
+    for ratio, (value, err) in zip(ratios, coupling):
+        c = replace(case, modulus_ratio=ratio)
+        result = loads._LAST_SHEAR[(c, 1e-2)]
+        assert value == result.lateral_stiffness_matrix["coupling"] / (c.Ep * c.Rp**2) and math.isnan(err)
+    assert shear[0] != shear[1]  # the moduli did reach the solve
+    # another geometry evicts the old one's solves (a stand-in solve: nothing to compute)
+    monkeypatch.setattr(models, "solve_case", lambda case, **kw: "solved")
+    other = replace(case, bond_radius_ratio=0.4)
+    assert loads._solve(other, "shear", 1e-2) == "solved" and list(loads._LAST_SHEAR) == [(other, 1e-2)]
+
+
 def test_a_sweep_returns_the_ladders_that_did_not_converge_in_their_place():
     # errors="return" (what the atlas batches use): a modulus whose ladder stops before rtol is its
     # ConvergenceError, the same one solve raises alone; two levels can never be accepted (three are needed)

@@ -137,8 +137,18 @@ def _checked(case: BondedPair, load: str) -> None:
         raise LoadUnavailable(f"load {load!r} for {case.label()}: {exc}") from None
 
 
-#: the last shear solve, whose lateral matrix also gives the coupling: (case, rtol) -> FEResult
+#: the shear solves of the last geometry, whose lateral matrices also give the coupling: (case, rtol) -> FEResult.
+#: Every modulus ratio of the geometry is kept (a few kB each), as the atlas asks for the shear at all of
+#: them before the coupling at all of them (one case at a time for the full pair): keeping only the last
+#: solve redid every shear solve but the last one for the coupling.
 _LAST_SHEAR: dict = {}
+
+
+def _geometry(case: BondedPair) -> tuple:
+    """``case`` without its modulus ratio: the cases whose shear solves :data:`_LAST_SHEAR` keeps together."""
+    from dataclasses import fields
+
+    return tuple(getattr(case, f.name) for f in fields(case) if f.name != "modulus_ratio")
 
 
 def _solve(case: BondedPair, load: str, rtol: float):
@@ -147,7 +157,8 @@ def _solve(case: BondedPair, load: str, rtol: float):
     if load == "shear":
         key = (case, rtol)
         if key not in _LAST_SHEAR:
-            _LAST_SHEAR.clear()
+            if any(_geometry(c) != _geometry(case) or r != rtol for c, r in _LAST_SHEAR):
+                _LAST_SHEAR.clear()
             _LAST_SHEAR[key] = solve_case(case, rtol=rtol, model="auto", loaded_section="free", load="shear")
         return _LAST_SHEAR[key]
     return solve_case(case, rtol=rtol, model="auto", loaded_section="free", load=load)

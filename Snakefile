@@ -23,7 +23,8 @@ include: "workflow/rules/report.smk"
 
 
 # Jobs of seconds that read a dataset and write a figure or a table: on a cluster they run in the
-# Snakemake process itself, as a queued job's start-up would cost more than the work.
+# Snakemake process itself, as a queued job's start-up would cost more than the work. Not stiffness_dem:
+# ci/slurm/run-smoke.sh makes it fail on purpose as a SLURM job (a localrule has no SLURM log).
 localrules:
     all,
     analytical,
@@ -39,6 +40,14 @@ localrules:
     fig9,
     fig9_table,
     extremes_table,
+    fe_nonlinear,
+    stiffness_dataset,
+    fig_stiffness,
+    unequal_dataset,
+    unequal_rules,
+    fig_unequal,
+    fig_unequal_lateral,
+    claims_robustness_table,
     reproduction_report,
     manifest,
 

@@ -48,6 +48,17 @@ def fe_batch_files():
     )
 
 
+#: the loads of the stiffness figures (results/figures/stiffness_<load>.<format>, one rule job draws all)
+STIFFNESS_FIGURE_LOADS = ["normal", "torsion", "bending", "shear"]
+
+
+def stiffness_figure_files():
+    """results/figures/stiffness_<load>.<format> for each load of STIFFNESS_FIGURE_LOADS, load by load."""
+    return [
+        f for load in STIFFNESS_FIGURE_LOADS for f in figure_files(f"stiffness_{load}")
+    ]
+
+
 def unequal_batch_files():
     """One FE batch per partner (Rj/Ri, Ej/Ei) of config unequal/ (each holds all of unequal/bond_radius_ratios)."""
     return expand(
@@ -139,10 +150,7 @@ def get_final_output():
         "results/tables/stiffness_dem.csv",
         "results/tables/stiffness_dem.md",
         "results/tables/stiffness_dem_summary.csv",
-        *figure_files("stiffness_normal"),
-        *figure_files("stiffness_torsion"),
-        *figure_files("stiffness_bending"),
-        *figure_files("stiffness_shear"),  # stiffness.smk
+        *stiffness_figure_files(),  # stiffness.smk
         "paper/build/reproduction.html",  # report.smk
         "ro-crate-metadata.json",  # report.smk: the run folder as an RO-Crate
     ]

@@ -1,10 +1,7 @@
 # The bond's full stiffness (README: Bond stiffness): one FE batch per Ep/Eb (all Rb/Rp, both section
 # conditions, the four loads), the dataset, the 3D cross-check table, the table of FE over each DEM code's
-# formula, and one figure per load. Helpers: stiffness_batch_files(), code_of(), figure_files() in common.smk.
-
-
-wildcard_constraints:
-    load="normal|torsion|bending|shear",
+# formula, and one figure per load (all four from one job). Helpers: stiffness_batch_files(), stiffness_figure_files(),
+# code_of(), figure_files() in common.smk.
 
 
 rule stiffness_batch:
@@ -107,18 +104,20 @@ rule stiffness_dem:
         "../scripts/stiffness_dem.py"
 
 
+# One job draws the four figures: a job's start-up (Python, xarray, matplotlib: ~1 s) is most of a figure's
+# cost, and a style change redraws all four anyway.
 rule fig_stiffness:
     input:
         dataset=rules.stiffness_dataset.output.dataset,
         code=code_of("output.plotting"),
     output:
         report(
-            figure_files("stiffness_{load}"),
+            stiffness_figure_files(),
             caption="../report/fig_stiffness.rst",
             category="Figures",
         ),
     log:
-        "logs/fig_stiffness_{load}.log",
+        "logs/fig_stiffness.log",
     conda:
         "../envs/bondcontact.yaml"
     resources:
@@ -126,5 +125,6 @@ rule fig_stiffness:
         runtime=5,
     params:
         dpi=lookup(dpath="plot/dpi", within=config),
+        loads=STIFFNESS_FIGURE_LOADS,
     script:
         "../scripts/fig_stiffness.py"

@@ -53,7 +53,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import minimize_scalar
 
 from ..analytical import (equal_sphere_forces, interface_stiffness, parallel_bond_stiffness,
                           unbonded_stiffness)
@@ -256,6 +255,8 @@ def reading_rows(rows: list[dict]) -> list[dict]:
 
 def _fit(objective, lo: float = 1e-2, hi: float = 1e2) -> float:
     """The minimiser of ``objective(log x)`` over [lo, hi]: a log grid, then a bounded refinement."""
+    from scipy.optimize import minimize_scalar  # here, not at import (0.2 s): the robustness table fits nothing
+
     grid = np.linspace(math.log(lo), math.log(hi), 241)
     start = grid[int(np.argmin([objective(g) for g in grid]))]
     step = grid[1] - grid[0]

@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..fem.axisymmetric import solve_level
 from ..case import BondedPair
 from ..fem.mesh2d import MeshSizes
 from ..output.dataset import PAPER
@@ -53,6 +52,8 @@ def meridian_field(case: BondedPair, mesh_scale: float = 0.5, n: int = 241, load
                    sizes: MeshSizes = MeshSizes()) -> xr.Dataset:
     """u_z (and u_r) on a regular (r, z) grid of the half model, NaN outside the body; the interface profile."""
     from matplotlib.tri import LinearTriInterpolator, Triangulation
+
+    from ..fem.axisymmetric import solve_level  # here, not at import: the table and figure rules solve nothing
 
     level, basis, x = solve_level(case, mesh_scale, 2, loaded_section, sizes, return_fields=True)
     mesh = basis.mesh
@@ -179,6 +180,8 @@ def layer_metrics(case: BondedPair, mesh_scale: float, n: int = 201, loaded_sect
     ``interface_dish_over_u``: u_z on the sphere-bond interface, axis minus
     bond edge, over u (0 for an interface that moves as a rigid plane).
     """
+    from ..fem.axisymmetric import solve_level  # here, not at import: the table and figure rules solve nothing
+
     level, basis, x = solve_level(case, mesh_scale, 2, loaded_section, sizes, return_fields=True)
     r, uz = layer_face_uz(basis, x, case, n)
     share = -uz / case.u

@@ -26,8 +26,6 @@ import numpy as np
 import xarray as xr
 
 from ..case import BondedPair
-from ..fem.fourier import class_matrix, lateral_matrix
-from ..fem.models import solve_case
 from ..fem.refinement import estimate
 from ..fem.result import STIFFNESS_UNITS, stiffness_scale
 from ..output.dataset import PAPER, atomic_path, parameter_attrs, set_cf_attrs, write_text
@@ -59,6 +57,8 @@ DEFINITIONS = (
 
 
 def _solve(pair: BondedPair, load: str, section: str, rtol: float, model: str):
+    from ..fem.models import solve_case  # the solvers here, not at import: the dataset and table rules solve nothing
+
     options = {"lateral": False} if load in ("bending", "shear") and model != "3d" else {}
     try:
         return solve_case(pair, rtol=rtol, model=model, loaded_section=section, load=load, **options)
@@ -88,6 +88,8 @@ def stiffness_batch(
     (as :func:`bondcontact.studies.sweep.fe_batch`).  A failing case raises
     :class:`~bondcontact.studies.sweep.CaseFailed` naming it.
     """
+    from ..fem.fourier import class_matrix, lateral_matrix
+
     lam = np.asarray(bond_radius_ratios, dtype=float)
     sections = list(loaded_sections)
     shape = (1, len(sections), lam.size)
@@ -192,6 +194,8 @@ def crosscheck_3d(cases: Sequence[Mapping], modulus_ratio: float, case: Mapping,
     :func:`bondcontact.fem.solid3d.solve`); the reference is the axisymmetric solve at ``reference_rtol``.
     ``within_estimate`` (last level): the difference is at most the sum of the two estimated errors.
     """
+    from ..fem.models import solve_case
+
     rows = []
     for item in cases:
         x, mesh_scale = item["bond_radius_ratio"], item["mesh_scale"]

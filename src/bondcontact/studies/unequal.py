@@ -37,7 +37,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import brentq
 
 from ..analytical import MODELS, pair_forces, particle_stiffness, rod_compliance, rod_stiffness
 from ..case import BondedPair
@@ -220,6 +219,8 @@ def _paper_stiffness(ki, kj, Eb, Ab, Lc, Lb):
 
 def _root(f, lo: float, hi: float) -> float:
     """The root of the increasing ``f`` in (lo, hi), widening ``hi`` up to 1e6; NaN if there is none."""
+    from scipy.optimize import brentq  # here, not at import (0.3 s): of the unequal rules only the table needs it
+
     if not f(lo) < 0:
         return math.nan
     while f(hi) < 0 and hi < 1e6:

@@ -99,6 +99,7 @@ unequal:                   # unequal pairs (issue 12): particle i of case/ bonde
   bond_radius_ratios: [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]   # lambda = Rb/min(Ri, Rj) (Eq. 4)
   modulus_ratio: 2.0                            # Ei/Eb (Fig. 12a's)
   loads: [normal, torsion, bending, shear]      # the lateral loads add kt, kb, ks and the couplings
+  jobs: per_partner                             # one job per partner: a new partner solves only that one
 
 plot:
   dpi: 300

@@ -81,6 +81,7 @@ unequal:
   bond_radius_ratios: [0.2, 1.0]
   modulus_ratio: 2.0
   loads: [normal, torsion]                # the cheapest lateral load: exercises the lateral dataset and figure
+  jobs: one                               # the four partners in one job: each alone was mostly start-up
 
 atlas:                     # a few seconds: the atlas workflow end to end on 2 x 2 x 1 cases
   build: true

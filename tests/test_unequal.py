@@ -15,13 +15,30 @@ CASE = {"particle_radius": 7.5e-3, "particle_modulus": 60e9, "gap_ratio": 0.07, 
         "poisson": 0.25, "poisson_bond": 0.25}
 
 
+PARTNERS = [(rho, eps) for rho in (1.0, 2.0) for eps in (1.0, 0.5)]
+
+
 @pytest.fixture(scope="module")
-def ds(tmp_path_factory):
-    batches = [unequal.unequal_batch(rho, eps, [0.3, 1.0], CASE, 2.0, rtol=1e-2)
-               for rho in (1.0, 2.0) for eps in (1.0, 0.5)]
+def batches():
+    return [unequal.unequal_batch(rho, eps, [0.3, 1.0], CASE, 2.0, rtol=1e-2) for rho, eps in PARTNERS]
+
+
+@pytest.fixture(scope="module")
+def ds(tmp_path_factory, batches):
     path = tmp_path_factory.mktemp("unequal") / "unequal_pairs.nc"
     write_netcdf(unequal.merge(batches), path)
     return xr.load_dataset(path)
+
+
+def test_one_job_for_every_partner_gives_the_dataset_of_one_job_each(batches, tmp_path, monkeypatch):
+    # config unequal/jobs: one (the smoke grid) joins the partners' batches in the job; after a round trip
+    # through netCDF the merged dataset must be the one of a job per partner, to the bit, attributes included
+    # (the same solves: here the ones already made, handed back in order)
+    solved = iter(batches)
+    monkeypatch.setattr(unequal, "unequal_batch", lambda rho, eps, *args, **kw: next(solved))
+    path = tmp_path / "all_partners.nc"
+    write_netcdf(unequal.partners_batch(PARTNERS, [0.3, 1.0], CASE, 2.0, rtol=1e-2), path)
+    xr.testing.assert_identical(unequal.merge([xr.load_dataset(path)]), unequal.merge(batches))
 
 
 def test_dataset_describes_itself_and_names_each_model(ds):

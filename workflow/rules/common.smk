@@ -59,8 +59,15 @@ def stiffness_figure_files():
     ]
 
 
+#: the one batch of every partner, with config unequal/jobs: one
+UNEQUAL_ALL_PARTNERS = "all_partners"
+
+
 def unequal_batch_files():
-    """One FE batch per partner (Rj/Ri, Ej/Ei) of config unequal/ (each holds all of unequal/bond_radius_ratios)."""
+    """One FE batch per partner (Rj/Ri, Ej/Ei) of config unequal/ (each holds all of unequal/bond_radius_ratios),
+    or a single one of every partner with config unequal/jobs: one."""
+    if config["unequal"]["jobs"] == "one":
+        return [f"results/unequal/{UNEQUAL_ALL_PARTNERS}.nc"]
     return expand(
         "results/unequal/rr{partner_radius_ratio}_er{partner_modulus_ratio}.nc",
         partner_radius_ratio=[
@@ -70,6 +77,19 @@ def unequal_batch_files():
             f"{x:g}" for x in config["unequal"]["partner_modulus_ratios"]
         ],
     )
+
+
+def unequal_partners(wildcards):
+    """The (Rj/Ri, Ej/Ei) an unequal_batch job solves (the one its file names, or all of config unequal/)."""
+    if wildcards.partners == UNEQUAL_ALL_PARTNERS:
+        u = config["unequal"]
+        return [
+            [rho, eps]
+            for rho in u["partner_radius_ratios"]
+            for eps in u["partner_modulus_ratios"]
+        ]
+    rho, eps = wildcards.partners.removeprefix("rr").split("_er")
+    return [[float(rho), float(eps)]]
 
 
 def meridian_field_files():

@@ -1,22 +1,23 @@
 # Unequal pairs (issue 12): the particle i of config case/ bonded to partners j of config unequal/ (Rj/Ri, Ej/Ei),
-# one FE job per partner with every lambda in it (bondcontact.studies.unequal), the dataset with the paper's
-# Eqs. 9-14 for the same pairs, the table of the rules (Eq. 4, Eq. 12) against FE, and the figure.
-# With unequal/loads beyond normal, the batches also solve torsion, bending and shear and fig_unequal_lateral
-# draws them. Helpers: unequal_batch_files(), unequal_lateral_figures() in common.smk.
+# one FE job per partner with every lambda in it, or one job for every partner (config unequal/jobs)
+# (bondcontact.studies.unequal), the dataset with the paper's Eqs. 9-14 for the same pairs, the table of the
+# rules (Eq. 4, Eq. 12) against FE, and the figure. With unequal/loads beyond normal, the batches also solve
+# torsion, bending and shear and fig_unequal_lateral draws them. Helpers: unequal_batch_files(),
+# unequal_partners(), unequal_lateral_figures() in common.smk.
 
 
+# {partners}: rr<Rj/Ri>_er<Ej/Ei>, one partner, or all_partners (config unequal/jobs: one).
 rule unequal_batch:
     input:
         code=code_of("studies.unequal"),
     output:
-        batch="results/unequal/rr{partner_radius_ratio}_er{partner_modulus_ratio}.nc",
+        batch="results/unequal/{partners}.nc",
     log:
-        "logs/unequal/rr{partner_radius_ratio}_er{partner_modulus_ratio}.log",
+        "logs/unequal/{partners}.log",
     benchmark:
-        "results/benchmarks/unequal/rr{partner_radius_ratio}_er{partner_modulus_ratio}.tsv"
+        "results/benchmarks/unequal/{partners}.tsv"
     wildcard_constraints:
-        partner_radius_ratio=r"[0-9][0-9.e+-]*",
-        partner_modulus_ratio=r"[0-9][0-9.e+-]*",
+        partners=r"all_partners|rr[0-9][0-9.e+-]*_er[0-9][0-9.e+-]*",
     conda:
         "../envs/bondcontact.yaml"
     threads: 1
@@ -27,6 +28,7 @@ rule unequal_batch:
         case=lookup(dpath="case", within=config),
         unequal=lookup(dpath="unequal", within=config),
         rtol=lookup(dpath="fe/rtol", within=config),
+        partners=unequal_partners,
     script:
         "../scripts/unequal_batch.py"
 

@@ -581,7 +581,7 @@ properties:
       for the same pair. Solved at fe/rtol with u_r free on the loaded sections.
     type: object
     additionalProperties: false
-    required: [partner_radius_ratios, partner_modulus_ratios, bond_radius_ratios, modulus_ratio, loads]
+    required: [partner_radius_ratios, partner_modulus_ratios, bond_radius_ratios, modulus_ratio, loads, jobs]
     properties:
       partner_radius_ratios:
         description: Radius of the partner over the particle's, Rj/Ri, unit 1.
@@ -628,6 +628,14 @@ properties:
         items:
           type: string
           enum: [normal, torsion, bending, shear]
+      jobs:
+        description: >-
+          How the partners are split into jobs (unit none, a choice): per_partner (one job per
+          Rj/Ri and Ej/Ei, so adding a partner solves only that one, and a cluster runs them side by side) or
+          one (every partner in one job: on a small grid a job's start-up, about a second, costs more than
+          its solves; config/smoke.yaml).
+        type: string
+        enum: [per_partner, one]
 
   atlas:
     description: >-

@@ -46,8 +46,8 @@ from ..output.dataset import (PAPER, QUANTITIES, markdown_table, parameter_attrs
 from ..quantities import force_quantities
 from .sweep import FE_VARIABLES, CaseFailed, diagnostics
 
-__all__ = ["DIMS", "ANALYTICAL_MODELS", "LATERAL", "LATERAL_READING", "SUMMARY_COLUMNS", "unequal_batch", "merge",
-           "rule_rows", "summary_rows", "write_rule_tables"]
+__all__ = ["DIMS", "ANALYTICAL_MODELS", "LATERAL", "LATERAL_READING", "SUMMARY_COLUMNS", "unequal_batch",
+           "partners_batch", "merge", "rule_rows", "summary_rows", "write_rule_tables"]
 
 #: The lateral loads: (variable, long name, SI unit, normalisation's name, power of Ri in it).
 LATERAL = {"torsion": ("kt", "torsional stiffness, moment per relative rotation about the bond axis", "N m/rad",
@@ -177,14 +177,27 @@ def unequal_batch(partner_radius_ratio: float, partner_modulus_ratio: float, bon
     return ds
 
 
+def partners_batch(partners: Sequence[Sequence[float]], bond_radius_ratios: Sequence[float], case: Mapping,
+                   modulus_ratio: float, **options) -> xr.Dataset:
+    """:func:`unequal_batch` of each ``(Rj/Ri, Ej/Ei)`` of ``partners`` in one process, joined as :func:`merge`
+    joins batches (before the analytical models): one job for a grid whose jobs would mostly pay start-up.
+    ``partners`` must make a full grid of Rj/Ri by Ej/Ei (what config unequal/ lists)."""
+    return _combine([unequal_batch(rho, eps, bond_radius_ratios, case, modulus_ratio, **options)
+                     for rho, eps in partners])
+
+
+def _combine(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
+    return xr.combine_by_coords(list(datasets), combine_attrs="drop_conflicts", coords="different",
+                                compat="no_conflicts", join="outer").sortby(list(DIMS))
+
+
 def merge(datasets: Sequence[xr.Dataset], alpha: float = 4.0) -> xr.Dataset:
     """Join the batches on :data:`DIMS` and add the analytical models of :data:`ANALYTICAL_MODELS` at every point.
 
     Each analytical variable is the paper's equation evaluated for the same pair
     (``Ri, Rj, Ei, Ej``, Eq. 4's ``Rb``); ``deviation_<m>`` is ``k_m / k_FE - 1``.
     """
-    ds = xr.combine_by_coords(list(datasets), combine_attrs="drop_conflicts", coords="different",
-                              compat="no_conflicts", join="outer").sortby(list(DIMS))
+    ds = _combine(datasets)
     pair = _reference_pair(ds)
     rho = ds["partner_radius_ratio"].values[:, None, None]
     eps = ds["partner_modulus_ratio"].values[None, :, None]

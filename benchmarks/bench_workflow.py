@@ -5,10 +5,15 @@ Snakemake call as ``make smoke`` / ``make reproduce``, with ``--directory``);
 the no-op rerun repeats the smoke call on the finished directory.  The
 "before" column is the figure issue 13 measured on a quiet 2-core machine
 before its changes (the old workflow cannot be rebuilt beside this one: its
-jobs import the installed package).  The load average is printed: on a shared
-machine wall times grow with it.
+jobs import the installed package); ``--baseline REVISION`` runs that
+revision's smoke workflow beside this one's instead.  With ``--repeat N`` each
+smoke run (and the baseline's) is made N times, alternately, each in a fresh
+directory, and the median is printed with every run's wall time.  The load
+average is printed: on a shared machine wall times grow with it, CPU seconds
+much less.
 
     .venv/bin/python benchmarks/bench_workflow.py              # smoke + no-op
+    .venv/bin/python benchmarks/bench_workflow.py --baseline main --repeat 3
     .venv/bin/python benchmarks/bench_workflow.py --paper --test
 """
 
@@ -16,8 +21,10 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -31,8 +38,9 @@ BEFORE = {"make smoke": 27.0, "no-op rerun": 1.9, "paper workflow": 260.0, "make
 TARGET = {"make smoke": 15.0, "no-op rerun": 2.0, "paper workflow": 150.0, "make test": 240.0}
 
 
-def timed(cmd: list[str], cwd: Path = REPO, env: dict | None = None) -> tuple[float, float]:
-    """``(wall, cpu)`` seconds of ``cmd`` and all its children."""
+def timed(cmd: list[str], cwd: Path = REPO, env: dict | None = None) -> tuple[float, float, int | None]:
+    """``(wall, cpu, jobs)`` of ``cmd`` and all its children: seconds, and the jobs Snakemake ran (None if no
+    Snakemake run: its "n of n steps" line; 0 when it had nothing to do)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     done = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
@@ -40,12 +48,14 @@ def timed(cmd: list[str], cwd: Path = REPO, env: dict | None = None) -> tuple[fl
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    steps = re.findall(r"(\d+) of (\d+) steps", done.stdout + done.stderr)
+    jobs = int(steps[-1][1]) if steps else (0 if "Nothing to be done" in done.stdout + done.stderr else None)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), jobs
 
 
 def snakemake(configfile: str, directory: Path, cores: int) -> list[str]:
     return [str(BIN / "snakemake"), "--cores", str(cores), "--rerun-incomplete", "--configfile", configfile,
-            "--directory", str(directory), "--snakefile", "Snakefile", "--quiet", "--keep-going"]
+            "--directory", str(directory), "--snakefile", "Snakefile", "--quiet", "rules", "--keep-going"]
 
 
 def baseline_repo(revision: str) -> Path:
@@ -66,34 +76,39 @@ def main(argv=None) -> None:
     ap.add_argument("--test", action="store_true", help="also make test (minutes)")
     ap.add_argument("--baseline", metavar="REVISION", default=None,
                     help="also the smoke run of the code at this revision (e.g. the merge base with main)")
+    ap.add_argument("--repeat", type=int, default=1, help="clean smoke runs of each revision (median printed)")
     args = ap.parse_args(argv)
     load0 = os.getloadavg()[0]
-    got = {}
+    runs: dict[str, list] = {}
     work = Path(tempfile.mkdtemp(prefix="bench_workflow_"))
     try:
-        smoke = snakemake("config/smoke.yaml", work / "smoke", args.cores)
-        got["make smoke"] = timed(smoke)
-        got["no-op rerun"] = timed(smoke)
+        old = baseline_repo(args.baseline) if args.baseline else None
+        env = {**os.environ, "PYTHONPATH": str(old / "src")} if old else None
+        for i in range(args.repeat):  # alternately, so that both see the same load
+            smoke = snakemake("config/smoke.yaml", work / f"smoke{i}", args.cores)
+            runs.setdefault("make smoke", []).append(timed(smoke))
+            runs.setdefault("no-op rerun", []).append(timed(smoke))
+            if old:
+                before = snakemake("config/smoke.yaml", work / f"smoke-before{i}", args.cores)
+                runs.setdefault("make smoke (before)", []).append(timed(before, cwd=old, env=env))
+                runs.setdefault("no-op rerun (before)", []).append(timed(before, cwd=old, env=env))
         if args.paper:
-            got["paper workflow"] = timed(snakemake("config/config.yaml", work / "paper", args.cores))
+            runs["paper workflow"] = [timed(snakemake("config/config.yaml", work / "paper", args.cores))]
         if args.test:
-            got["make test"] = timed(["make", "test"])
-        if args.baseline:
-            old = baseline_repo(args.baseline)
-            env = {**os.environ, "PYTHONPATH": str(old / "src")}
-            got["make smoke (before)"] = timed(snakemake("config/smoke.yaml", work / "smoke-before", args.cores),
-                                               cwd=old, env=env)
-            got["no-op rerun (before)"] = timed(snakemake("config/smoke.yaml", work / "smoke-before", args.cores),
-                                                cwd=old, env=env)
+            runs["make test"] = [timed(["make", "test"])]
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"bench_workflow: {os.cpu_count()} cores, --cores {args.cores}, load average {load0:.1f} at the start, "
           f"{os.getloadavg()[0]:.1f} at the end")
-    print(f"{'run':<22} {'issue':>7} {'wall':>8} {'cpu':>8} {'cpu/cores':>9} {'target':>7}  met (wall)")
-    for name, (wall, cpu) in got.items():
+    print(f"{'run':<22} {'issue':>7} {'wall':>8} {'cpu':>8} {'cpu/cores':>9} {'jobs':>5} {'target':>7}  met (wall)"
+          "  every run's wall")
+    for name, got in runs.items():
         key = name.replace(" (before)", "")
-        print(f"{name:<22} {BEFORE[key]:7.1f} {wall:8.1f} {cpu:8.1f} {cpu / args.cores:9.1f} {TARGET[key]:7.1f}  "
-              f"{'yes' if wall <= TARGET[key] else 'NO'}")
+        wall, cpu = (statistics.median(x[k] for x in got) for k in (0, 1))
+        jobs = got[0][2]
+        print(f"{name:<22} {BEFORE[key]:7.1f} {wall:8.1f} {cpu:8.1f} {cpu / args.cores:9.1f} "
+              f"{'-' if jobs is None else jobs:>5} {TARGET[key]:7.1f}  {'yes' if wall <= TARGET[key] else 'NO':<10}"
+              f"  {', '.join(f'{x[0]:.1f}' for x in got)}")
 
 
 if __name__ == "__main__":

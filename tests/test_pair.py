@@ -7,6 +7,8 @@ one; the 3D quarter model of an unequal pair agrees with the axisymmetric one wi
 "auto" says which model and why; a pair the meshes cannot take is refused before any mesh.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -155,3 +157,29 @@ def test_a_pair_the_meshes_cannot_take_is_refused_before_any_mesh(monkeypatch, p
         solve_case(case)
     with pytest.raises(ParameterError, match=r"bond_radius_ratio = 1\.5 is outside its allowed range \(0, 1\]"):
         BondedPair(1.5, 2.0, partner_radius_ratio=2.0)
+
+
+def test_a_pair_moduli_sweep_equals_single_solves():
+    # The full pair's sweep over Ep/Eb meshes and assembles each level once and solves every modulus on it
+    # with the single solve's operations, so each result is the single solve's bit for bit (no tolerance).
+    ratios = [0.5, 2.0, 5.0]
+    swept = full.solve_moduli(UNEQUAL, ratios, rtol=1e-2)
+    assert [lv["info"]["reused"] for lv in swept[1].levels] == [True] * len(swept[1].levels)
+    for ratio, result in zip(ratios, swept):
+        alone = full.solve(replace(UNEQUAL, modulus_ratio=ratio), rtol=1e-2)
+        assert result.model == alone.model == "axisymmetric_pair"
+        assert result.normal_force_N == alone.normal_force_N
+        assert result.estimated_rel_error == alone.estimated_rel_error
+        assert [lv["value"] for lv in result.levels] == [lv["value"] for lv in alone.levels]
+    assert swept[0].normal_force_N != swept[1].normal_force_N  # the moduli did reach the solve
+
+
+def test_the_stiffness_registry_sweeps_unequal_pairs_on_shared_levels():
+    # loads.fe_stiffness_moduli of an unequal pair's normal load is the pair sweep: the same values as the
+    # registry's case-by-case function (bit for bit, as above).
+    from bondcontact.fem import loads
+
+    ratios = [0.5, 2.0]
+    many = loads.fe_stiffness_moduli(UNEQUAL, "normal", ratios, 1e-2)
+    for ratio, got in zip(ratios, many):
+        assert got == loads.fe_stiffness(replace(UNEQUAL, modulus_ratio=ratio), "normal", 1e-2)

@@ -190,7 +190,7 @@ def solve_mesh(mesh, materials: dict[str, tuple[float, float]], u: float, elemen
 
 
 @dataclass
-class _Assembled:
+class AssembledLevel:
     """What a mesh level costs once and every modulus on it reuses."""
 
     mesh: AxisymmetricMesh
@@ -198,6 +198,14 @@ class _Assembled:
     constrained: Constrained
     loaded_z: np.ndarray
     mid_z: np.ndarray
+
+
+def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> AssembledLevel:
+    """Mesh and assemble one level of the half model (per material, at unit modulus) and set up its constraints."""
+    am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
+    stiffness = assemble(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond}, element_order)
+    D, loaded_z, mid_z = dirichlet(stiffness.basis, loaded_section)
+    return AssembledLevel(am, stiffness, Constrained(stiffness.pattern, D), loaded_z, mid_z)
 
 
 class LevelCache:
@@ -210,15 +218,18 @@ class LevelCache:
     ``max_dofs`` dofs are kept (about 2 kB per dof: 0.4 GB at the default), least recently used first out.
     """
 
-    def __init__(self, max_dofs: int = 200_000):
+    def __init__(self, max_dofs: int = 200_000, build=None):
         self.max_dofs = max_dofs
+        #: (case, mesh_scale, element_order, loaded_section, sizes) -> AssembledLevel (default: the half model's)
+        self.build = build_level if build is None else build
         self._levels: OrderedDict = OrderedDict()
         self.hits = self.misses = 0
 
     @staticmethod
     def key(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> tuple:
         return (case.bond_radius_ratio, case.gap_ratio, case.particle_radius, case.poisson, case.poisson_bond,
-                float(mesh_scale), element_order, loaded_section, sizes)
+                case.partner_radius_ratio, case.partner_poisson, float(mesh_scale), element_order, loaded_section,
+                sizes)
 
     def get(self, case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes):
         """``(level, reused)``: the assembled level, and whether it came from the cache."""
@@ -228,14 +239,11 @@ class LevelCache:
             self.hits += 1
             return self._levels[key], True
         self.misses += 1
-        am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
-        stiffness = assemble(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond}, element_order)
-        D, loaded_z, mid_z = dirichlet(stiffness.basis, loaded_section)
-        level = _Assembled(am, stiffness, Constrained(stiffness.pattern, D), loaded_z, mid_z)
+        level = self.build(case, mesh_scale, element_order, loaded_section, sizes)
         # what a solve does not need stays out of the cache (the basis' fields are ~1 kB per dof)
-        stiffness.basis = None
-        am.mesh.__dict__.pop("_cached_mapping", None)
-        n = stiffness.pattern.n
+        level.stiffness.basis = None
+        level.mesh.mesh.__dict__.pop("_cached_mapping", None)
+        n = level.stiffness.pattern.n
         if n <= self.max_dofs:
             self._levels[key] = level
             while sum(lv.stiffness.pattern.n for lv in self._levels.values()) > self.max_dofs:
@@ -278,7 +286,7 @@ def solve_level(
     return out
 
 
-def _solve_assembled(level: _Assembled, reused: bool, case: BondedPair, mesh_scale: float, element_order: int):
+def _solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh_scale: float, element_order: int):
     """``(Level, x)``: the moduli and overlap of ``case`` solved on an assembled ``level``."""
     am, stiffness = level.mesh, level.stiffness
     force, midplane_force, x, t_sol = _solve(stiffness, level.constrained, {"sphere": case.Ep, "bond": case.Eb},
@@ -352,7 +360,7 @@ def sweep_setup(case: BondedPair, modulus_ratios, rtol: float, loaded_section: s
 def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, loaded_section: str = "free",
                  element_order: int = 2, mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
                  sizes: MeshSizes = MeshSizes(), max_dofs: int = MAX_DOFS, allow_unconverged: bool = False,
-                 errors: str = "raise") -> list:
+                 errors: str = "raise", build=None, solve_on=None, model: str = "axisymmetric") -> list:
     """:func:`solve` ``case`` at each Ep/Eb of ``modulus_ratios`` (the rest of ``case`` fixed) on shared levels.
 
     One refinement ladder for the geometry (:func:`~bondcontact.fem.refinement.refine_many`): each level is
@@ -361,16 +369,19 @@ def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, loaded_se
     spent).  Each result is what :func:`solve` gives for that case alone: the same levels, the same arrays,
     the same operations (tests/test_speed.py).  Only one level is held at a time.  A ladder that does not
     converge raises its :class:`~bondcontact.fem.result.ConvergenceError` (``errors="raise"``) or takes its
-    place in the list (``errors="return"``), unless ``allow_unconverged``.
+    place in the list (``errors="return"``), unless ``allow_unconverged``.  ``build`` (default
+    :func:`build_level`), ``solve_on`` (default the half model's solve of an assembled level) and ``model`` let
+    the full pair (:func:`bondcontact.fem.axisymmetric_pair.solve_moduli`) sweep on the same ladder.
     """
+    solve_on = _solve_assembled if solve_on is None else solve_on
     rtol, cases, started, start = sweep_setup(case, modulus_ratios, rtol, loaded_section, element_order, errors,
                                               mesh_scale)
-    holder = LevelCache(max_dofs=0)  # stores nothing: the level is held here, one at a time
+    holder = LevelCache(max_dofs=0, build=build)  # stores nothing: the level is held here, one at a time
 
     def level_at_many(s: float, active: list) -> dict:
         level, _ = holder.get(cases[active[0]], s, element_order, loaded_section, sizes)
-        return {k: _solve_assembled(level, n > 0, cases[k], s, element_order)[0] for n, k in enumerate(active)}
+        return {k: solve_on(level, n > 0, cases[k], s, element_order)[0] for n, k in enumerate(active)}
 
     refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))
-    return conclude_many(refs, cases, errors, lambda c: c.label(), model="axisymmetric",
+    return conclude_many(refs, cases, errors, lambda c: c.label(), model=model,
                          loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged)

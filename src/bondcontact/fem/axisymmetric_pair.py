@@ -29,12 +29,14 @@ import time
 import numpy as np
 
 from ..case import BondedPair
-from .axisymmetric import assemble_matrix
+from .axisymmetric import AssembledLevel, assemble
+from .linalg import Constrained
 from .mesh2d import AxisymmetricMesh, MeshSizes
 from .mesh2d_pair import mesh_pair_model
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
-__all__ = ["materials", "dirichlet", "solve_mesh", "solve_level", "solve"]
+__all__ = ["materials", "dirichlet", "build_level", "solve_assembled", "solve_mesh", "level_of", "solve_level", "solve",
+           "solve_moduli"]
 
 
 def materials(case: BondedPair) -> dict[str, tuple[float, float]]:
@@ -57,6 +59,44 @@ def dirichlet(basis, loaded_section: str) -> tuple[np.ndarray, np.ndarray, np.nd
     return np.unique(np.concatenate(fixed)), zi, zj
 
 
+def build_level(case: BondedPair, mesh_scale: float, element_order: int = 2, loaded_section: str = "free",
+                sizes: MeshSizes = MeshSizes(), am: AxisymmetricMesh | None = None) -> AssembledLevel:
+    """Mesh (unless ``am`` is given) and assemble one full-pair level per material at unit modulus, with its
+    constraints: what every modulus on this geometry reuses (:func:`solve_moduli`).  The half model's
+    :class:`~bondcontact.fem.axisymmetric.Stiffness` and solver; ``loaded_z`` is ``loaded_j`` (the force's
+    section), ``mid_z`` ``loaded_i`` (the check's)."""
+    check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
+    if am is None:
+        am = mesh_pair_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
+    stiffness = assemble(am.mesh, {name: nu for name, (_, nu) in materials(case).items()}, am.element_order)
+    D, zi, zj = dirichlet(stiffness.basis, loaded_section)
+    return AssembledLevel(am, stiffness, Constrained(stiffness.pattern, D), zj, zi)
+
+
+def _forces(level: AssembledLevel, case_or_moduli, u_i: float, u_j: float):
+    """``(force, check_force, x, t_solve)`` of the sections moved by ``u_i`` (up) and ``u_j`` (down)."""
+    t0 = time.perf_counter()
+    mats = materials(case_or_moduli) if isinstance(case_or_moduli, BondedPair) else case_or_moduli
+    data = level.stiffness.data({name: E for name, (E, _) in mats.items()})
+    x = np.zeros(level.stiffness.pattern.n)
+    zj, zi = level.loaded_z, level.mid_z
+    x[zi], x[zj] = u_i, -u_j
+    x, reaction = level.constrained.solve(data, x)
+    return -float(np.sum(reaction[zj])), float(np.sum(reaction[zi])), x, time.perf_counter() - t0
+
+
+def solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh_scale: float, element_order: int):
+    """``(Level, x)``: the moduli of ``case`` solved on an assembled full-pair ``level`` (each section moved by h/2)."""
+    am = level.mesh
+    force, check_force, x, t_sol = _forces(level, case, case.u, case.u)
+    out = Level(mesh_scale=mesh_scale, element_order=element_order, ndofs=int(level.stiffness.pattern.n),
+                value=force, check_value=check_force, min_scaled_jacobian=am.min_scaled_jacobian,
+                t_mesh_s=0.0 if reused else am.meshing_time_s,
+                t_assemble_s=0.0 if reused else level.stiffness.t_assemble_s, t_solve_s=t_sol,
+                info={**am.counts, "reused": reused})
+    return out, x
+
+
 def solve_mesh(mesh, materials: dict[str, tuple[float, float]], u_i: float, u_j: float, element_order: int = 2,
                loaded_section: str = "free"):
     """Solve the normal load on a full-pair mesh; sections moved by ``u_i`` (up) and ``u_j`` (down).
@@ -65,29 +105,20 @@ def solve_mesh(mesh, materials: dict[str, tuple[float, float]], u_i: float, u_j:
     compressive force from the reactions on ``loaded_j`` and on ``loaded_i``
     (N, whole body of revolution).
     """
-    from skfem import condense, solve as sk_solve
-
     check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
-    t0 = time.perf_counter()
-    K, basis = assemble_matrix(mesh, materials, element_order)
-    t1 = time.perf_counter()
-    D, zi, zj = dirichlet(basis, loaded_section)
-    x = np.zeros(K.shape[0])
-    x[zi], x[zj] = u_i, -u_j
-    x = sk_solve(*condense(K, np.zeros_like(x), x=x, D=D))
-    t2 = time.perf_counter()
-    reaction = K @ x
-    return -float(np.sum(reaction[zj])), float(np.sum(reaction[zi])), basis, x, t1 - t0, t2 - t1
+    stiffness = assemble(mesh, {name: nu for name, (_, nu) in materials.items()}, element_order)
+    D, zi, zj = dirichlet(stiffness.basis, loaded_section)
+    level = AssembledLevel(None, stiffness, Constrained(stiffness.pattern, D), zj, zi)
+    force, check_force, x, t_sol = _forces(level, materials, u_i, u_j)
+    return force, check_force, stiffness.basis, x, stiffness.t_assemble_s, t_sol
 
 
 def level_of(case: BondedPair, am: AxisymmetricMesh, loaded_section: str = "free", return_fields: bool = False):
     """Solve the normal load of ``case`` on the full-pair mesh ``am`` (each section moved by h/2): a Level."""
-    force, check_force, basis, x, t_asm, t_sol = solve_mesh(am.mesh, materials(case), case.u, case.u,
-                                                            am.element_order, loaded_section)
-    level = Level(mesh_scale=am.mesh_scale, element_order=am.element_order, ndofs=int(basis.N), value=force,
-                  check_value=check_force, min_scaled_jacobian=am.min_scaled_jacobian,
-                  t_mesh_s=am.meshing_time_s, t_assemble_s=t_asm, t_solve_s=t_sol, info=dict(am.counts))
-    return (level, basis, x) if return_fields else level
+    level = build_level(case, am.mesh_scale, am.element_order, loaded_section, am=am)
+    basis = level.stiffness.basis
+    out, x = solve_assembled(level, False, case, am.mesh_scale, am.element_order)
+    return (out, basis, x) if return_fields else out
 
 
 def solve_level(
@@ -114,3 +145,14 @@ def solve(case: BondedPair, rtol: float = 1e-3, **options) -> FEResult:
     from .axisymmetric import solve as solve_ladder
 
     return solve_ladder(case, rtol, level=solve_level, model="axisymmetric_pair", **options)
+
+
+def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, **options) -> list:
+    """:func:`solve` at each Ep/Eb of ``modulus_ratios`` on mesh levels they share: each level of the full pair
+    is meshed and assembled once (:func:`build_level`) and solved for every modulus still refining, with the
+    half model's sweep (:func:`bondcontact.fem.axisymmetric.solve_moduli`, the same options); each result is
+    what :func:`solve` gives alone, bit for bit (tests/test_pair.py)."""
+    from .axisymmetric import solve_moduli as sweep
+
+    return sweep(case, modulus_ratios, rtol, build=build_level, solve_on=solve_assembled, model="axisymmetric_pair",
+                 **options)

@@ -175,9 +175,15 @@ def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], 
     from .models import resolve_model
 
     chosen, _ = resolve_model("auto", case, load)
-    if chosen != "axisymmetric":  # the full pair (unequal spheres): no shared-level sweep yet, one case at a time
-        return None
     ratios = tuple(float(m) for m in modulus_ratios)
+    if chosen == "axisymmetric_pair":
+        if load != "normal":  # the full pair's Fourier modes: no shared-level sweep yet, one case at a time
+            return None
+        from .axisymmetric_pair import solve_moduli
+
+        return solve_moduli(case, ratios, rtol=rtol, loaded_section="free", errors="return")
+    if chosen != "axisymmetric":
+        return None
     if load == "normal":
         from .axisymmetric import solve_moduli
 

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from bondcontact.case import BondedPair, ParameterError
-from bondcontact.fem import axisymmetric as half, axisymmetric_pair as full
+from bondcontact.fem import axisymmetric as half
+from bondcontact.fem import axisymmetric_pair as full
 from bondcontact.fem import mesh2d_pair, solid3d
 from bondcontact.fem.mesh2d import mesh_half_model
 from bondcontact.fem.models import resolve_model, solve_case

@@ -7,7 +7,7 @@ wall seconds because the machines this runs on are shared, and the load
 average is printed with them.  The "before" code is :data:`baseline.BASELINE`
 (benchmarks/baseline.py), the code before issue 13.  The "other kernel" column
 is this checkout with the 2D meridian built by the CAD kernel that is not
-``mesh2d.KERNEL`` (gmsh's built-in one while OpenCASCADE is the default), so
+``mesh2d.KERNEL`` (OpenCASCADE while gmsh's built-in kernel is the default), so
 the kernel's share is measured in the same run.
 
     .venv/bin/python benchmarks/bench_goals.py            # every goal, 3 repeats

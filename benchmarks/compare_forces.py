@@ -12,6 +12,7 @@ are printed beside them.
     .venv/bin/python benchmarks/compare_forces.py                   # the 48 paper cases (config fe grid)
     .venv/bin/python benchmarks/compare_forces.py --set extremes    # the extremes panel (minus refusals)
     .venv/bin/python benchmarks/compare_forces.py --set extremes --groups single thin_layer --csv out.csv
+    .venv/bin/python benchmarks/compare_forces.py --kernels occ,geo  # this checkout, one 2D CAD kernel against the other
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ job = json.load(sys.stdin)
 pkg = job["package"]
 case_mod = importlib.import_module(pkg + ".case")
 models = importlib.import_module(pkg + ".fem.models")
+if job.get("kernel"):
+    importlib.import_module(pkg + ".fem.mesh2d").KERNEL = job["kernel"]
 out = []
 for c in job["cases"]:
     t0 = time.process_time()
@@ -75,20 +78,32 @@ def main(argv=None) -> None:
     ap.add_argument("--rtol", type=float, default=1e-3)
     ap.add_argument("--baseline", default=BASELINE, help=f"git revision of the old code (default {BASELINE})")
     ap.add_argument("--csv", help="also write the table here")
+    ap.add_argument("--kernels", help="OLD,NEW: compare this checkout's 2D meshes built by CAD kernel OLD (\"old\") "
+                                      "with those of kernel NEW instead of the baseline revision with this checkout")
     args = ap.parse_args(argv)
     cases = paper_cases() if args.set == "paper" else extreme_cases(args.groups)
-    t0 = time.perf_counter()
-    old = run_in_baseline(WORKER, {"package": "bondcontact_base", "cases": cases, "rtol": args.rtol}, args.baseline)
-    t_old = time.perf_counter() - t0
     import io
     import json
     import subprocess
 
+    def here(kernel=None):
+        done = subprocess.run([sys.executable, "-c", WORKER], capture_output=True, text=True, check=True,
+                              input=json.dumps({"package": "bondcontact", "cases": cases, "rtol": args.rtol,
+                                                "kernel": kernel}))
+        return json.loads(done.stdout)
+
+    kernels = args.kernels.split(",") if args.kernels else None
+    if kernels is not None and len(kernels) != 2:
+        ap.error(f"--kernels takes two kernels, OLD,NEW; got {args.kernels!r}")
     t0 = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", WORKER], capture_output=True, text=True, check=True,
-                          input=json.dumps({"package": "bondcontact", "cases": cases, "rtol": args.rtol}))
-    new = json.loads(done.stdout)
+    old = here(kernels[0]) if kernels else run_in_baseline(
+        WORKER, {"package": "bondcontact_base", "cases": cases, "rtol": args.rtol}, args.baseline)
+    t_old = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    new = here(kernels[1] if kernels else None)
     t_new = time.perf_counter() - t0
+    if kernels:
+        args.baseline = f"kernel {kernels[0]} (new: kernel {kernels[1]})"
 
     cols = ["name", "section", "F_old", "est_old", "F_new", "est_new", "rel_diff", "ratio", "ndofs_old", "ndofs_new",
             "cpu_old_s", "cpu_new_s", "error"]

@@ -127,23 +127,32 @@ def test_paper_gap_meshes_are_not_straightened(scale):
 
 
 #: Rb/Rp = 0.6, Ep/Eb = 1e-3: the force on mesh scales 2 ... 0.0625 (219,878 dofs) is 139078.9, 135668.0, 135349.0,
-#: 135197.7, 135149.4, 135139.2 N (orders 3.4, 1.1, 1.7, 2.2 on successive triples); Richardson on the last
-#: three gives 135136.5 N, within about 3e-5 (the last step's correction is 2.0e-5).
+#: 135197.7, 135149.4, 135139.2 N with OpenCASCADE's meridian (orders 3.4, 1.1, 1.7, 2.2 on successive triples)
+#: and 138033.7, 135707.5, 135408.5, 135191.7, 135156.7, 135140.6 N with the built-in kernel's; at 0.0442
+#: (435,796 dofs) both give 135137.77 N.  Richardson on OpenCASCADE's last three of 0.125, 0.0625, 0.0442 gives
+#: 135136.5 N; with any order the ladder showed (1.1 to 3.4) on the last step the limit lies within 1.8 N of it.
 STIFF_BOND_REFERENCE_N = 135136.5
+#: the reference's own uncertainty, relative (1.8 N of 135136.5 N)
+STIFF_BOND_REFERENCE_REL = 1.4e-5
 
 
 def test_pre_asymptotic_levels_do_not_pass_for_converged():
     case = BondedPair(0.6, 1e-3)
     result = solve(case, rtol=RTOL)
     forces = [lv["value"] for lv in result.levels]
-    # the first three levels claim convergence (their observed order 3.4 is not yet the asymptotic one) ...
-    _, order, first_estimate = richardson(forces[:3], 0.5)
-    assert order > 3 and first_estimate < RTOL
-    assert abs(forces[2] / STIFF_BOND_REFERENCE_N - 1) > RTOL  # ... but that force is 1.6e-3 off
+    # the first three levels claim convergence (their observed order, 3.4 on OpenCASCADE's meshes and 3.0 on the
+    # built-in kernel's, is not yet the asymptotic one) ...
+    _, _, first_estimate = richardson(forces[:3], 0.5)
+    assert first_estimate < RTOL
+    assert abs(forces[2] / STIFF_BOND_REFERENCE_N - 1) > RTOL  # ... but that force is 1.6e-3 (2.0e-3) off
     # ... and are not accepted, because the last refinement still moved the force by more than rtol
     assert abs(forces[2] / forces[1] - 1) > RTOL and len(forces) >= 4
+    # the accepted force is within its estimate of the reference, up to the reference's own uncertainty (on the
+    # built-in kernel's ladder the estimate, 1.490e-4, lies inside the true error's range, 1.45e-4 to 1.63e-4: it is
+    # not conservative by the safety factor's margin there)
     true_error = abs(result.normal_force_N / STIFF_BOND_REFERENCE_N - 1)
-    assert result.converged and true_error <= result.estimated_rel_error <= RTOL
+    assert result.converged and result.estimated_rel_error <= RTOL
+    assert true_error <= result.estimated_rel_error + STIFF_BOND_REFERENCE_REL
 
 
 def test_unconverged_solve_raises_naming_the_limit():

@@ -1,4 +1,4 @@
-"""The 2D meshers' CAD kernels: gmsh's built-in one and OpenCASCADE (the default) build the same meridian.
+"""The 2D meshers' CAD kernels: gmsh's built-in one (the default) and OpenCASCADE build the same meridian.
 
 The kernel only builds the lines and arcs that gmsh then meshes with the same
 size law, so both must give the same named groups, the same curved boundaries
@@ -124,3 +124,20 @@ def test_the_cusp_mesh_that_had_a_zero_jacobian_is_accepted():
     am = mesh2d.mesh_half_model(BondedPair(1.0, 1e-3, gap_ratio=0.5), 0.03125, kernel="geo")
     assert am.counts["cusp_straightened"] >= 1
     assert ax.assemble(am.mesh, {"sphere": 0.25, "bond": 0.25}).min_jacobian > 0
+
+
+def test_the_level_cache_keeps_the_kernels_apart():
+    # A level cached under one kernel must not be returned for the other (their meshes differ): each cached
+    # solve equals an uncached one with its own kernel, bit for bit, and the two kernels' values differ.
+    case, before = BondedPair(0.6, 2.0), mesh2d.KERNEL
+    values = {}
+    try:
+        ax.LEVELS.clear()
+        for kernel in mesh2d.KERNELS:
+            mesh2d.KERNEL = kernel
+            values[kernel] = ax.solve_level(case, 1.0).value
+            assert values[kernel] == ax.solve_level(case, 1.0, cache=None).value
+    finally:
+        mesh2d.KERNEL = before
+        ax.LEVELS.clear()
+    assert values["geo"] != values["occ"]

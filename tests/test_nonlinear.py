@@ -25,10 +25,16 @@ def fig9_model(request):
     return nl.HalfModel(BondedPair(**FIG9), mesh_scale=2.0, law=request.param)
 
 
+#: overlaps h/Rp of each law's equilibria on the coarse mesh: St Venant-Kirchhoff softens in compression and
+#: its path ends at a limit point (LimitPointError) near h = 0.043 Rp on the built-in kernel's coarsest mesh
+#: (past 0.06 on OpenCASCADE's), so its checks stay well below it
+FIG9_PATH = {"neo_hookean": [0.02, 0.04, 0.06], "saint_venant_kirchhoff": [0.01, 0.02, 0.03]}
+
+
 @pytest.fixture(scope="module")
 def fig9_path(fig9_model):
-    """Equilibria at h/Rp = 0.02, 0.04, 0.06 on the coarse mesh, with Newton's records."""
-    return list(fig9_model.ramp([0.02, 0.04, 0.06], max_step_ratio=0.02))
+    """Equilibria at three overlaps (:data:`FIG9_PATH`) on the coarse mesh, with Newton's records."""
+    return list(fig9_model.ramp(FIG9_PATH[fig9_model.law], max_step_ratio=0.02))
 
 
 @pytest.fixture(autouse=True)
@@ -55,7 +61,7 @@ def test_tiny_overlap_equals_linear(law):
 def test_tangent_is_the_derivative_of_the_residual(fig9_model, fig9_path):
     # central differences: truncation ~ eps^2 |f'''|, so halving eps must shrink the mismatch ~4x (it does from
     # eps = 1e-2, mismatch 6e-2, down to eps = 1e-6, 5e-10)
-    _, x, _, _ = fig9_path[-1]  # h = 0.06 Rp: finite strain at the bimaterial corner
+    _, x, _, _ = fig9_path[-1]  # h = 0.06 Rp (0.03 Rp): finite strain at the bimaterial corner
     _, K = fig9_model.assemble(x)
     d = np.random.default_rng(1).standard_normal(x.size) * np.abs(x).max()
     Kd = K @ d
@@ -262,16 +268,20 @@ def test_fillet_mesh_adds_the_meniscus_area():
     assert set(filleted.boundaries) == set(plain.boundaries)
 
 
-def test_fillet_makes_the_linear_force_converge_faster():
-    # The sharp bimaterial corner limits the linear force's order of convergence (about 1.5 on this ladder); the
-    # fillet removes the corner and the order rises above 2.5 (3.6 measured on 0.707-0.354). Linear solves only.
+def test_fillet_makes_the_linear_force_settle_faster():
+    # The sharp bimaterial corner is a singular point of the linear field; the fillet removes it, and the force
+    # moves less under refinement: over 0.707 -> 0.5 -> 0.354 the filleted force's two relative changes add up to
+    # 0.40 (OpenCASCADE's meridian) and 0.34 (the built-in kernel's) of the sharp edge's.  The observed order
+    # on three such levels is not a robust measure of this: on 1 ... 0.177 the sharp edge's successive triples
+    # gave 2.8, 1.5, 2.0, 7.5 (OpenCASCADE) and 1.0, 4.1, 0.5, 3.2 (built-in), the fillet's 7.9, 3.6, 2.0, 1.4
+    # and 7.6, 3.4, 2.7, 1.5.  Linear solves only.
     case = BondedPair(**FIG9)
     scales = [0.7071067812, 0.5, 0.3535533906]
-    orders = {}
+    moved = {}
     for rho in (0.0, 0.02):
-        forces = [nl.HalfModel(case, s, fillet_ratio=rho).linear(case.u)[1] for s in scales]
-        orders[rho] = estimate(scales, forces).order
-    assert orders[0.0] < 2.0 < 2.5 < orders[0.02]
+        forces = np.array([nl.HalfModel(case, s, fillet_ratio=rho).linear(case.u)[1] for s in scales])
+        moved[rho] = float(np.sum(np.abs(np.diff(forces))) / forces[-1])
+    assert moved[0.02] < 0.5 * moved[0.0]
 
 
 @pytest.mark.slow

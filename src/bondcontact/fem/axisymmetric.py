@@ -227,7 +227,10 @@ class LevelCache:
 
     @staticmethod
     def key(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> tuple:
-        return (case.bond_radius_ratio, case.gap_ratio, case.particle_radius, case.poisson, case.poisson_bond,
+        from . import mesh2d
+
+        # the CAD kernel makes another mesh: a level cached under one kernel is not another kernel's
+        return (mesh2d.KERNEL, case.bond_radius_ratio, case.gap_ratio, case.particle_radius, case.poisson, case.poisson_bond,
                 case.partner_radius_ratio, case.partner_poisson, float(mesh_scale), element_order, loaded_section,
                 sizes)
 

@@ -75,13 +75,12 @@ LC_INTEGRATION_PRECISION = 1e-5
 
 #: gmsh's CAD kernels that can build the meridian: its built-in one ("geo") and OpenCASCADE ("occ").
 KERNELS = ("geo", "occ")
-#: The kernel the 2D meshers use unless told. The built-in kernel meshes this meridian 2.4-3x faster (one case
-#: at rtol 1e-3: 0.081 s of CPU against 0.121 s; benchmarks/bench_goals.py prints both), and its forces agree
-#: with OpenCASCADE's within their estimates on the 48 paper cases and the extremes panel
-#: (benchmarks/compare_forces.py). It is not the default yet: three tests whose fixtures were measured on
-#: OpenCASCADE's coarse meshes fail on its meshes, one of them the error estimate's conservativeness at
-#: Rb/Rp = 0.6, Ep/Eb = 1e-3 (tests/test_extremes.py::test_pre_asymptotic_levels_do_not_pass_for_converged).
-KERNEL = "occ"
+#: The kernel the 2D meshers use unless told: gmsh's built-in one. It meshes this meridian 2.4-3x faster than
+#: OpenCASCADE (whose plane faces cost ~15 ms of fixed overhead per mesh in gmsh's 2D meshing; one case at
+#: rtol 1e-3: 0.075 s of CPU against 0.113 s; benchmarks/bench_goals.py prints both kernels side by side), and
+#: the forces of the two agree within their estimates on the 48 paper cases and the extremes panel
+#: (benchmarks/compare_forces.py --kernels occ,geo). OpenCASCADE stays available (``kernel="occ"``).
+KERNEL = "geo"
 
 
 def check_kernel(kernel: str | None) -> str:
@@ -182,7 +181,7 @@ def mesh_half_model(
     fillet_ratio: float = 0.0,
     kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric half model of ``case`` with gmsh (OpenCASCADE unless ``kernel="geo"``).
+    """Mesh the axisymmetric half model of ``case`` with gmsh (its built-in CAD kernel unless ``kernel="occ"``).
 
     ``fillet_ratio > 0`` rounds the bond's edge with a meniscus of that
     radius (units of Rp, :func:`fillet_points`); 0, the default, is the

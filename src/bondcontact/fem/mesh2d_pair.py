@@ -103,7 +103,7 @@ def mesh_pair_model(
     grade_loaded_edge: bool = False,
     kernel: str | None = None,
 ) -> AxisymmetricMesh:
-    """Mesh the axisymmetric full pair of ``case`` with gmsh (OpenCASCADE unless ``kernel="geo"``).
+    """Mesh the axisymmetric full pair of ``case`` with gmsh (its built-in CAD kernel unless ``kernel="occ"``).
 
     Deterministic; ``kernel`` as in :func:`~bondcontact.fem.mesh2d.mesh_half_model`.
     Raises :class:`~bondcontact.case.ParameterError` (before any mesh) for a

@@ -72,6 +72,11 @@ def _checked(name: str, value, option_style: bool) -> np.ndarray:
     return a
 
 
+def _interval(name: str) -> tuple:
+    rng = PAIR_RANGES[INPUTS[name]]
+    return rng.lo, rng.hi, rng.lo_open, rng.hi_open
+
+
 def normalised_inputs(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_ratio=None, bond_radius=None,
                       radius_j=None, modulus_j=None, poisson_i=0.25, poisson_j=None, bond_poisson=None,
                       option_style: bool = False) -> dict:
@@ -85,7 +90,12 @@ def normalised_inputs(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_rat
     v = {"radius_i": radius_i, "radius_j": radius_j, "modulus_i": modulus_i, "modulus_j": modulus_j,
          "poisson_i": poisson_i, "poisson_j": poisson_j, "bond_modulus": bond_modulus, "bond_poisson": bond_poisson,
          "gap": gap}
-    out = {k: _checked(k, x, option_style) for k, x in v.items()}
+    out = {}
+    for k, value in v.items():
+        # a default (sphere j's inputs, the bond's Poisson ratio) is the object it copies, checked already (that
+        # input comes first) when the two ranges are the same interval
+        same = next((c for c in out if v[c] is value and _interval(c) == _interval(k)), None)
+        out[k] = out[same] if same is not None else _checked(k, value, option_style)
     rmin = np.minimum(out["radius_i"], out["radius_j"])
     if bond_radius is not None:
         out["bond_radius"] = _checked("bond_radius", bond_radius, option_style)
@@ -113,9 +123,17 @@ def normalised_inputs(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_rat
     return out
 
 
+def _same_elements(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether ``a`` and ``b`` are views of the same memory with the same layout (so equal element by element)."""
+    return (a.dtype == b.dtype and a.shape == b.shape and a.strides == b.strides
+            and a.__array_interface__["data"][0] == b.__array_interface__["data"][0])
+
+
 def _equal_pairs_only(x: dict, method: str) -> None:
     for a, b, what in (("radius_j", "radius_i", "Rj/Ri"), ("modulus_j", "modulus_i", "Ej/Ei"),
                        ("poisson_j", "poisson_i", "nu_j - nu_i")):
+        if _same_elements(x[a], x[b]):  # sphere j's input defaulted to sphere i's
+            continue
         differ = ~np.isclose(x[a], x[b], rtol=1e-9, atol=1e-12)
         if np.any(differ):
             i = np.flatnonzero(np.ravel(differ))[0]
@@ -124,18 +142,25 @@ def _equal_pairs_only(x: dict, method: str) -> None:
                                  "atlas and the closed form are of equal spheres; method='fe' solves unequal pairs")
 
 
-def _domain_check(x: dict, domain: dict, what: str) -> None:
-    from .evaluator import OutsideDomain
+_DOMAIN_KEYS = (("bond_radius_ratio", "bond_radius_ratio"), ("modulus_ratio", "modulus_i/bond_modulus"),
+                ("gap_ratio", "gap/radius_i"), ("poisson_i", "poisson_i"), ("bond_poisson", "bond_poisson"))
 
-    for key, option in (("bond_radius_ratio", "bond_radius_ratio"), ("modulus_ratio", "modulus_i/bond_modulus"),
-                        ("gap_ratio", "gap/radius_i"), ("poisson_i", "poisson_i"), ("bond_poisson", "bond_poisson")):
-        lo, hi = domain["poisson" if key in ("poisson_i", "bond_poisson") else key]
+
+def _domain_check(x: dict, domain: dict, what: str, passed: list | None = None) -> None:
+    """Raise OutsideDomain naming the first parameter outside ``domain``; ``passed`` (the domains these inputs
+    already passed) skips a domain checked before."""
+    bounds = [tuple(domain["poisson" if key in ("poisson_i", "bond_poisson") else key]) for key, _ in _DOMAIN_KEYS]
+    if passed is not None and bounds in passed:
+        return
+    for (key, option), (lo, hi) in zip(_DOMAIN_KEYS, bounds):
         v = x[key]
         out = ~((v >= lo * (1 - 1e-12)) & (v <= hi * (1 + 1e-12)))
         if np.any(out):
             bad = float(np.ravel(v)[np.ravel(out)][0])
             raise OutsideDomain(f"{option} = {bad:g} is outside the domain the {what} was fitted and measured on "
                                 f"[{lo:g}, {hi:g}]; use method='fe'")
+    if passed is not None:
+        passed.append(bounds)
 
 
 def _scalar(a):
@@ -166,28 +191,33 @@ def stiffness(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_ratio=None,
     out = result["stiffness"]
     if method == "formula":
         from . import closed_form_lateral as cl
-        from .closed_form import kn
 
         record = surrogates()["closed_form"]
-        _domain_check(x, record["domain"], "closed form")
-        value = kn(*args, params=[record["constants"][n] for n in _parameter_names()])
-        out["normal"] = _entry("normal", value * _scale("normal", x), record["errors"]["unseen"]["max_abs_rel_error"],
-                               "largest |closed form/FE - 1| measured on atlas points the fit never saw")
+        passed = []
+        _domain_check(x, record["domain"], "closed form", passed)
+        params = {"normal": [record["constants"][n] for n in _parameter_names()]}
         lateral = surrogates().get("closed_form_lateral", {})
         for load in JSON_LOADS[1:]:
             if load not in lateral:
                 out[load] = _missing(load, f"no closed form of the {load} load is fitted in {SURROGATES_FILE.name}; "
                                            "use method='fe'")
                 continue
-            rec = lateral[load]
             try:
-                _domain_check(x, rec["domain"], f"{load} closed form")
+                _domain_check(x, lateral[load]["domain"], f"{load} closed form", passed)
             except OutsideDomain as exc:
                 out[load] = _missing(load, str(exc))
                 continue
-            value = cl.evaluate(load, [rec["constants"][n] for n in cl.PARAMETER_NAMES[load]], *args)
-            out[load] = _entry(load, value * _scale(load, x), rec["errors"]["unseen"]["max_abs_rel_error"],
-                               "largest |closed form/FE - 1| measured on atlas points the fit never saw")
+            params[load] = [lateral[load]["constants"][n] for n in cl.PARAMETER_NAMES[load]]
+        values = formula_values(params, *args)
+        basis = "largest |closed form/FE - 1| measured on atlas points the fit never saw"
+        scales = {}
+        for load in JSON_LOADS:
+            if load in values:
+                rec = record if load == "normal" else lateral[load]
+                out[load] = _entry(load, values[load] * _scale(load, x, scales), rec["errors"]["unseen"]["max_abs_rel_error"],
+                                   basis)
+        out = {load: out[load] for load in JSON_LOADS}
+        result["stiffness"] = out
         out["lateral_matrix"] = _missing_matrix(
             "the closed forms give ks, kb and the coupling -(1 + Lc/(2 Ri)) ks Ri, not the pair's full 4 x 4 matrix; "
             "use method='fe' (one pair)")
@@ -223,9 +253,37 @@ def stiffness(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_ratio=None,
     return result
 
 
-def _scale(load: str, x: dict):
+#: pairs per block of :func:`formula_values` (its temporaries stay in the cache: 8 bytes x BLOCK each)
+BLOCK = 16384
+
+
+def formula_values(params: dict, lam, beta, gap, nu, nub, block: int = BLOCK) -> dict:
+    """The closed forms of the loads in ``params`` ({load: fitted constants}; normal, torsion, bending, shear),
+    normalised, block by block of ``block`` pairs: one :class:`~.closed_form.Terms` per block holds what the loads
+    share (the bond's edge, the shape factor, the moduli), and each block's temporaries stay in the cache."""
+    from . import closed_form as cf, closed_form_lateral as cl
+
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, beta, gap, nu, nub)))
+    shape = arrays[0].shape
+    flat = [np.ravel(a) for a in arrays]
+    n = flat[0].size
+    p = {load: np.asarray(c, dtype=float) for load, c in params.items()}
+    out = {load: np.empty(n) for load in p}
+    for start in range(0, n, block):
+        t = cf.Terms(*(a[start:start + block] for a in flat))
+        for load, c in p.items():
+            out[load][start:start + block] = cf._kn(c, t) if load == "normal" else cl._evaluate(load, c, t)
+    return {load: v.reshape(shape) for load, v in out.items()}
+
+
+def _scale(load: str, x: dict, cache: dict | None = None):
+    """E_i R_i^p, the unit of ``load``'s normalised stiffness (``cache``: {p: value} of these inputs, filled)."""
     power = {"normal": 1, "shear": 1, "coupling": 2, "torsion": 3, "bending": 3}[load]
-    return x["modulus_i"] * x["radius_i"] ** power
+    if cache is None:
+        return x["modulus_i"] * x["radius_i"] ** power
+    if power not in cache:
+        cache[power] = x["modulus_i"] * x["radius_i"] ** power
+    return cache[power]
 
 
 def _missing(load: str, reason: str) -> dict:

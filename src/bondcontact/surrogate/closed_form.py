@@ -51,7 +51,7 @@ evaluator interpolates against.
 from __future__ import annotations
 
 import json
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -68,13 +68,95 @@ PARAMETER_NAMES = ("psi_exponent", "psi_linear", "phi_stiff", "phi_soft", "phi_w
                    "conf_shape", "poisson_fade")
 
 
+def _edge(lam):
+    """(lam^2, s_a, w): the bond's edge at height s_a = sqrt(1 - lam^2), w = 1 - s_a without cancellation."""
+    lam2 = lam * lam
+    sa = np.sqrt(np.maximum(1.0 - lam2, 0.0))
+    return lam2, sa, lam2 / (1.0 + sa)
+
+
+class Terms:
+    """A block of equal pairs: the five normalised inputs, broadcast and flattened, and the terms the closed
+    forms of every load share (the bond's edge, the lens's shape factor, the moduli), each computed once, on
+    first use.  :func:`kn` and :func:`bondcontact.surrogate.closed_form_lateral.evaluate` build one per call;
+    :func:`bondcontact.stiffness` builds one per block of pairs and hands it to every load."""
+
+    def __init__(self, lam, beta, gap, nu, nub=None):
+        nub = nu if nub is None else nub
+        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, beta, gap, nu, nub)))
+        self.shape = arrays[0].shape
+        self.lam, self.beta, self.gap, self.nu, self.nub = (np.ravel(a) for a in arrays)
+
+    def shaped(self, value: np.ndarray) -> np.ndarray:
+        """``value`` (one per pair, flat) in the shape of the inputs."""
+        return value.reshape(self.shape)
+
+    @cached_property
+    def edge(self):
+        return _edge(self.lam)
+
+    @property
+    def lam2(self):
+        return self.edge[0]
+
+    @property
+    def sa(self):
+        return self.edge[1]
+
+    @property
+    def w(self):
+        return self.edge[2]
+
+    @cached_property
+    def one_lam(self):
+        return 1.0 - self.lam
+
+    @cached_property
+    def lam3(self):
+        return self.lam**3
+
+    @cached_property
+    def shape_factor(self):
+        return _shape_factor(self.lam, self.lam2, self.gap, self.sa, self.w)
+
+    @cached_property
+    def soft(self):  # 0 for a bond at least as stiff as the particles
+        return np.maximum(1.0 - 1.0 / self.beta, 0.0)
+
+    @cached_property
+    def stiff(self):  # 0 for a bond at most as stiff as the particles
+        return np.maximum(1.0 / self.beta - 1.0, 0.0)
+
+    @cached_property
+    def m_nu(self):
+        return confined_ratio(self.nu)
+
+    @cached_property
+    def m_nub(self):
+        return confined_ratio(self.nub)
+
+    @cached_property
+    def Gp(self):  # the particles' shear modulus (E_p = 1)
+        return 1.0 / (2.0 * (1.0 + self.nu))
+
+    @cached_property
+    def Gb(self):  # the bond's
+        return 1.0 / (self.beta * 2.0 * (1.0 + self.nub))
+
+
 def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(phi_1, phi_2) of :func:`core_columns`, by series where |u| is small (cancellation)."""
     u = np.asarray(u, dtype=float)
     small = np.abs(u) < 1e-4
     us = np.where(small, 1.0, u)
-    phi2 = np.where(small, 1.0 - u / 2 + u**2 / 3, np.log1p(us) / us)
-    phi1 = np.where(small, 0.5 - u / 3 + u**2 / 4, (1.0 - np.log1p(us) / us) / us)
+    phi2 = np.log1p(us)
+    phi2 /= us
+    phi1 = 1.0 - phi2
+    phi1 /= us
+    if small.any():
+        s = u[small]
+        phi2[small] = 1.0 - s / 2 + s**2 / 3
+        phi1[small] = 0.5 - s / 3 + s**2 / 4
     return phi1, phi2
 
 
@@ -84,13 +166,26 @@ def core_columns(lam, gap, beta_eff, eta=1.0) -> np.ndarray:
     ``beta_eff`` is :math:`E_p` over the bond's effective modulus.  Closed form of the integral in the
     module docstring; ``lam`` may be 1 (the caps are then hemispheres).
     """
-    lam, gap, b, eta = (np.asarray(x, dtype=float) for x in (lam, gap, beta_eff, eta))
-    sa = np.sqrt(np.maximum(1.0 - lam**2, 0.0))
-    w = lam**2 / (1.0 + sa)  # 1 - sa without cancellation
-    Da = b * (gap + 2.0 * w)
-    u = 2.0 * (eta - b) * w / Da
+    lam, gap, b, eta = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, gap, beta_eff, eta)))
+    _, sa, w = _edge(np.ravel(lam))
+    return _core_columns(sa, w, np.ravel(gap), np.ravel(b), np.ravel(eta)).reshape(lam.shape)
+
+
+def _core_columns(sa, w, gap, b, eta):
+    Da = gap + 2.0 * w
+    Da *= b
+    u = eta - b
+    u *= 2.0
+    u *= w
+    u /= Da
     phi1, phi2 = _phi12(u)
-    return 2.0 * np.pi * (w / Da) * (w * phi1 + sa * phi2)
+    phi1 *= w
+    phi2 *= sa
+    phi1 += phi2
+    scale = w / Da
+    scale *= 2.0 * np.pi
+    phi1 *= scale
+    return phi1
 
 
 def confined_ratio(nu) -> np.ndarray:
@@ -124,9 +219,12 @@ def shape_factor(lam, gap) -> np.ndarray:
     """Shape factor of the lens of bond, :math:`S = \\lambda/(2 t_m)`, with its mean thickness over the disc
     :math:`t_m = g + 2 - 4(1 - s_a^3)/(3\\lambda^2)` (:math:`g + \\lambda^2/2` for a small bond)."""
     lam, gap = np.asarray(lam, dtype=float), np.asarray(gap, dtype=float)
-    sa = np.sqrt(np.maximum(1.0 - lam**2, 0.0))
-    w = lam**2 / (1.0 + sa)  # 1 - s_a^3 = w (1 + s_a + s_a^2)
-    return lam / (2.0 * (gap + 2.0 - 4.0 * w * (1.0 + sa + sa**2) / (3.0 * lam**2)))
+    lam2, sa, w = _edge(lam)
+    return _shape_factor(lam, lam2, gap, sa, w)
+
+
+def _shape_factor(lam, lam2, gap, sa, w):  # 1 - s_a^3 = w (1 + s_a + s_a^2)
+    return lam / (2.0 * (gap + 2.0 - 4.0 * w * (1.0 + sa + sa * sa) / (3.0 * lam2)))
 
 
 def confinement(S, nu) -> np.ndarray:
@@ -138,45 +236,69 @@ def confinement(S, nu) -> np.ndarray:
     :math:`1 + 2 S^2 (1 - E/M)\cdot 3G/E`, the incompressible :math:`1 + 2S^2` as :math:`\nu \to 1/2`,
     and :math:`M/E` (uniaxial strain) for a thin layer.
     """
+    S, nu = np.broadcast_arrays(np.asarray(S, dtype=float), np.asarray(nu, dtype=float))
+    nu = np.ravel(nu)
+    return _confinement(np.ravel(S), nu, confined_ratio(nu)).reshape(S.shape)
+
+
+def _confinement(S, nu, m):
+    """:func:`confinement` with the confined ratio ``m`` of ``nu`` given (flat arrays); the Bessel functions only
+    where x > 1e-4 (a bond at least as stiff as the particles is not confined: S = 0, f = 1 exactly)."""
     from scipy.special import i0e, i1e
 
-    S, nu = np.asarray(S, dtype=float), np.asarray(nu, dtype=float)
-    m = confined_ratio(nu)
     G_over_M = 1.0 / (2.0 * (1.0 + nu) * m)
     x = np.sqrt(48.0 * G_over_M) * S
-    xs = np.where(x > 1e-4, x, 1.0)
-    B = np.where(x > 1e-4, 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs)), x**2 / 8.0)
-    return 1.0 + (m - 1.0) * B
+    B = x * x
+    B /= 8.0
+    big = x > 1e-4
+    if big.any():
+        xs = x[big]
+        B[big] = 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs))
+    B *= m - 1.0
+    B += 1.0
+    return B
 
 
 def _evaluate(p, lam, beta, gap, nu, nub):
-    lam, beta, gap, nu, nub = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, beta, gap, nu, nub)))
-    soft = np.clip(1.0 - 1.0 / beta, 0.0, None)  # 0 for a bond at least as stiff as the particles
-    stiff = np.clip(1.0 / beta - 1.0, 0.0, None)  # 0 for a bond at most as stiff as the particles
+    t = Terms(lam, beta, gap, nu, nub)
+    return t.shaped(_kn(p, t))
+
+
+def _kn(p, t: Terms) -> np.ndarray:
+    """The normal closed form on a :class:`Terms` block (flat), the fitted constants ``p`` in
+    :data:`PARAMETER_NAMES` order."""
+    lam, beta, gap, nu, one_lam = t.lam, t.beta, t.gap, t.nu, t.one_lam
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1
-    psi = (1.0 - lam) ** p[0] * (1.0 + p[1] * lam * (1.0 - lam))
+    psi = one_lam ** p[0] * (1.0 + p[1] * lam * one_lam)
     # Phi: the punch under a stiff bond (towards the bonded rigid punch) -> 1 at beta = 1 -> under a soft one
     x = np.tanh(np.log(beta) / p[4])
     phi = 1.0 + np.where(x < 0, -x * (p[2] / bonded_punch_ratio(nu) - 1.0), x * (p[3] - 1.0))
     # f: confinement of the lens (rigid-plate solution at the lens's shape factor), reduced by the spheres' own
     # compliance to the layer's pressure (S M_b/(E_p beta) against 1); none for beta <= 1
-    S = shape_factor(lam, gap)
-    f = confinement(p[13] * S * soft / (1.0 + p[5] * S * confined_ratio(nub) / beta), nub)
+    S = t.shape_factor
+    f = _confinement(p[13] * S * t.soft / (1.0 + p[5] * S * t.m_nub / beta), t.nub, t.m_nub)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
     # with the gap widened by the spheres' compliance, g' = g + c f/beta
+    lam2 = t.lam2
     g_eff = gap + p[11] * f / beta
-    a_layer2 = np.clip(2.0 * (lam**2 / np.log1p(lam**2 / g_eff) - g_eff), 1e-12, lam**2)
+    a_layer2 = np.clip(2.0 * (lam2 / np.log1p(lam2 / g_eff) - g_eff), 1e-12, lam2)
     chi = beta / (beta + p[9])
-    a_eff = np.sqrt((1.0 - chi) * lam**2 + chi * a_layer2)
+    a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
     # the punch's (1 - nu^2) of a half-space fades towards the 1 of a short column as the disc covers the section
-    Cs = (1.0 - nu**2 * (1.0 - lam) ** p[14]) / (2.0 * a_eff) * psi * phi
+    Cs = (1.0 - nu * nu * one_lam ** p[14]) / (2.0 * a_eff) * psi * phi
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
-    # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there
-    rim = p[6] * confined_ratio(nu) ** p[12] * stiff ** p[8] * np.exp(-np.sqrt((1.0 - lam) / p[7]))
+    # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
+    # the bond is not stiffer (computed only where it is)
+    rim = np.zeros_like(lam)
+    k = np.flatnonzero(t.stiff)
+    if k.size:
+        rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / p[7]))
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
-    eta = 1.0 - (1.0 - p[10]) * chi * soft
-    return 1.0 / (2.0 * Cs + 1.0 / (core_columns(lam, gap, beta / f, eta) + rim))
+    eta = 1.0 - (1.0 - p[10]) * chi * t.soft
+    core = _core_columns(t.sa, t.w, gap, beta / f, eta)
+    core += rim
+    return 1.0 / (2.0 * Cs + 1.0 / core)
 
 
 def skeleton(lam, beta, gap, nu, nub=None) -> np.ndarray:

@@ -66,7 +66,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .closed_form import confinement, shape_factor
+from .closed_form import Terms, _confinement, _edge, confinement, shape_factor
 
 __all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "START", "LOWER", "UPPER", "psi_n", "core_integral", "punch_compliance",
            "kappa", "flexure_compliance", "rim", "evaluate", "coupling", "neck"]
@@ -109,30 +109,54 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
     :math:`\psi_n = (1/n - \psi_{n-1})/u` from :math:`\psi_0 = \ln(1+u)/u` where :math:`|u| \ge 1/2`; below, where
     it cancels, the same recurrence run downward, :math:`\psi_{n-1} = 1/n - u\psi_n`."""
     u = np.asarray(u, dtype=float)
-    out = [np.empty_like(u) for _ in range(n_max + 1)]
-    small = np.abs(u) < 0.5
-    big = ~small
-    if big.any():
-        ub = u[big]
-        rec = np.log1p(ub) / ub
-        out[0][big] = rec
-        for n in range(1, n_max + 1):
-            rec = (1.0 / n - rec) / ub
-            out[n][big] = rec
-    if small.any():
-        # below: the recurrence run downward, psi_{m-1} = 1/m - u psi_m, from psi_N = 0, N = n_max + K; its
-        # error shrinks by |u| per step, so K steps with max|u|^K < 1e-17 reach round-off (K = 57 at |u| = 1/2)
-        us = u[small]
-        top = float(np.max(np.abs(us)))
-        steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
-        psi = np.zeros_like(us)
-        for m in range(n_max + steps, n_max, -1):
-            psi = 1.0 / m - us * psi
-        out[n_max][small] = psi
+    flat = np.ravel(u)
+    out = [np.empty(flat.shape) for _ in range(n_max + 1)]
+    au = np.abs(flat)
+    # groups by |u|: the recurrence upward at |u| >= 1/2 (group 3; NaN too), downward below in three groups
+    group = np.digitize(au, _PSI_GROUPS)
+    idx = [np.flatnonzero(group == k) for k in range(len(_PSI_GROUPS) + 1)]
+    big = idx[-1]
+    if big.size:
+        whole = big.size == flat.size  # no gather and scatter when every point is in the group
+        ub = flat if whole else flat[big]
+        rec = np.log1p(ub)
+        rec /= ub
+        for n in range(n_max + 1):
+            if n:
+                rec = 1.0 / n - rec
+                rec /= ub
+            if whole:
+                out[n][...] = rec
+            else:
+                out[n][big] = rec
+    # below: the recurrence run downward, psi_{m-1} = 1/m - u psi_m, from psi_N = 0, N = n_max + K; its error
+    # shrinks by |u| per step, so K steps with max|u|^K < 1e-17 reach round-off (K = 57 at |u| = 1/2), K taken
+    # from the largest |u| of each group: the groups of smaller |u| join the recurrence (at psi = 0) where their
+    # own K starts, so each point runs only the steps its group needs
+    starts = {}
+    for k in range(len(_PSI_GROUPS) - 1, -1, -1):
+        if idx[k].size:
+            top = float(np.max(au[idx[k]]))
+            steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
+            starts.setdefault(n_max + steps, []).append(idx[k])
+    if starts:
+        sel, us, psi = np.empty(0, dtype=np.intp), np.empty(0), np.empty(0)
+        for m in range(max(starts), n_max, -1):
+            if m in starts:
+                sel = np.concatenate([sel, *starts[m]])
+                us = flat[sel]
+                psi = np.concatenate([psi, np.zeros(sel.size - psi.size)])
+            psi *= us
+            np.subtract(1.0 / m, psi, out=psi)
+        out[n_max][sel] = psi
         for n in range(n_max, 0, -1):
             psi = 1.0 / n - us * psi
-            out[n - 1][small] = psi
-    return out
+            out[n - 1][sel] = psi
+    return [o.reshape(u.shape) for o in out]
+
+
+#: |u| where :func:`psi_n`'s groups change (the last, 1/2, from the downward to the upward recurrence)
+_PSI_GROUPS = (0.1, 0.25, 0.5)
 
 
 def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:
@@ -143,20 +167,33 @@ def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:
     :math:`D_1 = 2w/M_p + g/M_b`, :math:`u = D_1/D_a - 1`; the numerator :math:`(1-s^2)^m s` is a polynomial in
     :math:`\tau`, integrated against :math:`1/(1+u\tau)` by :func:`psi_n`.
     """
-    lam, gap, Mp, Mb = (np.asarray(x, dtype=float) for x in (lam, gap, Mp, Mb))
-    sa = np.sqrt(np.maximum(1.0 - lam**2, 0.0))
-    w = lam**2 / (1.0 + sa)  # 1 - sa without cancellation
-    Da = (gap + 2.0 * w) / Mb
-    D1 = 2.0 * w / Mp + gap / Mb
-    u = D1 / Da - 1.0
-    p = psi_n(u)
+    lam, gap, Mp, Mb = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, gap, Mp, Mb)))
+    lam2, sa, w = _edge(np.ravel(lam))
+    return _core_integral(lam2, sa, w, np.ravel(gap), np.ravel(Mp), np.ravel(Mb), weight).reshape(lam.shape)
+
+
+def _core_integral(lam2, sa, w, gap, Mp, Mb, weight: int) -> np.ndarray:
+    Da = gap + 2.0 * w
+    Da /= Mb
+    D1 = 2.0 * w / Mp
+    D1 += gap / Mb
+    u = D1 / Da
+    u -= 1.0
     if weight == 0:  # s = sa + w tau
-        poly = sa * p[0] + w * p[1]
+        p = psi_n(u, 1)
+        poly = sa * p[0]
+        poly += w * p[1]
     elif weight == 1:  # s - s^3 with s = sa + w tau; s_a (1 - s_a^2) = s_a lam^2
-        poly = sa * lam**2 * p[0] + w * (1.0 - 3.0 * sa**2) * p[1] - 3.0 * sa * w**2 * p[2] - w**3 * p[3]
+        p = psi_n(u)
+        poly = sa * lam2 * p[0]
+        poly += w * (1.0 - 3.0 * (sa * sa)) * p[1]
+        poly -= 3.0 * sa * (w * w) * p[2]
+        poly -= w**3 * p[3]
     else:
         raise ValueError(f"weight must be 0 or 1, got {weight!r}")
-    return w / Da * poly
+    w_Da = w / Da
+    w_Da *= poly
+    return w_Da
 
 
 def kappa(nu) -> np.ndarray:
@@ -168,26 +205,29 @@ def kappa(nu) -> np.ndarray:
 def punch_compliance(load: str, a, nu) -> np.ndarray:
     """One half-space's compliance under a rigid circular punch of radius ``a`` (E = 1): the module docstring's."""
     a, nu = np.asarray(a, dtype=float), np.asarray(nu, dtype=float)
-    G = 1.0 / (2.0 * (1.0 + nu))
-    if load == "torsion":
-        return 3.0 / (16.0 * G * a**3)
-    if load == "bending":
-        return 3.0 * (1.0 - nu) / (8.0 * G * a**3)
-    if load == "shear":
-        return (2.0 - nu) / (8.0 * G * a)
-    raise ValueError(f"load must be one of {LOADS}, got {load!r}")
+    if load not in LOADS:
+        raise ValueError(f"load must be one of {LOADS}, got {load!r}")
+    return _punch(load, a, a**3, nu, 1.0 / (2.0 * (1.0 + nu)))
 
 
-def _cores(load, p, lam, beta, gap, nu, nub):
-    Gp, Gb = 1.0 / (2.0 * (1.0 + nu)), 1.0 / (beta * 2.0 * (1.0 + nub))
+def _punch(load, a, a3, nu, G):
     if load == "torsion":
-        return 2.0 * np.pi * core_integral(lam, gap, Gp, Gb, 1)
+        return 3.0 / (16.0 * G * a3)
     if load == "bending":
-        soft = np.clip(1.0 - 1.0 / beta, 0.0, None)  # a bond softer than the particles is confined, as the normal's
-        fb = confinement(p[2] * shape_factor(lam, gap) * soft, nub)
-        return np.pi * core_integral(lam, gap, 1.0, fb / beta, 1)
-    shear_cols = 2.0 * np.pi * core_integral(lam, gap, p[2] * kappa(nu) * Gp, p[2] * kappa(nub) * Gb, 0)
-    return 1.0 / (1.0 / shear_cols + flexure_compliance(lam, gap, 1.0 / beta))
+        return 3.0 * (1.0 - nu) / (8.0 * G * a3)
+    return (2.0 - nu) / (8.0 * G * a)
+
+
+def _cores(load, p, t: Terms):
+    if load == "torsion":
+        return 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, t.Gp, t.Gb, 1)
+    if load == "bending":
+        # a bond softer than the particles is confined, as the normal's
+        fb = _confinement(p[2] * t.shape_factor * t.soft, t.nub, t.m_nub)
+        return np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, 1.0, fb / t.beta, 1)
+    shear_cols = 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, p[2] * kappa(t.nu) * t.Gp,
+                                              p[2] * kappa(t.nub) * t.Gb, 0)
+    return 1.0 / (1.0 / shear_cols + _flexure(t.lam, t.w, t.gap, 1.0 / t.beta))
 
 
 #: where :func:`flexure_compliance` passes from the substituted to the plain Gauss rule (x = 0.02: the caps'
@@ -212,41 +252,87 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
     (against adaptive quadrature: 7e-6 at worst over the atlas's box).
     """
     lam, gap, Eb = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, gap, Eb)))
-    sa = np.sqrt(np.maximum(1.0 - lam**2, 0.0))
-    w = lam**2 / (1.0 + sa)
+    _, _, w = _edge(np.ravel(lam))
+    return _flexure(np.ravel(lam), w, np.ravel(gap), np.ravel(Eb)).reshape(lam.shape)
+
+
+#: pairs per sub-block of :func:`_gauss_x` and the substituted rule: (48, _SUB) temporaries stay in the cache
+_SUB = 1024
+
+
+def _gauss_x(lo, h, a, b, half):
+    r"""48-point Gauss-Legendre of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`, :math:`q = x(2-x)`, on
+    [lo, lo + h] (``lo`` None for 0): the integrand at every node of a sub-block of pairs at once, in place, and
+    the weighted sum as a matrix product."""
+    out = np.empty(h.shape)
+    buf = np.empty((3, _GL_X.size, min(_SUB, h.size)))
+    for s in range(0, h.size, _SUB):
+        e = min(s + _SUB, h.size)
+        x, q, num = buf[:, :, :e - s]
+        np.multiply.outer(_GL_X, h[s:e], out=x)
+        if lo is not None:
+            x += lo[s:e]
+        np.add(x, half[s:e], out=num)
+        num *= num
+        np.subtract(2.0, x, out=q)
+        q *= x
+        np.multiply(q, b[s:e], out=x)  # b q
+        x *= q
+        x += a[s:e]
+        num /= x
+        np.matmul(_GL_W, num, out=out[s:e])
+    out *= h
+    return out
+
+
+def _flexure(lam, w, gap, Eb):
+    """:func:`flexure_compliance` on flat arrays, with w = 1 - s_a given."""
     I0 = np.pi / 4.0
     a, b = Eb * lam**4, 1.0 - Eb
     bond = 2.0 * (0.5 * gap) ** 3 / (3.0 * I0 * a)
     eps = np.where(b > 0, 0.5 * np.sqrt(a / np.where(b > 0, b, 1.0)), np.inf)
     peaked = eps < np.minimum(w, _SPLIT)
-
-    def direct(lo, hi, a, b, gap):  # Gauss in x on [lo, hi], one node at a time (no (48, n) temporaries)
-        h, half = hi - lo, 0.5 * gap
-        acc = np.zeros(np.shape(h))
-        for xg, wg in zip(_GL_X, _GL_W):
-            x = lo + xg * h
-            q = x * (2.0 - x)
-            acc += wg * (half + x) ** 2 / (a + b * q * q)
-        return acc * h
-
-    flat = [np.ravel(v) for v in (w, gap, a, b, eps)]
-    pk = np.ravel(peaked)
-    caps = np.empty(pk.shape)
-    w_, gap_, a_, b_, e_ = (v[~pk] for v in flat)
-    caps[~pk] = direct(0.0, w_, a_, b_, gap_)
-    if pk.any():  # a soft bond: x = eps tan(phi) on [0, x_split], where the peak is; Gauss in x above it
-        w_, gap_, a_, b_, e_ = (v[pk] for v in flat)
+    half = 0.5 * gap
+    caps = np.empty(lam.shape)
+    pk = np.flatnonzero(peaked)
+    if pk.size < lam.size:
+        if pk.size:
+            rest = np.flatnonzero(~peaked)
+            caps[rest] = _gauss_x(None, w[rest], a[rest], b[rest], half[rest])
+        else:
+            caps = _gauss_x(None, w, a, b, half)
+    if pk.size:  # a soft bond: x = eps tan(phi) on [0, x_split], where the peak is; Gauss in x above it
+        w_, half_, a_, b_, e_ = (v[pk] for v in (w, half, a, b, eps))
         split = np.minimum(w_, _SPLIT)
         top = np.arctan(split / e_)
-        sub = np.zeros(top.shape)
-        for xg, wg in zip(_GL_X, _GL_W):
-            t = np.tan(xg * top)
-            x = e_ * t
-            q = x * (2.0 - x)
-            sub += wg * (1.0 + t * t) * (0.5 * gap_ + x) ** 2 / (a_ + b_ * q * q)  # 1/cos^2 = 1 + tan^2
-        caps[pk] = sub * top * e_ + direct(split, w_, a_, b_, gap_)
-    caps = 2.0 * caps.reshape(lam.shape) / I0
-    return bond + caps
+        sub = np.empty(top.shape)
+        buf = np.empty((4, _GL_X.size, min(_SUB, top.size)))
+        for s in range(0, top.size, _SUB):
+            e = min(s + _SUB, top.size)
+            t, x, q, num = buf[:, :, :e - s]
+            np.multiply.outer(_GL_X, top[s:e], out=t)
+            np.tan(t, out=t)
+            np.multiply(t, e_[s:e], out=x)
+            np.multiply(t, t, out=num)  # 1/cos^2 = 1 + tan^2
+            num += 1.0
+            np.add(x, half_[s:e], out=t)
+            t *= t
+            num *= t
+            np.subtract(2.0, x, out=q)
+            q *= x
+            np.multiply(q, b_[s:e], out=x)  # b q
+            x *= q
+            x += a_[s:e]
+            num /= x
+            np.matmul(_GL_W, num, out=sub[s:e])
+        sub *= top
+        sub *= e_
+        sub += _gauss_x(split, w_ - split, a_, b_, half_)
+        caps[pk] = sub
+    caps *= 2.0
+    caps /= I0
+    caps += bond
+    return caps
 
 
 def rim(load: str, p, lam, beta, nu) -> np.ndarray:
@@ -255,25 +341,41 @@ def rim(load: str, p, lam, beta, nu) -> np.ndarray:
     closed form has the same term): :math:`g_r G_p (1/\beta - 1)_+^{p_r} \lambda^6 e^{-\sqrt{(1-\lambda)/w_r}}`,
     in parallel with the core; the :math:`\lambda^6` makes it vanish against every neck (at least
     :math:`\propto \lambda^4`, a slender neck's flexure) as :math:`\lambda \to 0`; it is 0 at :math:`\beta \ge 1`."""
+    shape = np.broadcast_shapes(*(np.shape(x) for x in (lam, beta, nu)))
+    lam, beta, nu = (np.ravel(np.broadcast_to(np.asarray(x, dtype=float), shape)) for x in (lam, beta, nu))
+    return _rim(p, lam, np.maximum(1.0 / beta - 1.0, 0.0), 1.0 / (2.0 * (1.0 + nu))).reshape(shape)
+
+
+def _rim(p, lam, stiff, Gp):
+    """:func:`rim` on flat arrays, with (1/beta - 1)_+ and G_p given; computed only where the bond is stiffer."""
     gain, width, power = p[-3], p[-2], p[-1]
-    stiff = np.clip(1.0 / beta - 1.0, 0.0, None)
-    Gp = 1.0 / (2.0 * (1.0 + nu))
-    return gain * Gp * stiff**power * lam**6 * np.exp(-np.sqrt(np.maximum(1.0 - lam, 0.0) / width))
+    out = np.zeros(lam.shape)
+    k = np.flatnonzero(stiff)
+    if k.size:
+        out[k] = gain * Gp[k] * stiff[k] ** power * lam[k] ** 6 * np.exp(-np.sqrt(np.maximum(1.0 - lam[k], 0.0) / width))
+    return out
 
 
 def evaluate(load: str, params, lam, beta, gap, nu, nub=None) -> np.ndarray:
     """Normalised stiffness of ``load`` (torsion, bending: over Ep Rp^3; shear: over Ep Rp) with ``params``."""
     if load not in LOADS:
         raise ValueError(f"load must be one of {LOADS}, got {load!r}")
-    nub = nu if nub is None else nub
-    lam, beta, gap, nu, nub = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, beta, gap, nu, nub)))
-    p = np.asarray(params, dtype=float)
-    psi = (1.0 - lam) ** p[0] * (1.0 + p[1] * lam * (1.0 - lam))
-    spheres = 2.0 * punch_compliance(load, lam, nu) * psi
+    t = Terms(lam, beta, gap, nu, nub)
+    return t.shaped(_evaluate(load, np.asarray(params, dtype=float), t))
+
+
+def _evaluate(load: str, p, t: Terms) -> np.ndarray:
+    """:func:`evaluate` on a :class:`Terms` block (flat), the fitted constants ``p`` in :data:`PARAMETER_NAMES`
+    order."""
+    lam, nu = t.lam, t.nu
+    psi = t.one_lam ** p[0] * (1.0 + p[1] * lam * t.one_lam)
+    spheres = 2.0 * _punch(load, lam, t.lam3, nu, t.Gp) * psi
     if load == "shear":  # the core's end moments Q L_c/2 rock the punches
-        half = 0.5 * (gap + 2.0 * lam**2 / (1.0 + np.sqrt(np.maximum(1.0 - lam**2, 0.0))))
-        spheres = spheres + 2.0 * half**2 * punch_compliance("bending", lam, nu) * psi
-    return 1.0 / (spheres + 1.0 / (_cores(load, p, lam, beta, gap, nu, nub) + rim(load, p, lam, beta, nu)))
+        half = 0.5 * (t.gap + 2.0 * t.w)
+        spheres = spheres + 2.0 * half**2 * _punch("bending", lam, t.lam3, nu, t.Gp) * psi
+    core = _cores(load, p, t)
+    core += _rim(p, lam, t.stiff, t.Gp)
+    return 1.0 / (spheres + 1.0 / core)
 
 
 def coupling(ks, gap) -> np.ndarray:

@@ -1,0 +1,108 @@
+"""The closed forms before and after a change, side by side in one process: pairs per second and the largest difference.
+
+The reference is the package as it was at a git revision (``--ref``, default the commit before the closed forms were
+made faster), unpacked from the repository into a temporary folder and imported as ``bondcontact_ref`` (every import
+inside the package is relative).  Both evaluate the same random equal pairs as ``bench_stiffness.py`` (inside the
+packaged atlas's domain), interleaved: old, new, old, new, ... ``--repeat`` times after one warm-up each; the median
+CPU time of each gives its pairs per second.  Per load (the normalised closed form alone: ``kn`` or
+``closed_form_lateral.evaluate``) and the whole set through ``bondcontact.stiffness(method="formula")`` (checks, the
+four loads, the coupling, units).  The largest |new/old - 1| is taken over every pair of every output.
+
+    .venv/bin/python benchmarks/compare_formula.py [--ref REV] [--pairs 1000000] [--repeat 5]
+"""
+
+import argparse
+import importlib
+import io
+import os
+import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bondcontact
+from bondcontact.surrogate import closed_form as cf, closed_form_lateral as cl
+from bondcontact.surrogate.api import normalised_inputs
+from bondcontact.surrogate.evaluator import load_atlas
+
+sys.path.insert(0, str(Path(__file__).parent))
+from bench_stiffness import TARGETS, pairs  # noqa: E402
+
+#: the last commit before the closed forms' blocks, shared terms and in-place quadrature
+REF = "191d7b4"
+
+
+def reference_package(rev: str, where: Path):
+    """``src/bondcontact`` at ``rev`` imported as ``bondcontact_ref`` from ``where``."""
+    root = subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True, text=True, check=True,
+                          cwd=Path(__file__).parent).stdout.strip()
+    blob = subprocess.run(["git", "archive", rev, "src/bondcontact"], capture_output=True, check=True, cwd=root).stdout
+    with tarfile.open(fileobj=io.BytesIO(blob)) as tar:
+        tar.extractall(where, filter="data")
+    (where / "src" / "bondcontact").rename(where / "bondcontact_ref")
+    sys.path.insert(0, str(where))
+    return importlib.import_module("bondcontact_ref")
+
+
+def cpu_time(fn) -> tuple[float, object]:
+    c0 = time.process_time()
+    out = fn()
+    return time.process_time() - c0, out
+
+
+def flatten(result: dict) -> dict:
+    s = result["stiffness"]
+    out = {load: np.asarray(s[load]["value"]) for load in ("normal", "torsion", "bending", "shear")}
+    out["coupling"] = np.asarray(s["lateral_matrix"]["coupling"])
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ref", default=REF, help=f"git revision of the reference (default {REF})")
+    ap.add_argument("--pairs", type=int, default=1_000_000)
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        old = reference_package(args.ref, Path(tmp))
+        from bondcontact_ref.surrogate import closed_form as cf_old, closed_form_lateral as cl_old
+
+        x = pairs(args.pairs, load_atlas(None))
+        n = len(x["radius_i"])
+        norm = normalised_inputs(**x)
+        a = (norm["bond_radius_ratio"], norm["modulus_ratio"], norm["gap_ratio"], norm["poisson_i"],
+             norm["bond_poisson"])
+        cases = {"normal": (lambda: cf_old.kn(*a), lambda: cf.kn(*a))}
+        for load in cl.LOADS:
+            p = cl.constants(load)
+            cases[load] = (lambda p=p, load=load: cl_old.evaluate(load, p, *a),
+                           lambda p=p, load=load: cl.evaluate(load, p, *a))
+        cases["whole set (stiffness)"] = (lambda: flatten(old.stiffness(**x, method="formula")),
+                                          lambda: flatten(bondcontact.stiffness(**x, method="formula")))
+        print(f"{n} pairs, reference {args.ref}, median CPU time of {args.repeat} interleaved calls; load average "
+              f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} cores at the start")
+        for name, (f_old, f_new) in cases.items():
+            f_old(), f_new()  # warm-up
+            t_old, t_new, v_old, v_new = [], [], None, None
+            for _ in range(args.repeat):  # interleaved: the machine's load falls on both alike
+                t, v_old = cpu_time(f_old)
+                t_old.append(t)
+                t, v_new = cpu_time(f_new)
+                t_new.append(t)
+            pairs_old = {name: v_old} if not isinstance(v_old, dict) else v_old
+            pairs_new = {name: v_new} if not isinstance(v_new, dict) else v_new
+            diff = max(float(np.max(np.abs(pairs_new[k] / pairs_old[k] - 1.0))) for k in pairs_old)
+            r_old, r_new = n / statistics.median(t_old), n / statistics.median(t_new)
+            print(f"{name:22s} old {r_old:9.3g} pairs/s  new {r_new:9.3g} pairs/s  x{r_new / r_old:5.2f}  "
+                  f"max |new/old - 1| {diff:.2g}")
+        print(f"target (issue 14): {TARGETS['formula']:.0e} pairs/s for the whole set; load average "
+              f"{os.getloadavg()[0]:.2f} at the end")
+
+
+if __name__ == "__main__":
+    main()

@@ -2,7 +2,9 @@
 
 Targets (issue 14): formula >= 1e6 pairs/s, atlas >= 1e5 pairs/s.  Random equal pairs inside the packaged
 atlas's domain; the median of ``--repeat`` calls after one warm-up (which loads the atlas and builds its
-spline).  Wall and CPU time are printed: the machines this runs on are shared.
+spline).  The rate of one call (every load it gives, the coupling included; the loads are named) is the one set against the target, on
+CPU time (the machines this runs on are shared: wall time is printed too); for the formula each load's normalised
+closed form alone follows.  ``compare_formula.py`` sets a change of the closed forms against the code before it.
 
     .venv/bin/python benchmarks/bench_stiffness.py [--pairs-formula 1000000] [--pairs-atlas 100000] [--atlas PATH]
 """
@@ -18,6 +20,7 @@ import bondcontact
 from bondcontact.surrogate.evaluator import load_atlas
 
 TARGETS = {"formula": 1e6, "atlas": 1e5}
+LOADS = ("normal", "torsion", "bending", "shear")
 
 
 def pairs(n: int, ev, seed: int = 0) -> dict:
@@ -54,10 +57,37 @@ def main() -> None:
             out = bondcontact.stiffness(**x, method=method, atlas=args.atlas)
             wall.append(time.perf_counter() - t0)
             cpu.append(time.process_time() - c0)
-        assert np.all(np.isfinite(out["stiffness"]["normal"]["value"]))
+        given = [load for load in LOADS if out["stiffness"][load]["value"] is not None]
+        assert given and all(np.all(np.isfinite(out["stiffness"][load]["value"])) for load in given)
         rate_wall, rate_cpu = n / statistics.median(wall), n / statistics.median(cpu)
-        print(f"{method:8s} {n:>9d} pairs: {rate_wall:.3g} pairs/s wall, {rate_cpu:.3g} pairs/s CPU "
-              f"(target {TARGETS[method]:.0e}: {'met' if rate_cpu >= TARGETS[method] else 'NOT met'} on CPU time)")
+        print(f"{method:8s} {n:>9d} pairs ({', '.join(given)}): {rate_cpu:.3g} pairs/s CPU against the target "
+              f"{TARGETS[method]:.0e} ({'met' if rate_cpu >= TARGETS[method] else 'NOT met'}), {rate_wall:.3g} pairs/s "
+              "wall")
+        if method == "formula":
+            for load, rate in per_load(x, args.repeat).items():
+                print(f"{'':8s} {'':>9s} {load:>12s} alone: {rate:.3g} pairs/s CPU (normalised closed form)")
+    print(f"load average {os.getloadavg()[0]:.1f} at the end")
+
+
+def per_load(x: dict, repeat: int) -> dict:
+    """Pairs per second (CPU) of each load's normalised closed form alone, in the blocks ``stiffness`` uses."""
+    from bondcontact.surrogate import closed_form as cf, closed_form_lateral as cl
+    from bondcontact.surrogate.api import formula_values, normalised_inputs
+
+    v = normalised_inputs(**x)
+    a = (v["bond_radius_ratio"], v["modulus_ratio"], v["gap_ratio"], v["poisson_i"], v["bond_poisson"])
+    params = {"normal": [cf.constants()["closed_form"]["constants"][k] for k in cf.PARAMETER_NAMES]}
+    params.update({load: cl.constants(load) for load in cl.LOADS})
+    rates = {}
+    for load, p in params.items():
+        formula_values({load: p}, *a)  # warm-up
+        cpu = []
+        for _ in range(repeat):
+            c0 = time.process_time()
+            formula_values({load: p}, *a)
+            cpu.append(time.process_time() - c0)
+        rates[load] = len(a[0]) / statistics.median(cpu)
+    return rates
 
 
 if __name__ == "__main__":

@@ -4,8 +4,9 @@ The reference is the package as it was at a git revision (``--ref``, default the
 made faster), unpacked from the repository into a temporary folder and imported as ``bondcontact_ref`` (every import
 inside the package is relative).  Both evaluate the same random equal pairs as ``bench_stiffness.py`` (inside the
 packaged atlas's domain), interleaved: old, new, old, new, ... ``--repeat`` times after one warm-up each; the median
-CPU time of each gives its pairs per second.  Per load (the normalised closed form alone: ``kn`` or
-``closed_form_lateral.evaluate``) and the whole set through ``bondcontact.stiffness(method="formula")`` (checks, the
+CPU time of each gives its pairs per second.  Per load (the normalised closed form alone: the reference's ``kn``
+or ``closed_form_lateral.evaluate`` on the whole array, against ``api.formula_values`` of that load, block by block,
+which is what ``stiffness`` runs) and the whole set through ``bondcontact.stiffness(method="formula")`` (checks, the
 four loads, the coupling, units).  The largest |new/old - 1| is taken over every pair of every output.
 
     .venv/bin/python benchmarks/compare_formula.py [--ref REV] [--pairs 1000000] [--repeat 5]
@@ -27,7 +28,7 @@ import numpy as np
 
 import bondcontact
 from bondcontact.surrogate import closed_form as cf, closed_form_lateral as cl
-from bondcontact.surrogate.api import normalised_inputs
+from bondcontact.surrogate.api import formula_values, normalised_inputs
 from bondcontact.surrogate.evaluator import load_atlas
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -77,11 +78,14 @@ def main() -> None:
         norm = normalised_inputs(**x)
         a = (norm["bond_radius_ratio"], norm["modulus_ratio"], norm["gap_ratio"], norm["poisson_i"],
              norm["bond_poisson"])
-        cases = {"normal": (lambda: cf_old.kn(*a), lambda: cf.kn(*a))}
+        # per load: the reference's function on the whole array, against the blocks bondcontact.stiffness uses
+        params = {"normal": [cf.constants()["closed_form"]["constants"][k] for k in cf.PARAMETER_NAMES]}
+        params.update({load: cl.constants(load) for load in cl.LOADS})
+        cases = {"normal": (lambda: cf_old.kn(*a, params=params["normal"]),
+                            lambda: formula_values({"normal": params["normal"]}, *a)["normal"])}
         for load in cl.LOADS:
-            p = cl.constants(load)
-            cases[load] = (lambda p=p, load=load: cl_old.evaluate(load, p, *a),
-                           lambda p=p, load=load: cl.evaluate(load, p, *a))
+            cases[load] = (lambda load=load: cl_old.evaluate(load, params[load], *a),
+                           lambda load=load: formula_values({load: params[load]}, *a)[load])
         cases["whole set (stiffness)"] = (lambda: flatten(old.stiffness(**x, method="formula")),
                                           lambda: flatten(bondcontact.stiffness(**x, method="formula")))
         print(f"{n} pairs, reference {args.ref}, median CPU time of {args.repeat} interleaved calls; load average "

@@ -112,12 +112,11 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
     flat = np.ravel(u)
     out = [np.empty(flat.shape) for _ in range(n_max + 1)]
     au = np.abs(flat)
-    # groups by |u|: the recurrence upward at |u| >= 1/2 (group 3; NaN too), downward below in three groups
-    group = np.digitize(au, _PSI_GROUPS)
-    idx = [np.flatnonzero(group == k) for k in range(len(_PSI_GROUPS) + 1)]
-    big = idx[-1]
-    if big.size:
-        whole = big.size == flat.size  # no gather and scatter when every point is in the group
+    below = au < 0.5
+    n_below = int(np.count_nonzero(below))
+    if n_below < flat.size:  # the recurrence upward at |u| >= 1/2 (NaN too)
+        whole = n_below == 0  # no gather and scatter when every point is here
+        big = None if whole else np.flatnonzero(~below)
         ub = flat if whole else flat[big]
         rec = np.log1p(ub)
         rec /= ub
@@ -134,11 +133,17 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
     # from the largest |u| of each group: the groups of smaller |u| join the recurrence (at psi = 0) where their
     # own K starts, so each point runs only the steps its group needs
     starts = {}
-    for k in range(len(_PSI_GROUPS) - 1, -1, -1):
-        if idx[k].size:
-            top = float(np.max(au[idx[k]]))
-            steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
-            starts.setdefault(n_max + steps, []).append(idx[k])
+    if n_below:
+        small = np.flatnonzero(below) if n_below < flat.size else np.arange(flat.size)
+        a_small = au[small]
+        group = np.add(a_small >= _PSI_GROUPS[0], a_small >= _PSI_GROUPS[1], dtype=np.int8)
+        for k in (2, 1, 0):
+            mine = group == k
+            if mine.any():
+                idx = small[mine]
+                top = float(np.max(a_small[mine]))
+                steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
+                starts.setdefault(n_max + steps, []).append(idx)
     if starts:
         sel, us, psi = np.empty(0, dtype=np.intp), np.empty(0), np.empty(0)
         for m in range(max(starts), n_max, -1):
@@ -155,8 +160,8 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
     return [o.reshape(u.shape) for o in out]
 
 
-#: |u| where :func:`psi_n`'s groups change (the last, 1/2, from the downward to the upward recurrence)
-_PSI_GROUPS = (0.1, 0.25, 0.5)
+#: |u| where the groups of :func:`psi_n`'s downward recurrence change (below 1/2)
+_PSI_GROUPS = (0.1, 0.25)
 
 
 def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:
@@ -236,6 +241,11 @@ _SPLIT = 0.02
 #: Gauss-Legendre nodes and weights on [0, 1] for :func:`flexure_compliance`
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 _GL_X, _GL_W = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
+#: the same as columns (a node per row of a sub-block), and for :func:`_gauss_x` the weights times 1, xi, xi^2 (rows)
+#: and 2 xi, xi^2 (columns)
+_GL_XC = _GL_X[:, None]
+_GL_WX = np.stack([_GL_W, _GL_W * _GL_X, _GL_W * _GL_X**2])
+_GL_2X, _GL_X2 = 2.0 * _GL_XC, _GL_XC**2
 
 
 def flexure_compliance(lam, gap, Eb) -> np.ndarray:
@@ -262,25 +272,42 @@ _SUB = 1024
 
 def _gauss_x(lo, h, a, b, half):
     r"""48-point Gauss-Legendre of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`, :math:`q = x(2-x)`, on
-    [lo, lo + h] (``lo`` None for 0): the integrand at every node of a sub-block of pairs at once, in place, and
-    the weighted sum as a matrix product."""
+    [lo, lo + h] (``lo`` None for 0), the nodes of a sub-block of pairs at once.
+
+    With :math:`x = l + \xi h` (:math:`\xi` the nodes on [0, 1], :math:`H = g/2 + l`) the numerator is
+    :math:`H^2 + 2Hh\,\xi + h^2\xi^2`, so only :math:`1/(a + b q^2)` is evaluated node by node and the rule is
+    three weighted sums of it, :math:`\sum w\,\xi^k/(a + bq^2)` (k = 0, 1, 2), one matrix product; every term is
+    positive, so the sums do not cancel.  From 0, :math:`q = h\,\xi(2 - \xi h)`: :math:`bq^2 = (bh^2)(2\xi -
+    \xi^2 h)^2`."""
     out = np.empty(h.shape)
-    buf = np.empty((3, _GL_X.size, min(_SUB, h.size)))
+    m = min(_SUB, h.size)
+    x, q, sums = np.empty((_GL_X.size, m)), np.empty((_GL_X.size, m)), np.empty((3, m))
+    H = half if lo is None else half + lo
+    bh2 = None if lo is not None else b * h * h
     for s in range(0, h.size, _SUB):
         e = min(s + _SUB, h.size)
-        x, q, num = buf[:, :, :e - s]
-        np.multiply.outer(_GL_X, h[s:e], out=x)
-        if lo is not None:
-            x += lo[s:e]
-        np.add(x, half[s:e], out=num)
-        num *= num
-        np.subtract(2.0, x, out=q)
-        q *= x
-        np.multiply(q, b[s:e], out=x)  # b q
-        x *= q
-        x += a[s:e]
-        num /= x
-        np.matmul(_GL_W, num, out=out[s:e])
+        xs, qs, ss = x[:, :e - s], q[:, :e - s], sums[:, :e - s]
+        if lo is None:  # (2 xi - xi^2 h)^2 (b h^2)
+            np.multiply(_GL_X2, h[s:e], out=qs)
+            np.subtract(_GL_2X, qs, out=qs)
+            qs *= qs
+            qs *= bh2[s:e]
+        else:
+            np.multiply(_GL_XC, h[s:e], out=xs)
+            xs += lo[s:e]
+            np.subtract(2.0, xs, out=qs)
+            qs *= xs
+            qs *= qs
+            qs *= b[s:e]
+        qs += a[s:e]
+        np.reciprocal(qs, out=qs)
+        np.matmul(_GL_WX, qs, out=ss)
+        hh, Hh = h[s:e], H[s:e]
+        # H^2 S0 + 2 H h S1 + h^2 S2, times h
+        ss[0] *= Hh * Hh
+        ss[1] *= 2.0 * Hh * hh
+        ss[2] *= hh * hh
+        np.sum(ss, axis=0, out=out[s:e])
     out *= h
     return out
 
@@ -310,7 +337,7 @@ def _flexure(lam, w, gap, Eb):
         for s in range(0, top.size, _SUB):
             e = min(s + _SUB, top.size)
             t, x, q, num = buf[:, :, :e - s]
-            np.multiply.outer(_GL_X, top[s:e], out=t)
+            np.multiply(_GL_XC, top[s:e], out=t)
             np.tan(t, out=t)
             np.multiply(t, e_[s:e], out=x)
             np.multiply(t, t, out=num)  # 1/cos^2 = 1 + tan^2

@@ -1,0 +1,144 @@
+"""The closed forms' fast path (blocks of pairs, shared terms, the caps' Gauss rule as weighted sums): same values.
+
+``bondcontact.stiffness(method="formula")`` evaluates the closed forms block by block
+(:func:`bondcontact.surrogate.api.formula_values`) with the terms the loads share computed once per block
+(:class:`bondcontact.surrogate.closed_form.Terms`).  These tests hold it to the values of the code before that
+change, to the public per-load functions, and the pieces it rearranged to their definitions.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import bondcontact
+from bondcontact.surrogate import api, closed_form as cf, closed_form_lateral as cl
+
+#: (lam, beta, gap, nu, nub): a stiff and a soft bond, thin and thick gaps, a bond at the equator, nu != nu_b; two
+#: of them take the flexure's substituted rule (a soft bond, eps < min(w, 0.02)), one the stiff bond's rim
+POINTS = [(0.02, 0.01, 0.001, 0.1, 0.4), (0.3, 2.0, 0.01, 0.25, 0.25), (0.97, 0.05, 0.3, 0.4, 0.1),
+          (0.6, 100.0, 0.001, 0.2, 0.35), (1.0, 1.0, 0.07, 0.3, 0.3), (0.1, 30.0, 0.02, 0.25, 0.25)]
+#: constants inside the fits' bounds, fixed here so that a refit of the packaged ones does not move these values
+ODD = {"normal": list(cf._START), "torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending": [1.4, -0.5, 0.9, 3.0, 0.03, 1.2],
+       "shear": [0.6, 0.8, 1.3, 1.5, 0.2, 0.4]}
+#: the values at POINTS with ODD from the code before the fast path (commit 191d7b4: ``kn`` and
+#: ``closed_form_lateral.evaluate`` on these arrays)
+BEFORE = {
+    "normal": [0.021877086628792574, 0.3085075740632064, 2.924829035450444, 0.13986274119831338, 1.517677610429852,
+               0.0328264735760691],
+    "torsion": [9.705772812377839e-06, 0.016079996107269543, 2.7337872285819738, 0.003762484134900594,
+                0.2918610789288177, 7.359788394626389e-05],
+    "bending": [5.576896542078119e-06, 0.01897727791995017, 11.206674990879776, 0.006858438944545893,
+                0.379419402607463, 9.980623747402154e-05],
+    "shear": [0.018970126109508358, 0.20983649484981642, 1.4143921721283137, 0.05331456957175144,
+              0.4118851971575136, 0.015761123516015912],
+}
+
+
+def random_pairs(n: int, seed: int = 3):
+    """``n`` pairs log-uniform over the closed forms' domain (both sides of Ep = Eb, every psi_n group)."""
+    rng = np.random.default_rng(seed)
+    log = lambda lo, hi: np.exp(rng.uniform(np.log(lo), np.log(hi), n))  # noqa: E731
+    return log(0.02, 1.0), log(0.01, 100.0), log(0.001, 0.3), rng.uniform(0.1, 0.4, n), rng.uniform(0.1, 0.4, n)
+
+
+@pytest.mark.parametrize("load", ["normal", *cl.LOADS])
+def test_values_are_those_of_the_code_before(load):
+    # the same formulas and constants: the fast path reorders a few sums of positive terms (the caps' rule), so
+    # round-off only; 1e-13 is the bound set on the change (measured 1.1e-15 on the benchmark's 1e6 pairs)
+    a = [np.array(c) for c in zip(*POINTS)]
+    new = cf.kn(*a, params=ODD[load]) if load == "normal" else cl.evaluate(load, ODD[load], *a)
+    np.testing.assert_allclose(new, BEFORE[load], rtol=1e-13, atol=0)
+    np.testing.assert_allclose(api.formula_values({load: ODD[load]}, *a)[load], BEFORE[load], rtol=1e-13, atol=0)
+
+
+def test_blocks_are_one_call_and_every_pair_alone():
+    # blocks of 7 pairs (many partial blocks and flexure sub-blocks), the default blocks, and each load's public
+    # function on the whole array, pair by pair for a few: elementwise arithmetic, so the same numbers up to the
+    # matrix product's summation order and psi_n's step count per group (both round-off: 1e-13)
+    a = random_pairs(3000)
+    default = api.formula_values(ODD, *a)
+    small = api.formula_values(ODD, *a, block=7)
+    for load in ODD:
+        whole = cf.kn(*a, params=ODD[load]) if load == "normal" else cl.evaluate(load, ODD[load], *a)
+        np.testing.assert_allclose(default[load], whole, rtol=1e-13, atol=0)
+        np.testing.assert_allclose(small[load], whole, rtol=1e-13, atol=0)
+        for i in range(0, 3000, 331):
+            one = [float(v[i]) for v in a]
+            alone = cf.kn(*one, params=ODD[load]) if load == "normal" else cl.evaluate(load, ODD[load], *one)
+            assert float(alone) == pytest.approx(whole[i], rel=1e-13)
+
+
+def test_shapes_and_all_soft_or_all_stiff_blocks():
+    # a 2-D grid keeps its shape; a block of only stiff or only soft bonds takes the branches without gathers
+    lam, beta, gap, nu, nub = (v.reshape(20, 15) for v in random_pairs(300, seed=5))
+    out = api.formula_values(ODD, lam, beta, gap, nu, nub)
+    assert all(v.shape == (20, 15) for v in out.values())
+    for b in (np.full_like(beta, 0.05), np.full_like(beta, 50.0)):
+        out = api.formula_values(ODD, lam, b, gap, nu, nub, block=64)
+        for load in cl.LOADS:
+            np.testing.assert_allclose(out[load], cl.evaluate(load, ODD[load], lam, b, gap, nu, nub), rtol=1e-13)
+
+
+def test_stiffness_across_block_boundaries_is_the_closed_forms_in_si():
+    # more pairs than a block: the SI values are the normalised closed forms times E R^p (the JSON's units), the
+    # coupling -(1 + g/2) ks R^2 (statics); the same arithmetic, so to round-off
+    n = api.BLOCK + 1001
+    lam, beta, gap, nu, _ = random_pairs(n, seed=11)
+    R, E = np.full(n, 0.005), np.full(n, 7e10)
+    out = bondcontact.stiffness(radius_i=R, modulus_i=E, bond_modulus=E / beta, gap=gap * R, bond_radius_ratio=lam,
+                                poisson_i=0.25, method="formula")["stiffness"]
+    a = (lam, beta, gap, 0.25, 0.25)
+    kn = cf.kn(*a, params=[cf.constants()["closed_form"]["constants"][k] for k in cf.PARAMETER_NAMES])
+    np.testing.assert_allclose(out["normal"]["value"], kn * E * R, rtol=1e-13)
+    for load, power in (("torsion", 3), ("bending", 3), ("shear", 1)):
+        k = cl.evaluate(load, cl.constants(load), *a)
+        np.testing.assert_allclose(out[load]["value"], k * E * R**power, rtol=1e-13)
+    ks = cl.evaluate("shear", cl.constants("shear"), *a)
+    np.testing.assert_allclose(out["lateral_matrix"]["coupling"], -(1 + gap / 2) * ks * E * R**2, rtol=1e-13)
+
+
+def test_psi_n_in_every_group_is_the_integral():
+    # psi_n(u) = int_0^1 t^n/(1 + u t) dt by adaptive quadrature (its own tolerance 1e-13), for u in every group
+    # of the downward recurrence (|u| < 0.1, < 0.25, < 0.5) and above, mixed in one call; the recurrences' round-off
+    # is ~1e-15 (measured 1.3e-15)
+    u = np.array([0.0, 1e-9, -0.05, 0.09, 0.1, -0.2, 0.249, 0.25, -0.4, 0.499, 0.5, -0.7, 0.9, 3.0, -0.99])
+    p = cl.psi_n(u)
+    for i, ui in enumerate(u):
+        for n in range(4):
+            exact = quad(lambda t: t**n / (1 + ui * t), 0, 1, epsabs=0, epsrel=1e-13)[0]
+            assert p[n][i] == pytest.approx(exact, rel=1e-12), (ui, n)
+    # n_max = 1 (the shear's weight 0) gives the same psi_0, psi_1
+    for n, v in enumerate(cl.psi_n(u, 1)):
+        np.testing.assert_allclose(v, p[n], rtol=1e-15, atol=0)
+
+
+@pytest.mark.parametrize("from_zero", [True, False])
+def test_caps_rule_is_the_48_point_gauss_rule(from_zero):
+    # the rule rearranged (numerator expanded, three weighted sums of 1/(a + b q^2)) against its definition, the
+    # 48-point Gauss-Legendre sum of (g/2 + x)^2/(a + b q^2) node by node, over the caps (x in [0, w] or, above the
+    # substituted part, [min(w, 0.02), w], where q <= lam^2 and so a + b q^2 >= lam^4 min(Eb, 1) > 0): positive
+    # terms reordered, round-off
+    rng = np.random.default_rng(7)
+    n = 2500  # more than a sub-block
+    lam = np.exp(rng.uniform(np.log(0.02), 0.0, n))
+    half = 0.5 * np.exp(rng.uniform(np.log(0.001), np.log(0.3), n))
+    Eb = np.exp(rng.uniform(np.log(0.01), np.log(100.0), n))
+    w = lam**2 / (1.0 + np.sqrt(1.0 - lam**2))
+    a, b = Eb * lam**4, 1.0 - Eb
+    lo = np.zeros(n) if from_zero else np.minimum(w, 0.02)
+    h = w - lo
+    x = lo + cl._GL_X[:, None] * h
+    q = x * (2.0 - x)
+    exact = h * np.sum(cl._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
+    got = cl._gauss_x(None if from_zero else lo, h, a, b, half)
+    np.testing.assert_allclose(got, exact, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("gap", [0.001, 0.07, 0.3])
+def test_flexure_of_the_homogeneous_cylinder_is_the_beam(gap):
+    # lambda = 1, Eb = 1: EI = pi/4 along the whole core of length L = 2 + g, so 2 int_0^{L/2} z^2 dz / EI =
+    # L^3/(12 EI) exactly (the rule integrates the quadratic exactly)
+    L = 2.0 + gap
+    assert float(cl.flexure_compliance(1.0, gap, 1.0)) == pytest.approx(L**3 / (12 * math.pi / 4), rel=1e-13)

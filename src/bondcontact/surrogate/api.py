@@ -253,8 +253,9 @@ def stiffness(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_ratio=None,
     return result
 
 
-#: pairs per block of :func:`formula_values` (its temporaries stay in the cache: 8 bytes x BLOCK each)
-BLOCK = 16384
+#: pairs per block of :func:`formula_values`: its temporaries (256 KB each) stay near the cache, and few blocks keep the
+#: Python cost of each ufunc call small (on 1e6 benchmark pairs 32768 was the fastest of 8192 to 65536, by 4-10 %)
+BLOCK = 32768
 
 
 def formula_values(params: dict, lam, beta, gap, nu, nub, block: int = BLOCK) -> dict:

@@ -354,7 +354,9 @@ def _flexure(lam, w, gap, Eb):
             np.matmul(_GL_W, num, out=sub[s:e])
         sub *= top
         sub *= e_
-        sub += _gauss_x(split, w_ - split, a_, b_, half_)
+        up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
+        if up.size:
+            sub[up] += _gauss_x(split[up], w_[up] - split[up], a_[up], b_[up], half_[up])
         caps[pk] = sub
     caps *= 2.0
     caps /= I0

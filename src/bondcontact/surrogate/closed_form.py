@@ -56,7 +56,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["core_columns", "lens_columns", "shape_factor", "confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
+__all__ = ["Terms", "core_columns", "lens_columns", "shape_factor", "confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
            "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)

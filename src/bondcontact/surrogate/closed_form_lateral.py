@@ -66,7 +66,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .closed_form import Terms, _confinement, _edge, confinement, shape_factor
+from .closed_form import Terms, _confinement, _edge
 
 __all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "START", "LOWER", "UPPER", "psi_n", "core_integral", "punch_compliance",
            "kappa", "flexure_compliance", "rim", "evaluate", "coupling", "neck"]

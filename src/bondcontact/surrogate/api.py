@@ -273,7 +273,7 @@ def formula_values(params: dict, lam, beta, gap, nu, nub, block: int = BLOCK) ->
     for start in range(0, n, block):
         t = cf.Terms(*(a[start:start + block] for a in flat))
         for load, c in p.items():
-            out[load][start:start + block] = cf._kn(c, t) if load == "normal" else cl._evaluate(load, c, t)
+            out[load][start:start + block] = cf.kn_block(c, t) if load == "normal" else cl.evaluate_block(load, c, t)
     return {load: v.reshape(shape) for load, v in out.items()}
 
 

@@ -41,7 +41,7 @@ the :math:`(1-\lambda)^q` lets the half-space's :math:`1-\nu^2` fade to the 1 of
 
 The fitted terms (:data:`PARAMETER_NAMES`, 15 constants) are :math:`\psi`, :math:`\Phi`, the
 confinement's shape and contrast factors, the loaded radius under a soft bond, the caps' spreading and
-the rim of a stiff bond reaching the equator (:func:`_evaluate`, commented term by term); their constants
+the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term); their constants
 come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
 with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the reference the atlas
@@ -56,7 +56,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Terms", "core_columns", "lens_columns", "shape_factor", "confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
+__all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
            "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
@@ -68,11 +68,16 @@ PARAMETER_NAMES = ("psi_exponent", "psi_linear", "phi_stiff", "phi_soft", "phi_w
                    "conf_shape", "poisson_fade")
 
 
-def _edge(lam):
+def edge(lam):
     """(lam^2, s_a, w): the bond's edge at height s_a = sqrt(1 - lam^2), w = 1 - s_a without cancellation."""
     lam2 = lam * lam
     sa = np.sqrt(np.maximum(1.0 - lam2, 0.0))
     return lam2, sa, lam2 / (1.0 + sa)
+
+
+def shaped(value: np.ndarray, shape: tuple):
+    """A flat result in ``shape``; a numpy scalar for scalar inputs (as the arithmetic on them gives)."""
+    return value.reshape(shape) if shape else value[0]
 
 
 class Terms:
@@ -89,11 +94,11 @@ class Terms:
 
     def shaped(self, value: np.ndarray) -> np.ndarray:
         """``value`` (one per pair, flat) in the shape of the inputs."""
-        return value.reshape(self.shape)
+        return shaped(value, self.shape)
 
     @cached_property
     def edge(self):
-        return _edge(self.lam)
+        return edge(self.lam)
 
     @property
     def lam2(self):
@@ -167,8 +172,8 @@ def core_columns(lam, gap, beta_eff, eta=1.0) -> np.ndarray:
     module docstring; ``lam`` may be 1 (the caps are then hemispheres).
     """
     lam, gap, b, eta = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, gap, beta_eff, eta)))
-    _, sa, w = _edge(np.ravel(lam))
-    return _core_columns(sa, w, np.ravel(gap), np.ravel(b), np.ravel(eta)).reshape(lam.shape)
+    _, sa, w = edge(np.ravel(lam))
+    return shaped(_core_columns(sa, w, np.ravel(gap), np.ravel(b), np.ravel(eta)), lam.shape)
 
 
 def _core_columns(sa, w, gap, b, eta):
@@ -219,7 +224,7 @@ def shape_factor(lam, gap) -> np.ndarray:
     """Shape factor of the lens of bond, :math:`S = \\lambda/(2 t_m)`, with its mean thickness over the disc
     :math:`t_m = g + 2 - 4(1 - s_a^3)/(3\\lambda^2)` (:math:`g + \\lambda^2/2` for a small bond)."""
     lam, gap = np.asarray(lam, dtype=float), np.asarray(gap, dtype=float)
-    lam2, sa, w = _edge(lam)
+    lam2, sa, w = edge(lam)
     return _shape_factor(lam, lam2, gap, sa, w)
 
 
@@ -227,25 +232,22 @@ def _shape_factor(lam, lam2, gap, sa, w):  # 1 - s_a^3 = w (1 + s_a + s_a^2)
     return lam / (2.0 * (gap + 2.0 - 4.0 * w * (1.0 + sa + sa * sa) / (3.0 * lam2)))
 
 
-def confinement(S, nu) -> np.ndarray:
+def confinement(S, nu, m=None) -> np.ndarray:
     r"""Compression modulus of a thin layer bonded between rigid plates over its Young's modulus.
 
     The classical pressure solution for a compressible disc of shape factor :math:`S = a/(2t)` (parabolic
     lateral displacement across the thickness): :math:`E_c/E = 1 + (M/E - 1)\,B(x)`,
     :math:`B(x) = 1 - 2 I_1(x)/(x I_0(x))`, :math:`x^2 = 48 (G/M) S^2`; for small :math:`S` it is
     :math:`1 + 2 S^2 (1 - E/M)\cdot 3G/E`, the incompressible :math:`1 + 2S^2` as :math:`\nu \to 1/2`,
-    and :math:`M/E` (uniaxial strain) for a thin layer.
+    and :math:`M/E` (uniaxial strain) for a thin layer.  ``m``: :func:`confined_ratio` of ``nu`` if known.  The
+    Bessel functions only where x > 1e-4 (a bond at least as stiff as the particles is not confined: S = 0, and
+    the result is 1 exactly).
     """
-    S, nu = np.broadcast_arrays(np.asarray(S, dtype=float), np.asarray(nu, dtype=float))
-    nu = np.ravel(nu)
-    return _confinement(np.ravel(S), nu, confined_ratio(nu)).reshape(S.shape)
-
-
-def _confinement(S, nu, m):
-    """:func:`confinement` with the confined ratio ``m`` of ``nu`` given (flat arrays); the Bessel functions only
-    where x > 1e-4 (a bond at least as stiff as the particles is not confined: S = 0, f = 1 exactly)."""
     from scipy.special import i0e, i1e
 
+    S, nu, m = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (S, nu, confined_ratio(nu) if m is None else m)))
+    shape = S.shape
+    S, nu, m = np.ravel(S), np.ravel(nu), np.ravel(m)
     G_over_M = 1.0 / (2.0 * (1.0 + nu) * m)
     x = np.sqrt(48.0 * G_over_M) * S
     B = x * x
@@ -256,15 +258,15 @@ def _confinement(S, nu, m):
         B[big] = 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs))
     B *= m - 1.0
     B += 1.0
-    return B
+    return shaped(B, shape)
 
 
 def _evaluate(p, lam, beta, gap, nu, nub):
     t = Terms(lam, beta, gap, nu, nub)
-    return t.shaped(_kn(p, t))
+    return t.shaped(kn_block(p, t))
 
 
-def _kn(p, t: Terms) -> np.ndarray:
+def kn_block(p, t: Terms) -> np.ndarray:
     """The normal closed form on a :class:`Terms` block (flat), the fitted constants ``p`` in
     :data:`PARAMETER_NAMES` order."""
     lam, beta, gap, nu, one_lam = t.lam, t.beta, t.gap, t.nu, t.one_lam
@@ -276,7 +278,7 @@ def _kn(p, t: Terms) -> np.ndarray:
     # f: confinement of the lens (rigid-plate solution at the lens's shape factor), reduced by the spheres' own
     # compliance to the layer's pressure (S M_b/(E_p beta) against 1); none for beta <= 1
     S = t.shape_factor
-    f = _confinement(p[13] * S * t.soft / (1.0 + p[5] * S * t.m_nub / beta), t.nub, t.m_nub)
+    f = confinement(p[13] * S * t.soft / (1.0 + p[5] * S * t.m_nub / beta), t.nub, t.m_nub)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
     # with the gap widened by the spheres' compliance, g' = g + c f/beta

@@ -66,10 +66,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .closed_form import Terms, _confinement, _edge
+from .closed_form import Terms, confinement, edge, shaped
 
 __all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "START", "LOWER", "UPPER", "psi_n", "core_integral", "punch_compliance",
-           "kappa", "flexure_compliance", "rim", "evaluate", "coupling", "neck"]
+           "kappa", "flexure_compliance", "rim", "evaluate", "evaluate_block", "coupling", "neck"]
 
 LOADS = ("torsion", "bending", "shear")
 
@@ -173,8 +173,8 @@ def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:
     :math:`\tau`, integrated against :math:`1/(1+u\tau)` by :func:`psi_n`.
     """
     lam, gap, Mp, Mb = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, gap, Mp, Mb)))
-    lam2, sa, w = _edge(np.ravel(lam))
-    return _core_integral(lam2, sa, w, np.ravel(gap), np.ravel(Mp), np.ravel(Mb), weight).reshape(lam.shape)
+    lam2, sa, w = edge(np.ravel(lam))
+    return shaped(_core_integral(lam2, sa, w, np.ravel(gap), np.ravel(Mp), np.ravel(Mb), weight), lam.shape)
 
 
 def _core_integral(lam2, sa, w, gap, Mp, Mb, weight: int) -> np.ndarray:
@@ -228,7 +228,7 @@ def _cores(load, p, t: Terms):
         return 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, t.Gp, t.Gb, 1)
     if load == "bending":
         # a bond softer than the particles is confined, as the normal's
-        fb = _confinement(p[2] * t.shape_factor * t.soft, t.nub, t.m_nub)
+        fb = confinement(p[2] * t.shape_factor * t.soft, t.nub, t.m_nub)
         return np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, 1.0, fb / t.beta, 1)
     shear_cols = 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, p[2] * kappa(t.nu) * t.Gp,
                                               p[2] * kappa(t.nub) * t.Gb, 0)
@@ -262,8 +262,8 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
     (against adaptive quadrature: 7e-6 at worst over the atlas's box).
     """
     lam, gap, Eb = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, gap, Eb)))
-    _, _, w = _edge(np.ravel(lam))
-    return _flexure(np.ravel(lam), w, np.ravel(gap), np.ravel(Eb)).reshape(lam.shape)
+    _, _, w = edge(np.ravel(lam))
+    return shaped(_flexure(np.ravel(lam), w, np.ravel(gap), np.ravel(Eb)), lam.shape)
 
 
 #: pairs per sub-block of :func:`_gauss_x` and the substituted rule: (48, _SUB) temporaries stay in the cache
@@ -372,7 +372,7 @@ def rim(load: str, p, lam, beta, nu) -> np.ndarray:
     :math:`\propto \lambda^4`, a slender neck's flexure) as :math:`\lambda \to 0`; it is 0 at :math:`\beta \ge 1`."""
     shape = np.broadcast_shapes(*(np.shape(x) for x in (lam, beta, nu)))
     lam, beta, nu = (np.ravel(np.broadcast_to(np.asarray(x, dtype=float), shape)) for x in (lam, beta, nu))
-    return _rim(p, lam, np.maximum(1.0 / beta - 1.0, 0.0), 1.0 / (2.0 * (1.0 + nu))).reshape(shape)
+    return shaped(_rim(p, lam, np.maximum(1.0 / beta - 1.0, 0.0), 1.0 / (2.0 * (1.0 + nu))), shape)
 
 
 def _rim(p, lam, stiff, Gp):
@@ -390,10 +390,10 @@ def evaluate(load: str, params, lam, beta, gap, nu, nub=None) -> np.ndarray:
     if load not in LOADS:
         raise ValueError(f"load must be one of {LOADS}, got {load!r}")
     t = Terms(lam, beta, gap, nu, nub)
-    return t.shaped(_evaluate(load, np.asarray(params, dtype=float), t))
+    return t.shaped(evaluate_block(load, np.asarray(params, dtype=float), t))
 
 
-def _evaluate(load: str, p, t: Terms) -> np.ndarray:
+def evaluate_block(load: str, p, t: Terms) -> np.ndarray:
     """:func:`evaluate` on a :class:`Terms` block (flat), the fitted constants ``p`` in :data:`PARAMETER_NAMES`
     order."""
     lam, nu = t.lam, t.nu

@@ -71,7 +71,8 @@ def main() -> None:
 
 def per_load(x: dict, repeat: int) -> dict:
     """Pairs per second (CPU) of each load's normalised closed form alone, in the blocks ``stiffness`` uses."""
-    from bondcontact.surrogate import closed_form as cf, closed_form_lateral as cl
+    from bondcontact.surrogate import closed_form as cf
+    from bondcontact.surrogate import closed_form_lateral as cl
     from bondcontact.surrogate.api import formula_values, normalised_inputs
 
     v = normalised_inputs(**x)

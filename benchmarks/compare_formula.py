@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 
 import bondcontact
-from bondcontact.surrogate import closed_form as cf, closed_form_lateral as cl
+from bondcontact.surrogate import closed_form as cf
+from bondcontact.surrogate import closed_form_lateral as cl
 from bondcontact.surrogate.api import formula_values, normalised_inputs
 from bondcontact.surrogate.evaluator import load_atlas
 
@@ -71,7 +72,8 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         old = reference_package(args.ref, Path(tmp))
-        from bondcontact_ref.surrogate import closed_form as cf_old, closed_form_lateral as cl_old
+        from bondcontact_ref.surrogate import closed_form as cf_old
+        from bondcontact_ref.surrogate import closed_form_lateral as cl_old
 
         x = pairs(args.pairs, load_atlas(None))
         n = len(x["radius_i"])

@@ -13,7 +13,9 @@ import pytest
 from scipy.integrate import quad
 
 import bondcontact
-from bondcontact.surrogate import api, closed_form as cf, closed_form_lateral as cl
+from bondcontact.surrogate import api
+from bondcontact.surrogate import closed_form as cf
+from bondcontact.surrogate import closed_form_lateral as cl
 
 #: (lam, beta, gap, nu, nub): a stiff and a soft bond, thin and thick gaps, a bond at the equator, nu != nu_b; two
 #: of them take the flexure's substituted rule (a soft bond, eps < min(w, 0.02)), one the stiff bond's rim

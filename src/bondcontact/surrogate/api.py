@@ -262,7 +262,8 @@ def formula_values(params: dict, lam, beta, gap, nu, nub, block: int = BLOCK) ->
     """The closed forms of the loads in ``params`` ({load: fitted constants}; normal, torsion, bending, shear),
     normalised, block by block of ``block`` pairs: one :class:`~.closed_form.Terms` per block holds what the loads
     share (the bond's edge, the shape factor, the moduli), and each block's temporaries stay in the cache."""
-    from . import closed_form as cf, closed_form_lateral as cl
+    from . import closed_form as cf
+    from . import closed_form_lateral as cl
 
     arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, beta, gap, nu, nub)))
     shape = arrays[0].shape

@@ -287,16 +287,23 @@ def test_fillet_makes_the_linear_force_settle_faster():
 @pytest.mark.slow
 def test_fillet_makes_the_finite_strain_difference_converge():
     # Fig. 9's case at h = 0.04 Rp, neo-Hookean, on mesh_scale 1, 0.707, 0.5: with the sharp edge the difference
-    # drifts (+0.008, -0.197, -0.292 %: no estimate within 10 % of it); with a 0.02 Rp fillet it settles
-    # (+0.101, +0.146, +0.142 %). The hyperelastic equilibrium does not depend on the load steps, so 0.02 steps
+    # does not converge -- on OpenCASCADE's meridian it drifts (+0.008, -0.197, -0.292 %: no estimate within 10 %
+    # of it), on the built-in kernel's the path on mesh_scale 0.5 ends at a limit point (an element at the
+    # corner turned inside out) before h = 0.0388 Rp; with a 0.02 Rp fillet it settles on both (+0.101, +0.146,
+    # +0.142 % on OpenCASCADE's). The hyperelastic equilibrium does not depend on the load steps, so 0.02 steps
     # reproduce the workflow's 0.01 steps. About 10 s.
     case = BondedPair(**FIG9)
     scales = [1.0, 0.7071067812, 0.5]
     accepted = {}
     for rho in (0.0, 0.02):
-        rd = [(c.force_nonlinear[-1] / c.force_linear[-1] - 1) for c in
-              (nl.force_displacement(case, [0.02, 0.04], s, max_step_ratio=0.02, fillet_ratio=rho) for s in scales)]
-        accepted[rho] = estimate(scales, rd).accepts(0.1)
+        try:
+            rd = [(c.force_nonlinear[-1] / c.force_linear[-1] - 1) for c in
+                  (nl.force_displacement(case, [0.02, 0.04], s, max_step_ratio=0.02, fillet_ratio=rho)
+                   for s in scales)]
+        except nl.LimitPointError:
+            accepted[rho] = False  # a mesh whose path does not reach h = 0.04 Rp gives no difference there
+        else:
+            accepted[rho] = estimate(scales, rd).accepts(0.1)
     assert accepted == {0.0: False, 0.02: True}
 
 

@@ -7,6 +7,7 @@ Modules, one idea each:
 - :mod:`bondcontact.fem.mesh2d`: parametric gmsh meshes of the axisymmetric half model
 - :mod:`bondcontact.fem.axisymmetric`: the axisymmetric finite-element solver (scikit-fem)
 - :mod:`bondcontact.fem.fourier`: torsion, bending and shear as Fourier modes 0 and 1 on the same meshes
+  (:mod:`bondcontact.fem.lateral`: the pair's lateral stiffness matrix from their section forces)
 - :mod:`bondcontact.fem.mesh2d_pair`, :mod:`bondcontact.fem.axisymmetric_pair`: the full pair (both spheres,
   any radii and materials, no mid-plane symmetry)
 - :mod:`bondcontact.fem.solid3d`: the paper's 3D quarter (here one-eighth) model, and the quarter of a full pair

@@ -67,7 +67,8 @@ import numpy as np
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
-from .fourier import FOURIER_LOADS, Constraints, assemble, rigid_body_residual, solve_columns
+from .fourier import FOURIER_LOADS, Constraints, assemble, solve_columns
+from .lateral import LATERAL_UNITS, rigid_body_residual
 from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
@@ -80,9 +81,6 @@ __all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "secti
 PROBLEMS = ("torsion", "lateral", "bending_free")
 #: The unit section motions of each problem, in matrix order.
 MOTIONS = {"torsion": ("phi_i", "phi_j"), "lateral": ("t_i", "w_i", "t_j", "w_j"), "bending_free": ("w_i", "w_j")}
-
-#: Units of the lateral matrix's entries: rows (Q_i, M_i, Q_j, M_j), columns (t_i, theta_i, t_j, theta_j).
-LATERAL_UNITS = [["N/m", "N/rad", "N/m", "N/rad"], ["N", "N m/rad", "N", "N m/rad"]] * 2
 
 
 def centres(case: BondedPair) -> tuple[float, float]:

@@ -217,7 +217,7 @@ def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], 
 def _coupling(result) -> float:
     """The coupling (N) of a shear result from its finest level's shear-class forces: the moment conjugate to
     the rotation ``w`` per unit translation ``t``, halved as every load's value is (per relative motion) --
-    the ``coupling`` of :func:`bondcontact.fem.fourier.lateral_summary`, ``S[1, 0] / 2``, which needs no
+    the ``coupling`` of :func:`bondcontact.fem.lateral.lateral_summary`, ``S[1, 0] / 2``, which needs no
     bending-class solve."""
     return 0.5 * result.levels[-1]["info"]["section_forces"]["shear"]["w,t"]
 
@@ -248,7 +248,7 @@ def _fe_many(case: BondedPair, load: str, modulus_ratios: Sequence[float], rtol:
 
 def lateral_matrix(case: BondedPair, rtol: float) -> dict:
     """The pair's lateral stiffness matrix (SI, with its units and convention) from the shear solve
-    (:func:`bondcontact.fem.fourier.lateral_summary`); :class:`LoadUnavailable` where the model has none."""
+    (:func:`bondcontact.fem.lateral.lateral_summary`); :class:`LoadUnavailable` where the model has none."""
     _checked(case, "shear")
     return _solve(case, "shear", rtol).lateral_stiffness_matrix
 

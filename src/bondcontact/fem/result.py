@@ -98,7 +98,7 @@ class FEResult:
     overlap ``h`` and ``stiffness = stiffness_N_per_m = F/h``; the other loads
     leave the force fields NaN and out of :meth:`as_dict`, and bending and
     shear add ``lateral_stiffness_matrix``
-    (:func:`bondcontact.fem.fourier.lateral_matrix`).
+    (:func:`bondcontact.fem.lateral.lateral_matrix`).
     ``estimated_rel_error`` is the estimated relative error of the force
     (:func:`bondcontact.fem.refinement.estimate`; for the other loads of the stiffness), and the values are
     those of the finest mesh solved, not the extrapolated ones.  ``midplane_force_N``

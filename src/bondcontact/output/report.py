@@ -28,7 +28,6 @@ HTML file stands alone.
 from __future__ import annotations
 
 import csv
-import html
 import math
 import os
 import platform
@@ -39,6 +38,9 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import yaml
+
+from .report_tables import Link, Table, human, indent, num, pct, read_table, table
+from .report_verdicts import Verdict, joint_sentence, verdict_sentence, verdict_table, verdicts
 
 __all__ = ["EMBEDDABLE", "Section", "Table", "Link", "Verdict", "read_section", "read_sections", "figure_file",
            "required_files", "read_table", "read_benchmarks", "machine", "human", "table", "alt_text", "verdicts",
@@ -106,42 +108,6 @@ def required_files(section: Section, formats: Sequence[str]) -> list[str]:
             *section.datasets.values()]
 
 
-class Table:
-    """A CSV file as a header and rows of strings, with numbers parsed where they are numbers."""
-
-    def __init__(self, header: Sequence[str], rows: Sequence[Sequence[str]], path: str = ""):
-        self.header, self.rows, self.path = list(header), [list(r) for r in rows], path
-
-    def __len__(self) -> int:
-        return len(self.rows)
-
-    def column(self, name: str) -> list:
-        i = self.header.index(name)
-        return [_number(r[i]) for r in self.rows]
-
-    def records(self) -> list[dict]:
-        return [{h: _number(v) for h, v in zip(self.header, r)} for r in self.rows]
-
-
-def _number(text: str):
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
-def read_table(path: str | os.PathLike) -> Table:
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows:
-        raise ValueError(f"{path}: empty table")
-    return Table(rows[0], rows[1:], str(path))
-
-
 def read_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
     """Snakemake ``benchmark:`` files as ``{job, s, cpu_time, max_rss}`` (MB, s); the last line of each file."""
     out = []
@@ -186,135 +152,10 @@ def machine() -> dict[str, str]:
 # --- helpers the templates call ------------------------------------------------------------------------------
 
 
-def num(x, digits: int = 3) -> str:
-    """``x`` to ``digits`` significant figures (``g`` format, but 1000 to 999999 without an exponent: 1036 -> "1040");
-    NaN as "n/a"."""
-    x = float(x)
-    if math.isnan(x):
-        return "n/a"
-    text = f"{x:.{digits}g}"
-    if "e+" in text and abs(float(text)) < 1e6:
-        return f"{float(text):.0f}"
-    return text
-
-
-def pct(x, digits: int = 2) -> str:
-    """A fraction as a percentage to ``digits`` significant figures: 0.0551 -> "5.51 %"."""
-    x = float(x)
-    return "n/a" if math.isnan(x) else f"{100 * x:.{digits}g} %"
-
-
 def nearest(coord, x: float) -> float:
     """The value of the 1-D coordinate ``coord`` nearest to ``x``."""
     values = [float(v) for v in coord.values]
     return min(values, key=lambda v: abs(v - x))
-
-
-def _indent(text: str, by: int = 3) -> str:
-    pad = " " * by
-    return "\n".join(pad + line if line.strip() else "" for line in str(text).splitlines())
-
-
-@dataclass(frozen=True)
-class Link:
-    """A table cell or text that links somewhere: a section (``#fig6``) or a file relative to the report."""
-
-    text: str
-    href: str
-
-    def html(self) -> str:
-        return f'<a href="{html.escape(self.href, quote=True)}">{html.escape(self.text)}</a>'
-
-
-#: how a CSV column name's unit suffix reads in a table header.
-_UNITS = {"_pct": " [%]", "_pp": " [points]", "_s": " [s]", "_mb": " [MB]", "_N": " [N]", "_m": " [m]"}
-#: words of CSV column names that read better spelt out.
-_WORDS = {"rel": "relative", "ndofs": "dofs", "Rb1": "Rb/Rp = 1", "Rb0.6": "Rb/Rp = 0.6", "Rb0.2": "Rb/Rp = 0.2",
-          "pct": "[%]", "rss": "RSS", "gci": "GCI", "fe": "FE", "pc": "PC", "pkn": "PKN", "uz": "u_z", "cpu": "CPU"}
-#: parameters whose CSV names have a paper symbol.
-_SYMBOLS = {"bond_radius_ratio": "Rb/Rp", "modulus_ratio": "Ep/Eb", "gap_ratio": "Lc/Rp", "overlap_ratio": "h/Rp",
-            "poisson": "ν", "poisson_bond": "ν bond", "mesh_scale": "mesh scale", "element_order": "element order"}
-
-
-def human(name: str) -> str:
-    """A CSV column name as a table header: ``measured_difference_pct`` -> "measured difference [%]"."""
-    if name in _SYMBOLS:
-        return _SYMBOLS[name]
-    unit = ""
-    for suffix, text in _UNITS.items():
-        if name.endswith(suffix) and len(name) > len(suffix):
-            name, unit = name[: -len(suffix)], text
-            break
-    words = [_WORDS.get(w, w) for w in name.split("_") if w]
-    return " ".join(words) + unit
-
-
-def _cell(value, digits: int) -> str:
-    if isinstance(value, Link):
-        return value.html()
-    if isinstance(value, _Html):
-        return str(value)
-    if isinstance(value, bool) or value in ("True", "False"):
-        return "yes" if value in (True, "True") else "no"
-    if isinstance(value, float):
-        return "–" if math.isnan(value) else html.escape(num(value, digits))
-    if value == "" or value is None:
-        return "–"
-    return html.escape(str(value))
-
-
-def _constant(rows: Sequence[Sequence], j: int) -> bool:
-    values = {str(r[j]) for r in rows}
-    return len(rows) > 1 and len(values) == 1
-
-
-def table(rows: Sequence[Sequence] | Table, header: Sequence[str] | None = None, caption: str = "",
-          digits: int = 4, columns: Mapping[str, str] | Sequence[str] | None = None, where: Mapping | None = None,
-          link: str | None = None, fold_constant: bool = False, css: str = "") -> str:
-    """A raw-HTML table directive; floats to ``digits`` significant figures, every cell escaped.
-
-    For a :class:`Table` (a CSV file): ``columns`` chooses and orders the columns
-    (a list of CSV names, or ``{csv name: header}``; other headers are the CSV
-    names made readable, :func:`human`), ``where`` keeps the rows whose columns
-    equal the given values, and ``fold_constant`` moves columns with one value
-    in every row out of the table into one line above it.  ``link`` is the
-    href of the full file, shown under the caption (the table may show part of it).
-    """
-    notes = []
-    if isinstance(rows, Table):
-        t = rows
-        records = [dict(zip(t.header, r)) for r in t.rows]
-        if where:
-            records = [r for r in records if all(str(_number(r[k])) == str(v) for k, v in where.items())]
-        names = list(columns) if columns is not None else list(t.header)
-        missing = [c for c in names if c not in t.header]
-        if missing:
-            raise ValueError(f"{t.path}: no column(s) {missing}; it has {t.header}")
-        labels = dict(columns) if isinstance(columns, Mapping) else {}
-        header = [labels.get(c) or human(c) for c in names]
-        rows = [[_number(r[c]) for c in names] for r in records]
-        if where:
-            notes += [f"{human(k)} = {_cell(_number(str(v)), digits)}" for k, v in where.items()]
-    if fold_constant and rows:
-        keep = [j for j in range(len(rows[0])) if not _constant(rows, j)]
-        notes += [f"{html.escape(str(header[j]))} = {_cell(rows[0][j], digits)}"
-                  for j in range(len(rows[0])) if j not in keep and header]
-        rows = [[r[j] for j in keep] for r in rows]
-        header = [header[j] for j in keep] if header else header
-    parts = [f'<table class="data{" " + css if css else ""}">']
-    if caption or link or notes:
-        text = html.escape(caption)
-        if notes:
-            text += (" " if text else "") + "(all rows: " + "; ".join(notes) + ")"
-        if link:
-            text += f' <span class="full">Full table: {Link(link.rsplit("/", 1)[-1], link).html()}</span>'
-        parts.append(f"<caption>{text}</caption>")
-    if header:
-        parts.append("<thead><tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr></thead>")
-    parts.append("<tbody>")
-    parts += ["<tr>" + "".join(f"<td>{_cell(v, digits)}</td>" for v in row) + "</tr>" for row in rows]
-    parts.append("</tbody></table>")
-    return ".. raw:: html\n\n" + _indent("\n".join(parts)) + "\n"
 
 
 def alt_text(caption: str) -> str:
@@ -325,135 +166,12 @@ def alt_text(caption: str) -> str:
 def _figure(path: str, caption: str, alt: str = "") -> str:
     alt = alt_text(alt or caption)
     return (f".. figure:: {Path(path).resolve()}\n   :alt: {alt}\n   :width: 100%\n\n"
-            f"{_indent(caption)}\n")
+            f"{indent(caption)}\n")
 
 
 def literal(text: str) -> str:
     """``text`` as a reST literal block."""
-    return "::\n\n" + _indent(text) + "\n"
-
-
-# --- the verdict summary ------------------------------------------------------------------------------------
-
-#: columns of a claims table (studies.claims) that say which statement of the paper a row checks, if it has no
-#: ``claim`` column; the other descriptive columns say how the statement is read (model, normalisation, ...).
-CLAIM_KEYS = ("bond_radius_ratio", "modulus_ratio", "paper_difference_pct")
-READING_KEYS = ("model", "denominator", "loaded_section")
-
-
-@dataclass(frozen=True)
-class Verdict:
-    """One claim of the paper, and what this run finds of it over every reading of it in a claims table."""
-
-    claim: str
-    reproduced: int        # readings that reproduce it (the table's ``reproduced`` column)
-    readings: int
-    measured: str          # what this run measured, over the readings
-    closest: str           # the reading nearest to the paper, and by how much it misses
-    evidence: tuple[Link, ...] = ()
-
-    @property
-    def word(self) -> str:
-        if self.reproduced == self.readings:
-            return "reproduced"
-        if self.reproduced == 0:
-            return "not reproduced"
-        return f"reproduced in {self.reproduced} of {self.readings} readings"
-
-
-def _truthy(value) -> bool:
-    return value is True or str(value).strip().lower() in ("true", "1", "yes")
-
-
-def verdicts(table: Table, evidence: Sequence[Link] = ()) -> list[Verdict]:
-    """The claims of a claims table (one row per claim and reading, a ``reproduced`` column), claim by claim.
-
-    Rows are grouped by a ``claim`` column if the table has one, else by
-    :data:`CLAIM_KEYS`; a claim is "reproduced" if every reading reproduces it,
-    "not reproduced" if none does.  With ``measured_difference_pct`` and
-    ``paper_difference_pct`` columns the verdict says the measured range and
-    the reading closest to the paper, with its miss in percentage points.
-    """
-    if "reproduced" not in table.header:
-        raise ValueError(f"{table.path}: a claims table needs a 'reproduced' column; it has {table.header}")
-    records = table.records()
-    keys = ["claim"] if "claim" in table.header else [k for k in CLAIM_KEYS if k in table.header]
-    groups: dict[tuple, list[dict]] = {}
-    for r in records:
-        groups.setdefault(tuple(r[k] for k in keys), []).append(r)
-    out = []
-    for key, rows in groups.items():
-        first = rows[0]
-        if "claim" in keys:
-            claim = str(first["claim"])
-        elif "paper_difference_pct" in first:
-            where = ", ".join(f"{_SYMBOLS.get(k, k)} = {num(first[k])}" for k in keys if k != "paper_difference_pct")
-            claim = f"FE and analytical normal forces differ by about {num(first['paper_difference_pct'])} % ({where})"
-        else:
-            claim = ", ".join(f"{human(k)} = {v}" for k, v in zip(keys, key))
-        ok = sum(_truthy(r["reproduced"]) for r in rows)
-        measured = closest = ""
-        if {"measured_difference_pct", "paper_difference_pct"} <= first.keys():
-            values = [float(r["measured_difference_pct"]) for r in rows]
-            lo, hi = min(values), max(values)
-            measured = f"{num(lo)} %" if lo == hi else f"{num(lo)} to {num(hi)} % over {len(rows)} readings"
-            best = min(rows, key=lambda r: abs(float(r["measured_difference_pct"]) - float(r["paper_difference_pct"])))
-            miss = float(best["measured_difference_pct"]) - float(best["paper_difference_pct"])
-            reading = ", ".join(str(best[k]) for k in READING_KEYS if k in best)
-            closest = (f"closest: {num(best['measured_difference_pct'])} % ({reading}), "
-                       f"{num(abs(miss), 2)} points {'above' if miss > 0 else 'below'} the paper's "
-                       f"{num(best['paper_difference_pct'])} %")
-        out.append(Verdict(claim, ok, len(rows), measured, closest, tuple(evidence)))
-    return out
-
-
-def verdict_sentence(found: Sequence[Verdict]) -> str:
-    """One sentence over all verdicts: how many claims were checked, reproduced, partly and not reproduced."""
-    if not found:
-        return "No claims table in this run: the verdicts come with the claims table (results/tables/claims.csv)."
-    counts = {"reproduced": 0, "partly": 0, "not reproduced": 0}
-    for v in found:
-        counts[v.word if v.word in counts else "partly"] += 1
-    parts = [f"{counts['reproduced']} reproduced"]
-    if counts["partly"]:
-        parts.append(f"{counts['partly']} reproduced in some readings only")
-    parts.append(f"{counts['not reproduced']} not reproduced")
-    n = len(found)
-    return f"Of the paper's {n} quantitative claim{'s' if n != 1 else ''} checked here, " + ", ".join(parts) + "."
-
-
-def joint_sentence(table: Table) -> str:
-    """How many readings reproduce the paper's numbers together, per Ep/Eb (a table of readings: one row per
-    reading, ``modulus_ratio``, ``primary_reproduced`` = how many of the three numbers it reproduces, and
-    ``primary_reproduced_signed``, the same with the paper's sign), linked to the file.
-    """
-    if not {"modulus_ratio", "primary_reproduced", "primary_reproduced_signed"} <= set(table.header):
-        raise ValueError(f"{table.path}: a readings table needs modulus_ratio, primary_reproduced and "
-                         f"primary_reproduced_signed columns; it has {table.header}")
-    groups: dict[float, list[dict]] = {}
-    for r in table.records():
-        groups.setdefault(float(r["modulus_ratio"]), []).append(r)
-    parts = []
-    for mr, rows in sorted(groups.items()):
-        best = max(int(float(r["primary_reproduced"])) for r in rows)
-        joint = sum(int(float(r["primary_reproduced"])) == 3 for r in rows)
-        signed = sum(int(float(r["primary_reproduced_signed"])) == 3 for r in rows)
-        parts.append(f"{joint} of {len(rows)} readings at Ep/Eb = {num(mr)} (with the paper's sign: {signed}; "
-                     f"the best reading reproduces {best} of the 3)")
-    return ("The three numbers of the paper's Sect. 4.2 (5.5 %, 11 %, 40 %) are reproduced together by "
-            + "; ".join(parts) + ".")
-
-
-def verdict_table(found: Sequence[Verdict]) -> str:
-    """The verdict summary at the top of the report: one row per claim, the verdict in words first."""
-    rows = [[Link(v.word, v.evidence[0].href) if v.evidence else v.word, v.claim,
-             "; ".join(x for x in (v.measured, v.closest) if x) or "–",
-             _Html("<br>".join(e.html() for e in v.evidence) or "–")] for v in found]
-    return table(rows, ["verdict", "the paper's claim", "this run", "evidence"], css="verdicts")
-
-
-class _Html(str):
-    """Cell content that is already HTML."""
+    return "::\n\n" + indent(text) + "\n"
 
 
 # --- rendering ----------------------------------------------------------------------------------------------
@@ -480,7 +198,7 @@ def _environment(loader_dir: Path, report_dir: str | os.PathLike = "."):
 
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(loader_dir)), undefined=jinja2.StrictUndefined,
                              keep_trailing_newline=True, autoescape=False)
-    env.filters.update(num=num, pct=pct, indent_rst=_indent)
+    env.filters.update(num=num, pct=pct, indent_rst=indent)
     env.globals.update(num=num, pct=pct, table=table_linked, literal=literal, nearest=nearest, link=link, zip=zip,
                        len=len, sorted=sorted, min=min, max=max, abs=abs, float=float, round=round)
     return env
@@ -511,7 +229,7 @@ def render_section(env, section: Section, formats: Sequence[str], context: Mappi
     head = f".. _{section.key}:\n\n{title}\n{'=' * len(title)}\n\n"
     if section.statement:
         head += (f".. admonition:: What the paper shows ({section.paper or 'the paper'})\n\n"
-                 f"{_indent(section.statement)}\n\n")
+                 f"{indent(section.statement)}\n\n")
     return head + body
 
 

@@ -209,7 +209,8 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_
 
 
 class LevelCache:
-    """Assembled mesh levels of this process, by geometry, Poisson ratios, mesh scale, order, section and sizes.
+    """Assembled mesh levels of this process, by CAD kernel, geometry, Poisson ratios, mesh scale, order, section
+    and sizes.
 
     A level does not depend on the moduli or the overlap, so a sweep over
     Ep/Eb on one geometry meshes and assembles each level once; every case
@@ -230,9 +231,9 @@ class LevelCache:
         from . import mesh2d
 
         # the CAD kernel makes another mesh: a level cached under one kernel is not another kernel's
-        return (mesh2d.KERNEL, case.bond_radius_ratio, case.gap_ratio, case.particle_radius, case.poisson, case.poisson_bond,
-                case.partner_radius_ratio, case.partner_poisson, float(mesh_scale), element_order, loaded_section,
-                sizes)
+        return (mesh2d.KERNEL, case.bond_radius_ratio, case.gap_ratio, case.particle_radius, case.poisson,
+                case.poisson_bond, case.partner_radius_ratio, case.partner_poisson, float(mesh_scale), element_order,
+                loaded_section, sizes)
 
     def get(self, case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes):
         """``(level, reused)``: the assembled level, and whether it came from the cache."""

@@ -68,7 +68,7 @@ from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
 from .fourier import FOURIER_LOADS, Constraints, assemble, solve_columns
-from .lateral import LATERAL_UNITS, rigid_body_residual
+from .lateral import record, rigid_body_residual
 from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
@@ -187,25 +187,18 @@ def lateral_summary(lateral: np.ndarray, z: tuple[float, float], bending_free: n
         K = Ti[:2].T @ k @ Ti[:2]
     # measured on the rigid-section solves (the free matrix has the null vectors by construction)
     residual = rigid_body_residual(G, modes)
-    return {
-        "matrix": K.tolist(),
-        "units": LATERAL_UNITS,
-        "displacements": ["t_i (m)", "theta_i (rad)", "t_j (m)", "theta_j (rad)"],
-        "forces": ["Q_i (N)", "M_i (N m)", "Q_j (N)", "M_j (N m)"],
-        "convention": "translations of the sphere centres along x, rotations about y, moments about each "
-                      "sphere's own centre; a section rotated by theta about y moves by u_z = -theta x; "
-                      "sphere i below the gap (centre at z_i < 0), j above",
-        "reading": "ks: Q_j per relative translation t_j - t_i, rotations held; kb: moment per relative rotation "
-                   "theta_j - theta_i, free sections a pure couple (M_j = -M_i), clamped sections with "
-                   "translations held the work-conjugate (M_j - M_i)/2; coupling_i, coupling_j: M_i, M_j of "
-                   "the ks solve (sum -d ks, d the centre distance); coupling = coupling_i",
-        "ks": ks, "kb": kb, "coupling": float(f_s[1]), "coupling_i": float(f_s[1]), "coupling_j": float(f_s[3]),
-        "centre_distance_m": d,
-        "ks_unit": "N/m", "kb_unit": "N m/rad", "coupling_unit": "N",
-        "rigid_body_modes": {name: n.tolist() for name, n in modes.items()},
-        "rigid_body_residual": residual,
-        "asymmetry": float(np.abs(G - G.T).max() / np.abs(G).max()),
-    }
+    return record(K, modes, residual, float(np.abs(G - G.T).max() / np.abs(G).max()),
+                  displacements=["t_i (m)", "theta_i (rad)", "t_j (m)", "theta_j (rad)"],
+                  forces=["Q_i (N)", "M_i (N m)", "Q_j (N)", "M_j (N m)"],
+                  convention="translations of the sphere centres along x, rotations about y, moments about each "
+                             "sphere's own centre; a section rotated by theta about y moves by u_z = -theta x; "
+                             "sphere i below the gap (centre at z_i < 0), j above",
+                  ks=ks, kb=kb, coupling=float(f_s[1]),
+                  reading="ks: Q_j per relative translation t_j - t_i, rotations held; kb: moment per relative "
+                          "rotation theta_j - theta_i, free sections a pure couple (M_j = -M_i), clamped sections "
+                          "with translations held the work-conjugate (M_j - M_i)/2; coupling_i, coupling_j: M_i, "
+                          "M_j of the ks solve (sum -d ks, d the centre distance); coupling = coupling_i",
+                  coupling_i=float(f_s[1]), coupling_j=float(f_s[3]), centre_distance_m=d)
 
 
 def solve_mesh(mesh, mats: dict[str, tuple[float, float]], load: str, z: tuple[float, float],

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["lateral_matrix", "class_matrix", "LATERAL_UNITS", "rigid_body_residual", "lateral_summary"]
+__all__ = ["lateral_matrix", "class_matrix", "LATERAL_UNITS", "rigid_body_residual", "lateral_summary",
+           "record"]
 
 
 def lateral_matrix(shear: np.ndarray, bending: np.ndarray) -> np.ndarray:
@@ -59,16 +60,23 @@ def lateral_summary(zc: float, shear_forces: dict, bending_forces: dict) -> dict
     K = lateral_matrix(S, B)
     modes = {"translation": np.array([1.0, 0.0, 1.0, 0.0]), "rotation": np.array([zc, 1.0, -zc, 1.0])}
     residual = rigid_body_residual(K, modes)
-    return {
-        "matrix": K.tolist(),
-        "units": LATERAL_UNITS,
-        "displacements": ["t_upper (m)", "theta_upper (rad)", "t_lower (m)", "theta_lower (rad)"],
-        "forces": ["Q_upper (N)", "M_upper (N m)", "Q_lower (N)", "M_lower (N m)"],
-        "convention": "translations of the sphere centres along x, rotations about y, moments about each "
-                      "sphere's centre; a section rotated by theta about y moves by u_z = -theta x",
-        "ks": float(S[0, 0] / 2), "kb": float(B[1, 1] / 2), "coupling": float(S[1, 0] / 2),
-        "ks_unit": "N/m", "kb_unit": "N m/rad", "coupling_unit": "N",
-        "rigid_body_modes": {name: n.tolist() for name, n in modes.items()},
-        "rigid_body_residual": residual,
-        "asymmetry": float(abs(S[0, 1] - S[1, 0]) / max(abs(S[0, 1]), abs(S[1, 0]))),
-    }
+    return record(K, modes, residual, float(abs(S[0, 1] - S[1, 0]) / max(abs(S[0, 1]), abs(S[1, 0]))),
+                  displacements=["t_upper (m)", "theta_upper (rad)", "t_lower (m)", "theta_lower (rad)"],
+                  forces=["Q_upper (N)", "M_upper (N m)", "Q_lower (N)", "M_lower (N m)"],
+                  convention="translations of the sphere centres along x, rotations about y, moments about each "
+                             "sphere's centre; a section rotated by theta about y moves by u_z = -theta x",
+                  ks=float(S[0, 0] / 2), kb=float(B[1, 1] / 2), coupling=float(S[1, 0] / 2))
+
+
+def record(K: np.ndarray, modes: dict[str, np.ndarray], residual: dict[str, float], asymmetry: float, *,
+           displacements: list[str], forces: list[str], convention: str, ks: float, kb: float, coupling: float,
+           **extra) -> dict:
+    """The lateral matrix ``K`` as every model reports it: its units (:data:`LATERAL_UNITS`), the names of its
+    displacements and forces, the convention, ks, kb and the coupling with their units, the rigid-body modes
+    with their :func:`rigid_body_residual` and the asymmetry; ``extra``: a model's own entries (after the
+    coupling)."""
+    return {"matrix": np.asarray(K).tolist(), "units": LATERAL_UNITS, "displacements": displacements, "forces": forces,
+            "convention": convention, "ks": ks, "kb": kb, "coupling": coupling, **extra,
+            "ks_unit": "N/m", "kb_unit": "N m/rad", "coupling_unit": "N",
+            "rigid_body_modes": {name: n.tolist() for name, n in modes.items()},
+            "rigid_body_residual": residual, "asymmetry": asymmetry}

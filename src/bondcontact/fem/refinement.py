@@ -265,7 +265,7 @@ def conclude(ref: Refinement, *, model: str, case, label: str, loaded_section: s
     nan = math.nan
     if load == "normal":
         F = finest.value
-        per_unit = 1.0 / case.h  # stiffness F/h from the force
+        per_unit = case.h  # stiffness F/h from the force (divided, so that it is stiffness_N_per_m exactly)
         quantity = "force"
     else:
         F = nan
@@ -297,11 +297,11 @@ def conclude(ref: Refinement, *, model: str, case, label: str, loaded_section: s
         },
         case=case.as_dict(),
         load=load,
-        stiffness=finest.value * per_unit,
+        stiffness=finest.value / per_unit,
         stiffness_unit=STIFFNESS_UNITS[load],
-        stiffness_normalised=finest.value * per_unit / stiffness_scale(load, case.Ep, case.Rp),
-        extrapolated_stiffness=est.extrapolated * per_unit,
-        midplane_stiffness=finest.check_value * per_unit,
+        stiffness_normalised=finest.value / per_unit / stiffness_scale(load, case.Ep, case.Rp),
+        extrapolated_stiffness=est.extrapolated / per_unit,
+        midplane_stiffness=finest.check_value / per_unit,
     )
     if not ref.converged and not allow_unconverged:
         raise ConvergenceError(

@@ -51,10 +51,10 @@ bench: setup
 
 # Regenerate the lock files (needs uv in the venv: `.venv/bin/pip install uv`).
 lock:
-	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --python-version 3.11 --universal --generate-hashes -o requirements.lock -q
-	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --extra slurm --python-version 3.11 --universal --generate-hashes -o requirements-slurm.lock -q
+	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --extra fast --python-version 3.11 --universal --generate-hashes -o requirements.lock -q
+	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --extra fast --extra slurm --python-version 3.11 --universal --generate-hashes -o requirements-slurm.lock -q
 	cp requirements.lock requirements-dem.lock  # same pins as the main lock, plus the dem extra
-	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --extra dem --python-version 3.11 --universal --generate-hashes -o requirements-dem.lock -q
+	$(BIN)/uv pip compile pyproject.toml requirements-build.in --extra test --extra fast --extra dem --python-version 3.11 --universal --generate-hashes -o requirements-dem.lock -q
 
 clean:
 	rm -rf results logs .snakemake paper/build

@@ -221,6 +221,7 @@ def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypat
     from bondcontact.fem import fourier_moduli, linalg
 
     monkeypatch.setattr(linalg, "PCG_MIN_DOFS", 0)
+    monkeypatch.setattr(linalg, "PCG_MIN_DOFS_CHOLMOD", 0)
     case = BondedPair(0.3, 1.0, gap_ratio=0.05)
     level = fourier_moduli._SharedLevel(case, "shear", 1.0, 2, "free", MeshSizes())
     level.solve(case, ("shear", "bending"))

@@ -228,12 +228,13 @@ class LevelCache:
 
     @staticmethod
     def key(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> tuple:
-        from . import mesh2d
+        from . import linalg, mesh2d
 
-        # the CAD kernel makes another mesh: a level cached under one kernel is not another kernel's
-        return (mesh2d.KERNEL, case.bond_radius_ratio, case.gap_ratio, case.particle_radius, case.poisson,
-                case.poisson_bond, case.partner_radius_ratio, case.partner_poisson, float(mesh_scale), element_order,
-                loaded_section, sizes)
+        # the CAD kernel makes another mesh, and a level holds its solver: a level cached under one kernel or
+        # factorisation is not another's
+        return (mesh2d.KERNEL, linalg.FACTORISATION, case.bond_radius_ratio, case.gap_ratio, case.particle_radius,
+                case.poisson, case.poisson_bond, case.partner_radius_ratio, case.partner_poisson, float(mesh_scale),
+                element_order, loaded_section, sizes)
 
     def get(self, case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes):
         """``(level, reused)``: the assembled level, and whether it came from the cache."""

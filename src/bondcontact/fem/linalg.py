@@ -6,7 +6,8 @@ mesh's stiffness, built once, into which element matrices are summed by one
 a weighted sum of them is a sum of data arrays.  :class:`Constrained` solves
 ``K x = 0`` on the free dofs of a pattern with the prescribed ones given (the
 reduction to the free dofs is an index array made once per pattern and set of
-prescribed dofs), by a sparse L D L^T factorisation whose symbolic part is reused.  :func:`solve_constrained`
+prescribed dofs), by a sparse Cholesky factorisation whose symbolic part is reused (:data:`FACTORISATION`:
+CHOLMOD's supernodal one where cvxopt is installed, QDLDL's otherwise).  :func:`solve_constrained`
 is the 3D model's: directly when small and otherwise by conjugate gradients
 preconditioned with smoothed-aggregation AMG whose near-nullspace is the six
 rigid-body modes (:func:`rigid_body_modes`), and checks the residual.
@@ -23,12 +24,36 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["Pattern", "Constrained", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes", "solve_constrained",
+__all__ = ["Pattern", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes", "solve_constrained",
            "single_threaded_blas", "peak_rss_mb"]
 
 #: Systems with fewer unknowns than this are solved directly (SuperLU).
 DIRECT_MAX_DOFS = 5_000
-#: :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix whose
+
+
+def _factorisation() -> str:
+    """``BONDCONTACT_FACTORISATION`` if set (``cholmod`` or ``qdldl``), else ``cholmod`` where cvxopt is installed."""
+    import importlib.util
+    import os
+
+    asked = os.environ.get("BONDCONTACT_FACTORISATION", "").strip().lower()
+    if asked and asked not in ("cholmod", "qdldl"):
+        raise ValueError(f"BONDCONTACT_FACTORISATION={asked!r}: allowed 'cholmod' or 'qdldl'")
+    if asked == "cholmod" and importlib.util.find_spec("cvxopt") is None:
+        raise ValueError("BONDCONTACT_FACTORISATION=cholmod needs cvxopt (pip install 'bondcontact[fast]')")
+    return asked or ("cholmod" if importlib.util.find_spec("cvxopt") is not None else "qdldl")
+
+
+#: The sparse Cholesky of :class:`Constrained`: ``"cholmod"``, CHOLMOD's supernodal L L^T (SuiteSparse, through
+#: cvxopt: the optional extra ``fast``; GPL-3), or ``"qdldl"``, QDLDL's up-looking L D L^T (Apache-2.0), which
+#: every install has.  Both are direct and agree to round-off; CHOLMOD's numeric factorisation was 4-9 times
+#: faster on the Fourier loads' levels of 46k-712k unknowns (0.093 against 0.375 s, 0.53 against 4.7 s, 7.1
+#: against 54 s; benchmarks/bench_factorisation.py), QDLDL's solves have no dense kernels.
+FACTORISATION = _factorisation()
+#: ...on systems of at least this many unknowns; smaller ones take QDLDL, which is as fast or faster there
+#: (refactorisations at 2.4k, 3.6k and 8.3k unknowns: x0.9, x1.1 and x1.3 for CHOLMOD; 0.0019 s at 2.4k)
+CHOLMOD_MIN_DOFS = 5_000
+#: With QDLDL, :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix whose
 #: spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16, 8-19 CG steps
 #: measured; at 10, 11 steps at 99k unknowns took 1.35 s against 1.56 s for a refactorisation)...
 PCG_MAX_SPREAD = 4.0
@@ -37,6 +62,9 @@ PCG_MAX_SPREAD = 4.0
 #: 2.0 s refactorised, at 42k two (shear, 15-19 steps each) made a shear sweep at Lc/Rp 0.001 slower (0.97 ->
 #: 1.35 CPU-s per case with PCG_MIN_DOFS 40k); a refactorisation is 17 times a CG step at 99k, 58 times at 194k...
 PCG_MIN_DOFS = 80_000
+#: ...or, with CHOLMOD, this many, whose refactorisation costs only 10-15 solves (0.53 s against 0.047 s at
+#: 180k unknowns), about what CG's 8-19 steps cost
+PCG_MIN_DOFS_CHOLMOD = 1_000_000
 #: ...to this relative residual on the free dofs, about a direct solve's own (1e-14 measured at 99k-194k
 #: unknowns): the section forces then agree with a refactorisation's within 6e-12 relative at Rb/Rp 0.27
 #: (180k unknowns) and 8.4e-10 at Rb/Rp 0.045, Ep/Eb 0.0316 (99k; there QDLDL and CHOLMOD, two direct
@@ -50,22 +78,23 @@ class SolverError(RuntimeError):
 
 
 class Pattern:
-    """The CSR sparsity of a matrix assembled from element matrices with the dofs ``element_dofs`` (nloc, nel)."""
+    """The CSR sparsity of a matrix assembled from element matrices with the dofs ``element_dofs`` (nloc, nel).
+
+    Vector elements whose ``k`` components sit on consecutive dofs (local ``i k + c``, global ``k s + c``, as
+    scikit-fem's ``ElementVector`` numbers them) get their pattern from the scalar one by arithmetic, which is
+    the same pattern at ``k^2`` times fewer searches (``tests/test_factorisation.py`` checks the two agree).
+    """
 
     def __init__(self, element_dofs: np.ndarray, n: int):
         edofs = np.asarray(element_dofs, dtype=np.int64)
         nloc, nel = edofs.shape
-        rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
-        cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
-        csr = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
-        csr.sum_duplicates()  # sorted column indices in each row
         self.n = n
         self.nloc = nloc
-        self.indices = csr.indices.astype(np.int32)
-        self.indptr = csr.indptr.astype(np.int32)
-        # the position in the data array of each element-matrix entry, element by element (nel, nloc * nloc)
-        keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(csr.indptr)) * n + csr.indices
-        self.positions = np.searchsorted(keys, rows * n + cols).astype(np.int32).reshape(nel, nloc * nloc)
+        k = _components(edofs, n)
+        if k == 1:
+            self.indptr, self.indices, self.positions = _scalar_pattern(edofs, n)
+        else:
+            self.indptr, self.indices, self.positions = _vector_pattern(edofs, n, k)
 
     @classmethod
     def from_matrix(cls, K) -> "Pattern":
@@ -89,16 +118,69 @@ class Pattern:
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
 
 
+def _components(edofs: np.ndarray, n: int) -> int:
+    """The number k (3 or 2) of components on consecutive dofs, local ``i k + c`` at global ``k s + c``; else 1."""
+    nloc = edofs.shape[0]
+    for k in (3, 2):
+        if nloc % k or n % k:
+            continue
+        blocks = edofs.reshape(nloc // k, k, -1)
+        if np.all(blocks[:, 0] % k == 0) and np.array_equal(blocks, blocks[:, :1] + np.arange(k)[None, :, None]):
+            return k
+    return 1
+
+
+def _scalar_pattern(edofs: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(indptr, indices, positions)``: the CSR pattern (sorted columns) and each element entry's position."""
+    nloc, nel = edofs.shape
+    rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
+    cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
+    csr = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+    csr.sum_duplicates()  # sorted column indices in each row
+    # the position in the data array of each element-matrix entry, element by element (nel, nloc * nloc)
+    keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(csr.indptr)) * n + csr.indices
+    positions = np.searchsorted(keys, rows * n + cols).astype(np.int32).reshape(nel, nloc * nloc)
+    return csr.indptr.astype(np.int32), csr.indices.astype(np.int32), positions
+
+
+def _vector_pattern(edofs: np.ndarray, n: int, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_scalar_pattern` of ``k`` components on consecutive dofs, from the pattern of the scalar dofs ``s``.
+
+    Row ``k s + a`` holds the columns ``k t + b`` of every ``t`` in scalar row ``s`` and every ``b``, sorted;
+    it starts at ``k^2 indptr_s[s] + a k len_s[s]``, and the entry ``(k s + a, k t + b)`` sits ``k (p_s - indptr_s[s])
+    + b`` further on, ``p_s`` the scalar entry's position.
+    """
+    nloc, nel = edofs.shape
+    m = nloc // k
+    iptr_s, ind_s, pos_s = _scalar_pattern(edofs[::k] // k, n // k)
+    iptr_s, ind_s = iptr_s.astype(np.int64), ind_s.astype(np.int64)
+    length = np.diff(iptr_s)
+    a = np.arange(k)
+    starts = (k * k * iptr_s[:-1, None] + a[None, :] * k * length[:, None]).ravel()  # row k s + a
+    indptr = np.concatenate([starts, [k * k * iptr_s[-1]]])
+    nnz = int(indptr[-1])
+    row = np.repeat(np.arange(n, dtype=np.int64), np.diff(indptr))
+    offset = np.arange(nnz, dtype=np.int64) - indptr[row]  # within the row: k (scalar offset) + b
+    scalar_row = row // k
+    indices = k * ind_s[iptr_s[scalar_row] + offset // k] + offset % k
+    s_of = (edofs[::k] // k).T  # (nel, m): each element's scalar dofs
+    rel = pos_s.reshape(nel, m, m).astype(np.int64) - iptr_s[s_of][:, :, None]  # rank of t in row s
+    base = (k * k * iptr_s[s_of])[:, :, None] + a[None, None, :] * k * length[s_of][:, :, None]  # (nel, m, k)
+    positions = (base[:, :, :, None, None] + k * rel[:, :, None, :, None] + a[None, None, None, None, :])
+    return indptr.astype(np.int32), indices.astype(np.int32), positions.reshape(nel, nloc * nloc).astype(np.int32)
+
+
 class Constrained:
     """``K x = 0`` on the free dofs of a symmetric positive definite matrix of ``pattern``, ``x[prescribed]`` given.
 
     The free block's upper triangle is an index array into ``K``'s data, made
     once per pattern and set of prescribed dofs.  It is factorised as L D L^T
-    by QDLDL (Stellato, Goulart, Banjac; no pivoting, which a positive definite
-    matrix does not need): the first solve computes the fill-reducing (AMD)
-    ordering and the elimination tree, later solves on the same pattern (other
-    moduli on one mesh) refactorise the numbers only, and give bit for bit what
-    a first solve would -- or, given a bound on their spectral spread against the
+    by CHOLMOD (Chen, Davis, Hager, Rajamanickam; supernodal L L^T) or QDLDL
+    (Stellato, Goulart, Banjac; L D L^T without pivoting, which a positive
+    definite matrix does not need), as :data:`FACTORISATION` says: the first
+    solve computes the fill-reducing (AMD) ordering and the elimination tree,
+    later solves on the same pattern (other moduli on one mesh) refactorise the
+    numbers only, and give bit for bit what a first solve would -- or, given a bound on their spectral spread against the
     last factorised matrix (:meth:`solve_many`), are solved by CG preconditioned
     with its factors, which agrees with a factorisation to round-off.  Raises
     :class:`SolverError` if the relative residual on the free dofs exceeds ``tol``.
@@ -118,7 +200,9 @@ class Constrained:
         self.indices = new_index[pattern.indices[keep]].astype(np.int32)
         counts = np.bincount(new_index[row[keep]], minlength=self.size)
         self.indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+        self.factorisation = "cholmod" if FACTORISATION == "cholmod" and self.size >= CHOLMOD_MIN_DOFS else "qdldl"
         self._factor = None
+        self._upper_ij = None  # CHOLMOD: the upper triangle's row and column indices (cvxopt matrices)
         self._block = None  # the free block's sparsity for CG, and its entries' positions in K's data
         self.last = ""
         self.iterations: list[int] = []  # CG steps of each preconditioned solve
@@ -142,8 +226,9 @@ class Constrained:
         """
         K = self.pattern.matrix(data)
         xs = list(xs)
+        min_dofs = PCG_MIN_DOFS_CHOLMOD if self.factorisation == "cholmod" else PCG_MIN_DOFS
         if (spread is not None and self._factor is not None and spread <= PCG_MAX_SPREAD
-                and self.size >= PCG_MIN_DOFS * len(xs)):
+                and self.size >= min_dofs * len(xs)):
             self.last = "cg"
             solved = [self._solve_preconditioned(K, x, spread) for x in xs]
             if all(s is not None for s in solved):
@@ -153,7 +238,10 @@ class Constrained:
         return [self._solve_factored(K, x) for x in xs]
 
     def factorise(self, data: np.ndarray) -> None:
-        """L D L^T of the free block of ``data`` (the symbolic part made at the first call, reused after)."""
+        """Cholesky factors of the free block of ``data`` (the symbolic part made at the first call, reused after)."""
+        if self.factorisation == "cholmod":
+            self._factorise_cholmod(data[self.keep])
+            return
         import qdldl
 
         upper = sp.csc_matrix((data[self.keep], self.indices, self.indptr), shape=(self.size, self.size))
@@ -161,6 +249,32 @@ class Constrained:
             self._factor = qdldl.Solver(upper, upper=True)
         else:
             self._factor.update(upper, upper=True)
+
+    def _factorise_cholmod(self, values: np.ndarray) -> None:
+        from cvxopt import cholmod, matrix, spmatrix
+
+        if self._upper_ij is None:
+            # the free block's upper triangle in CSC: row indices and each entry's column
+            self._upper_ij = (matrix(self.indices.astype(np.int64)),
+                              matrix(np.repeat(np.arange(self.size, dtype=np.int64), np.diff(self.indptr))))
+        A = spmatrix(matrix(values), *self._upper_ij, (self.size, self.size))
+        cholmod.options["supernodal"] = 2  # CHOLMOD chooses (supernodal on the levels that matter)
+        if self._factor is None:
+            self._factor = cholmod.symbolic(A, uplo="U")
+        try:
+            cholmod.numeric(A, self._factor)
+        except ArithmeticError as exc:
+            raise SolverError(f"CHOLMOD: the free block is not positive definite ({exc})") from exc
+
+    def backsolve(self, b: np.ndarray) -> np.ndarray:
+        """``A^-1 b`` by the last factors (``A`` the free block)."""
+        if self.factorisation == "qdldl":
+            return self._factor.solve(b)
+        from cvxopt import cholmod, matrix
+
+        B = matrix(b)
+        cholmod.solve(self._factor, B)
+        return np.array(B).ravel()
 
     def _rhs(self, K, x: np.ndarray) -> np.ndarray:
         return -(K @ np.where(self.free, 0.0, x))[self.free]
@@ -176,9 +290,9 @@ class Constrained:
         # here at most spread): twice that many steps before giving up
         rate = (math.sqrt(spread) - 1.0) / (math.sqrt(spread) + 1.0)
         maxiter = 10 if rate == 0.0 else 2 * int(math.ceil(math.log(PCG_RTOL / 2.0) / math.log(rate))) + 10
-        xf = self._factor.solve(b)
+        xf = self.backsolve(b)
         r = b - A @ xf
-        z = self._factor.solve(r)
+        z = self.backsolve(r)
         p = z.copy()
         rz = float(r @ z)
         for k in range(maxiter):
@@ -189,7 +303,7 @@ class Constrained:
             alpha = rz / float(p @ Ap)
             xf += alpha * p
             r -= alpha * Ap
-            z = self._factor.solve(r)
+            z = self.backsolve(r)
             rz, rz_old = float(r @ z), rz
             p = z + (rz / rz_old) * p
         self.iterations.append(maxiter)
@@ -208,7 +322,7 @@ class Constrained:
 
     def _solve_factored(self, K, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         b = self._rhs(K, x)
-        return self._finish(K, x, self._factor.solve(b), b)
+        return self._finish(K, x, self.backsolve(b), b)
 
     def _finish(self, K, x: np.ndarray, xf: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = np.array(x, dtype=float)
@@ -217,7 +331,7 @@ class Constrained:
         nb = np.linalg.norm(b)
         rel = float(np.linalg.norm(Kx[self.free]) / nb) if nb > 0 else float(np.linalg.norm(Kx[self.free]))
         if not rel <= self.tol:
-            raise SolverError(f"relative residual {rel:.2e} > {self.tol:.0e} after the LDL^T solve"
+            raise SolverError(f"relative residual {rel:.2e} > {self.tol:.0e} after the {self.factorisation} solve"
                               f"{' (CG preconditioned by it)' if self.last == 'cg' else ''}")
         return out, Kx
 

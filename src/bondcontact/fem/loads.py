@@ -205,7 +205,9 @@ def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], 
     # own moment (:func:`_coupling`), never the other class's entries of the lateral matrix, whose one more
     # factorisation on each modulus's finest level was a third of a bending sweep (benchmarks/bench_atlas_batch.py)
     if load == "shear":
-        key = (case, ratios, rtol)
+        from . import linalg, mesh2d
+
+        key = (case, ratios, rtol, mesh2d.KERNEL, linalg.FACTORISATION)  # another kernel or solver: solved anew
         if key not in _LAST_SHEAR_SWEEP:
             _LAST_SHEAR_SWEEP.clear()
             _LAST_SHEAR_SWEEP[key] = solve_moduli(case, "shear", ratios, rtol=rtol, loaded_section="free",

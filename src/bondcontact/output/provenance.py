@@ -20,8 +20,10 @@ import numpy as np
 __all__ = ["PACKAGES", "VOLATILE_ATTRS", "VOLATILE_VARIABLES", "is_volatile", "git_state", "config_json", "config_sha256",
            "file_sha256", "package_versions", "provenance", "attach_provenance"]
 
-#: distributions whose versions every dataset records (PyPI names).
-PACKAGES = ("numpy", "scipy", "scikit-fem", "gmsh", "xarray", "netCDF4", "matplotlib", "snakemake", "bondcontact")
+#: distributions whose versions every dataset records (PyPI names); the two sparse factorisations' (cvxopt's
+#: CHOLMOD where it is installed, QDLDL otherwise: bondcontact.fem.linalg.FACTORISATION) among them.
+PACKAGES = ("numpy", "scipy", "scikit-fem", "gmsh", "xarray", "netCDF4", "matplotlib", "snakemake", "qdldl", "cvxopt",
+            "bondcontact")
 
 UNKNOWN = "unknown"
 
@@ -123,6 +125,11 @@ def provenance(config: Mapping, command: str | None = None, repo: str | Path | N
         "config": config_json(config),
     }
     attrs.update({f"version_{name.replace('-', '_')}": version for name, version in package_versions().items()})
+    import os
+
+    # the one environment variable that changes how numbers are computed (the sparse factorisation; round-off)
+    if os.environ.get("BONDCONTACT_FACTORISATION"):
+        attrs["environment_BONDCONTACT_FACTORISATION"] = os.environ["BONDCONTACT_FACTORISATION"]
     return attrs
 
 

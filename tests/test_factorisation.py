@@ -1,0 +1,127 @@
+"""The two sparse Cholesky factorisations of :class:`bondcontact.fem.linalg.Constrained`: CHOLMOD (cvxopt, the
+``fast`` extra) and QDLDL agree to round-off on the models' own matrices, a refactorisation on a reused symbolic
+part is what a fresh factorisation gives, small systems keep QDLDL, and a bad choice of factorisation is refused.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import subprocess
+import sys
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from bondcontact.case import BondedPair
+from bondcontact.fem import fourier, fourier_moduli, linalg
+from bondcontact.fem.mesh2d import MeshSizes, mesh_half_model
+
+needs_cvxopt = pytest.mark.skipif(importlib.util.find_spec("cvxopt") is None,
+                                  reason="cvxopt not installed (pip install '.[fast]')")
+
+
+@pytest.fixture(scope="module")
+def bending_level():
+    """A bending level of about 12k unknowns (above CHOLMOD_MIN_DOFS) at Rb/Rp 0.3, Lc/Rp 0.05."""
+    case = BondedPair(0.3, 1.0, gap_ratio=0.05)
+    am = mesh_half_model(case, 0.5, 2, MeshSizes(), grade_loaded_edge=False)
+    stiffness = fourier_moduli.assemble_parts(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond},
+                                              "bending", 2)
+    c = fourier.constraints(stiffness.basis, "bending", "free")
+    return case, stiffness, c
+
+
+def forces(solver, stiffness, c, case) -> np.ndarray:
+    data = stiffness.data({"sphere": case.Ep, "bond": case.Eb})
+    solved = solver.solve_many(data, list(c.motions.values()))
+    return np.array([[m @ reaction for m in c.motions.values()] for _, reaction in solved])
+
+
+@needs_cvxopt
+def test_cholmod_and_qdldl_give_the_same_forces(bending_level):
+    # Both are backward-stable direct factorisations of the same positive definite block, and each solve is
+    # checked to a relative residual of 1e-9 (Constrained's tol); the section forces are linear in the
+    # solution, so they may differ by round-off only.  Measured: <= 3.7e-9 relative on the atlas sweeps' levels
+    # up to 700k unknowns (benchmarks/bench_factorisation.py), about 1e-12 on this 12k-unknown level.
+    case, stiffness, c = bending_level
+    out = {}
+    for name in ("qdldl", "cholmod"):
+        solver = linalg.Constrained(stiffness.pattern, c.D)
+        assert solver.size >= linalg.CHOLMOD_MIN_DOFS
+        solver.factorisation = name
+        out[name] = forces(solver, stiffness, c, case)
+    scale = np.abs(out["qdldl"]).max()
+    np.testing.assert_allclose(out["cholmod"], out["qdldl"], rtol=1e-9, atol=1e-9 * scale)
+
+
+@needs_cvxopt
+def test_a_cholmod_refactorisation_is_a_fresh_factorisation(bending_level):
+    # The second modulus on a level reuses the symbolic part (ordering, supernodes) and refactorises the numbers:
+    # the result must be what a solver that never saw the first modulus gives, bit for bit.
+    case, stiffness, c = bending_level
+    other = replace(case, modulus_ratio=10.0)
+    reused = linalg.Constrained(stiffness.pattern, c.D)
+    reused.factorisation = "cholmod"
+    forces(reused, stiffness, c, case)
+    again = forces(reused, stiffness, c, other)
+    fresh = linalg.Constrained(stiffness.pattern, c.D)
+    fresh.factorisation = "cholmod"
+    np.testing.assert_array_equal(again, forces(fresh, stiffness, c, other))
+
+
+def test_small_systems_take_qdldl(bending_level, monkeypatch):
+    # Below CHOLMOD_MIN_DOFS QDLDL is as fast or faster (bench_factorisation.py), so it is used whatever is chosen.
+    case, stiffness, c = bending_level
+    monkeypatch.setattr(linalg, "FACTORISATION", "cholmod")
+    assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "cholmod"
+    monkeypatch.setattr(linalg, "CHOLMOD_MIN_DOFS", stiffness.pattern.n + 1)
+    assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "qdldl"
+    monkeypatch.setattr(linalg, "FACTORISATION", "qdldl")
+    monkeypatch.setattr(linalg, "CHOLMOD_MIN_DOFS", 0)
+    assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "qdldl"
+
+
+def import_with(value: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "BONDCONTACT_FACTORISATION": value}
+    return subprocess.run([sys.executable, "-c", "from bondcontact.fem import linalg; print(linalg.FACTORISATION)"],
+                          env=env, capture_output=True, text=True, timeout=120)
+
+
+def test_the_factorisation_can_be_chosen_and_a_bad_choice_is_refused():
+    assert import_with("qdldl").stdout.strip() == "qdldl"
+    bad = import_with("superlu")
+    assert bad.returncode != 0
+    assert "BONDCONTACT_FACTORISATION='superlu'" in bad.stderr and "'cholmod' or 'qdldl'" in bad.stderr
+    if importlib.util.find_spec("cvxopt") is not None:
+        assert import_with("cholmod").stdout.strip() == "cholmod"
+        assert import_with("").stdout.strip() == "cholmod"  # the default where cvxopt is installed
+
+
+@pytest.mark.parametrize("element", ["normal", "bending", "torsion"])
+def test_the_vector_pattern_is_the_scalar_construction(element):
+    # Pattern builds a vector element's CSR pattern from its scalar dofs' (k = 2 components for the normal load,
+    # 3 for the Fourier mode 1, 1 for torsion): indptr, indices and every element entry's position must be the
+    # ones the direct construction (every entry searched) gives, exactly.
+    from skfem import Basis
+
+    from bondcontact.fem import axisymmetric
+
+    case = BondedPair(0.3, 1.0, gap_ratio=0.05)
+    am = mesh_half_model(case, 1.0, 2, MeshSizes(), grade_loaded_edge=False)
+    elem = axisymmetric.element(2) if element == "normal" else fourier.element(element, 2)
+    basis = Basis(am.mesh, elem, intorder=4)
+    fast = linalg.Pattern(basis.element_dofs, basis.N)
+    edofs = np.asarray(basis.element_dofs, dtype=np.int64)
+    nloc, nel = edofs.shape
+    rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
+    cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
+    import scipy.sparse as sp
+
+    csr = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(basis.N, basis.N))
+    csr.sum_duplicates()
+    keys = np.repeat(np.arange(basis.N), np.diff(csr.indptr)) * basis.N + csr.indices
+    np.testing.assert_array_equal(fast.indptr, csr.indptr)
+    np.testing.assert_array_equal(fast.indices, csr.indices)
+    np.testing.assert_array_equal(fast.positions.ravel(), np.searchsorted(keys, rows * basis.N + cols))

@@ -73,7 +73,7 @@ def test_a_cholmod_refactorisation_is_a_fresh_factorisation(bending_level):
 
 def test_small_systems_take_qdldl(bending_level, monkeypatch):
     # Below CHOLMOD_MIN_DOFS QDLDL is as fast or faster (bench_factorisation.py), so it is used whatever is chosen.
-    case, stiffness, c = bending_level
+    _, stiffness, c = bending_level
     monkeypatch.setattr(linalg, "FACTORISATION", "cholmod")
     assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "cholmod"
     monkeypatch.setattr(linalg, "CHOLMOD_MIN_DOFS", stiffness.pattern.n + 1)
@@ -86,7 +86,7 @@ def test_small_systems_take_qdldl(bending_level, monkeypatch):
 def import_with(value: str) -> subprocess.CompletedProcess:
     env = {**os.environ, "BONDCONTACT_FACTORISATION": value}
     return subprocess.run([sys.executable, "-c", "from bondcontact.fem import linalg; print(linalg.FACTORISATION)"],
-                          env=env, capture_output=True, text=True, timeout=120)
+                          env=env, capture_output=True, text=True, timeout=120, check=False)
 
 
 def test_the_factorisation_can_be_chosen_and_a_bad_choice_is_refused():

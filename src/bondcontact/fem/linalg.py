@@ -87,7 +87,7 @@ class Pattern:
 
     def __init__(self, element_dofs: np.ndarray, n: int):
         edofs = np.asarray(element_dofs, dtype=np.int64)
-        nloc, nel = edofs.shape
+        nloc = edofs.shape[0]
         self.n = n
         self.nloc = nloc
         k = _components(edofs, n)

@@ -125,3 +125,32 @@ def test_the_vector_pattern_is_the_scalar_construction(element):
     np.testing.assert_array_equal(fast.indptr, csr.indptr)
     np.testing.assert_array_equal(fast.indices, csr.indices)
     np.testing.assert_array_equal(fast.positions.ravel(), np.searchsorted(keys, rows * basis.N + cols))
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.25, 0.49])
+def test_the_lame_parts_sum_to_the_elasticity_matrices(nu):
+    # Every assembly is per subdomain and Lame part (K = sum_m lambda_m K_m^lambda + mu_m K_m^mu): the parts'
+    # matrices must give each model's elasticity matrix exactly (integers times lambda and mu).
+    from bondcontact.fem import axisymmetric
+
+    lam, mu = axisymmetric.lame(3.0e9, nu)
+    D_lam, D_mu = axisymmetric.LAME_MATRICES
+    np.testing.assert_array_equal(lam * D_lam + mu * D_mu, axisymmetric.elasticity_matrix(3.0e9, nu))
+    for problem in ("torsion", "bending"):
+        D_lam, D_mu = fourier.lame_matrices(problem)
+        np.testing.assert_array_equal(lam * D_lam + mu * D_mu, fourier.elasticity_matrix(problem, 3.0e9, nu))
+
+
+def test_the_spread_bound_of_two_lame_combinations():
+    # The eigenvalues of F^-1 K for K, F sums of the same PSD parts lie between the extreme coefficient ratios:
+    # at equal Poisson ratios that is the ratio of the moduli; a part present in one only gives no bound.
+    from bondcontact.fem import axisymmetric
+
+    st = axisymmetric.Stiffness(None, None, {}, {"sphere": 0.25, "bond": 0.25}, 1.0, 0.0)
+    a = st.coefficients({"sphere": 1.0, "bond": 1.0})
+    b = st.coefficients({"sphere": 3.0, "bond": 1.0})
+    assert axisymmetric.spread(b, a) == pytest.approx(3.0)
+    c = st.coefficients({"sphere": 1.0, "bond": 1.0}, {"sphere": 0.4, "bond": 0.25})
+    lam = [axisymmetric.lame(1.0, nu) for nu in (0.4, 0.25)]
+    assert axisymmetric.spread(c, a) == pytest.approx(lam[0][0] / lam[1][0] / (lam[0][1] / lam[1][1]))
+    assert axisymmetric.spread(st.coefficients({"sphere": 1.0, "bond": 1.0}, {"sphere": 0.0, "bond": 0.25}), a) is None

@@ -237,3 +237,40 @@ def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypat
                 ("w", "w")]))
     level.solve(far, ("shear",))  # the last factorisation is Ep/Eb = 1's: spread 10 > PCG_MAX_SPREAD
     assert level._class("shear")[1].last == "factorised"
+
+
+@pytest.mark.parametrize("model,load", [("half", "normal"), ("half", "bending"), ("pair", "normal")])
+def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load):
+    # An atlas job solves every Poisson pair and modulus of a geometry on shared levels (fem.loads.
+    # fe_stiffness_cases): one mesh, pattern and strain operators per level, the element matrices assembled
+    # at each Poisson ratio. Each case must get what it gets alone, bit for bit: the same levels, the same
+    # arrays, the same operations (the parts at a Poisson ratio are those a mesh of that ratio alone gets) --
+    # for the normal load; a Fourier load's single solve scales the element matrices by the moduli and its sweep
+    # the assembled ones, so there the two agree to round-off (1e-9, as for its sweep over moduli above).
+    from dataclasses import replace
+
+    from bondcontact.fem import loads
+
+    extra = {"partner_radius_ratio": 2.0} if model == "pair" else {}
+    base = BondedPair(0.3, 1.0, gap_ratio=0.07, **extra)
+    pairs, ratios = [(0.2, 0.3), (0.4, 0.25)], [0.5, 4.0]
+    cases = [replace(base, poisson=p, poisson_bond=b, partner_poisson=p, modulus_ratio=m)
+             for p, b in pairs for m in ratios]
+    swept = loads.fe_stiffness_cases(cases, load, 1e-2)
+    alone = [loads.fe_stiffness(c, load, 1e-2) for c in cases]
+    if load == "normal":
+        assert swept == alone
+    else:
+        assert [v for v, _ in swept] == pytest.approx([v for v, _ in alone], rel=1e-9)
+        assert [e for _, e in swept] == pytest.approx([e for _, e in alone], rel=1e-6)
+    assert len({value for value, _ in swept}) == len(cases)  # the Poisson ratios and moduli did reach the solves
+
+
+def test_a_sweep_refuses_cases_of_different_geometries():
+    from dataclasses import replace
+
+    from bondcontact.fem import axisymmetric
+
+    case = BondedPair(0.3, 1.0, gap_ratio=0.07)
+    with pytest.raises(ValueError, match="they differ in bond_radius_ratio"):
+        axisymmetric.solve_cases([case, replace(case, bond_radius_ratio=0.4)], rtol=1e-2)

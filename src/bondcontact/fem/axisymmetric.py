@@ -33,8 +33,9 @@ from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["axisymmetric_elasticity", "elasticity_matrix", "strain_operators", "element_stiffness", "Stiffness",
-           "assemble", "assemble_matrix", "element", "dirichlet", "solve_mesh", "LevelCache", "LEVELS", "solve_level", "solve",
-           "solve_moduli", "sweep_setup", "MAX_DOFS", "intorder"]
+           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "assemble_matrix", "element", "dirichlet", "solve_mesh", "LevelCache",
+           "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_setup", "sweep_cases",
+           "SWEPT_FIELDS", "MAX_DOFS", "intorder"]
 
 
 def axisymmetric_elasticity(E: float, nu: float):
@@ -111,30 +112,70 @@ def element_stiffness(B: np.ndarray, W: np.ndarray, D: np.ndarray) -> np.ndarray
     return np.matmul(B.reshape(nel, nqp * ncomp, nloc).transpose(0, 2, 1), DBW.reshape(nel, nqp * ncomp, nloc))
 
 
+#: ``(D_lambda, D_mu)``: :func:`elasticity_matrix` is ``lambda D_lambda + mu D_mu`` (the Lame constants'
+#: parts, each positive semi-definite), so a mesh assembled once per part serves every (E, nu)
+LAME_MATRICES = (np.pad(np.ones((3, 3)), ((0, 1), (0, 1))), np.diag([2.0, 2.0, 2.0, 1.0]))
+
+
+def lame(E: float, nu: float) -> tuple[float, float]:
+    """The Lame constants ``(lambda, mu)`` of ``(E, nu)`` (scikit-fem's formula, as :func:`elasticity_matrix`)."""
+    from skfem.models.elasticity import lame_parameters
+
+    return lame_parameters(E, nu)
+
+
 @dataclass
 class Stiffness:
-    """The stiffness of a mesh per material subdomain at unit Young's modulus, on one sparsity pattern.
+    """The stiffness of a mesh per material subdomain and Lame constant, on one sparsity pattern.
 
-    Linear elasticity is linear in each material's modulus for fixed Poisson
-    ratios, so ``K(E) = sum_m E_m K_m``: a mesh is assembled once and every
-    pair of moduli on it is a weighted sum of data arrays (:meth:`data`).
+    Isotropic linear elasticity is linear in each material's two Lame constants,
+    ``K = sum_m (lambda_m K_m^lambda + mu_m K_m^mu)`` with every part positive
+    semi-definite, so a mesh is assembled once and every choice of moduli and
+    Poisson ratios on it is a weighted sum of data arrays (:meth:`data`).
     """
 
     basis: object  # None once the level is cached
     pattern: Pattern
-    parts: dict[str, np.ndarray]  # subdomain -> CSR data at E = 1
+    parts: dict[tuple[str, str], np.ndarray]  # (subdomain, "lambda" or "mu") -> CSR data of the part
+    poissons: dict[str, float]  # each subdomain's Poisson ratio when :meth:`data` is not given one
     min_jacobian: float
     t_assemble_s: float
 
-    def data(self, moduli: dict[str, float]) -> np.ndarray:
-        out = np.zeros(self.pattern.nnz)
+    def coefficients(self, moduli: dict[str, float], poissons: dict[str, float] | None = None) -> dict:
+        """``(subdomain, part) -> coefficient`` of ``moduli`` (subdomain -> E) at ``poissons`` (default
+        :attr:`poissons`)."""
+        poissons = self.poissons if poissons is None else poissons
+        out = {}
         for name, E in moduli.items():
-            out += E * self.parts[name]
+            out[(name, "lambda")], out[(name, "mu")] = lame(E, poissons[name])
+        return out
+
+    def data(self, moduli: dict[str, float], poissons: dict[str, float] | None = None) -> np.ndarray:
+        """The data array of ``K`` at ``moduli`` (subdomain -> E) and ``poissons`` (default :attr:`poissons`)."""
+        out = np.zeros(self.pattern.nnz)
+        for key, c in self.coefficients(moduli, poissons).items():
+            if c != 0.0:
+                out += c * self.parts[key]
         return out
 
 
+def spread(new: dict, old: dict) -> float | None:
+    """A bound on the spectral spread of ``F^-1 K`` (largest over smallest eigenvalue) for ``K`` and ``F`` with the
+    :meth:`Stiffness.coefficients` ``new`` and ``old`` of the same positive semi-definite parts (a Rayleigh
+    quotient of two positive sums lies between the smallest and the largest ratio of their coefficients);
+    None if a part is in one and not the other (a Poisson ratio of 0 has no lambda part)."""
+    ratios = []
+    for key, c in new.items():
+        if (c == 0.0) != (old[key] == 0.0):
+            return None
+        if c != 0.0:
+            ratios.append(c / old[key])
+    return max(ratios) / min(ratios)
+
+
 def assemble(mesh, poissons: dict[str, float], element_order: int = 2) -> Stiffness:
-    """Check the Jacobians and assemble :class:`Stiffness` of ``mesh``; ``poissons``: subdomain -> Poisson ratio."""
+    """Check the Jacobians and assemble :class:`Stiffness` of ``mesh`` (its two Lame parts per subdomain);
+    ``poissons``: subdomain -> the Poisson ratio :meth:`Stiffness.data` takes when it is given none."""
     from skfem import Basis
 
     t0 = time.perf_counter()
@@ -144,13 +185,21 @@ def assemble(mesh, poissons: dict[str, float], element_order: int = 2) -> Stiffn
     basis = Basis(mesh, element(element_order), intorder=q)
     pattern = Pattern(basis.element_dofs, basis.N)
     B, W = strain_operators(basis)
+    parts = lame_parts(pattern, B, W, {name: mesh.subdomains[name] for name in poissons}, LAME_MATRICES)
+    return Stiffness(basis, pattern, parts, dict(poissons), least, time.perf_counter() - t0)
+
+
+def lame_parts(pattern: Pattern, B: np.ndarray, W: np.ndarray, subdomains: dict, matrices) -> dict:
+    """``(subdomain, "lambda" | "mu") -> data``: each subdomain's elements' quadrature of W B^T D B for each
+    of ``matrices`` ``(D_lambda, D_mu)``, summed into ``pattern`` (read-only: shared by every solve)."""
     parts = {}
-    for name, nu in poissons.items():
-        elements = mesh.subdomains[name]
-        parts[name] = pattern.assemble(element_stiffness(B[elements], W[elements], elasticity_matrix(1.0, nu)),
-                                       elements)
-        parts[name].setflags(write=False)  # shared by every solve on this mesh
-    return Stiffness(basis, pattern, parts, least, time.perf_counter() - t0)
+    for name, elements in subdomains.items():
+        for part, D in zip(("lambda", "mu"), matrices):
+            data = pattern.assemble(element_stiffness(B[elements], W[elements], D), elements) if D.any() \
+                else np.zeros(pattern.nnz)
+            data.setflags(write=False)
+            parts[(name, part)] = data
+    return parts
 
 
 def assemble_matrix(mesh, materials: dict[str, tuple[float, float]], element_order: int = 2):
@@ -162,10 +211,11 @@ def assemble_matrix(mesh, materials: dict[str, tuple[float, float]], element_ord
     return stiffness.pattern.matrix(stiffness.data({name: E for name, (E, _) in materials.items()})), stiffness.basis
 
 
-def _solve(stiffness: Stiffness, constrained: Constrained, moduli: dict[str, float], u: float, loaded_z, mid_z):
+def _solve(stiffness: Stiffness, constrained: Constrained, moduli: dict[str, float], u: float, loaded_z, mid_z,
+           poissons: dict[str, float] | None = None):
     """Solve one load on an assembled mesh: ``(force, midplane_force, x, t_solve)``."""
     t0 = time.perf_counter()
-    data = stiffness.data(moduli)
+    data = stiffness.data(moduli, poissons)
     x = np.zeros(stiffness.pattern.n)
     x[loaded_z] = -u
     x, reaction = constrained.solve(data, x)
@@ -201,7 +251,7 @@ class AssembledLevel:
 
 
 def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> AssembledLevel:
-    """Mesh and assemble one level of the half model (per material, at unit modulus) and set up its constraints."""
+    """Mesh and assemble one level of the half model (per material and Lame part) and set up its constraints."""
     am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
     stiffness = assemble(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond}, element_order)
     D, loaded_z, mid_z = dirichlet(stiffness.basis, loaded_section)
@@ -295,7 +345,8 @@ def _solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh
     """``(Level, x)``: the moduli and overlap of ``case`` solved on an assembled ``level``."""
     am, stiffness = level.mesh, level.stiffness
     force, midplane_force, x, t_sol = _solve(stiffness, level.constrained, {"sphere": case.Ep, "bond": case.Eb},
-                                             case.u, level.loaded_z, level.mid_z)
+                                             case.u, level.loaded_z, level.mid_z,
+                                             {"sphere": case.poisson, "bond": case.poisson_bond})
     out = Level(mesh_scale=mesh_scale, element_order=element_order, ndofs=int(stiffness.pattern.n), value=force,
                 check_value=midplane_force, min_scaled_jacobian=am.min_scaled_jacobian,
                 t_mesh_s=0.0 if reused else am.meshing_time_s,
@@ -346,41 +397,75 @@ def solve(
                     started=started, allow_unconverged=allow_unconverged)
 
 
-def sweep_setup(case: BondedPair, modulus_ratios, rtol: float, loaded_section: str, element_order: int,
-                errors: str, mesh_scale: float | None):
-    """What every sweep over Ep/Eb on one geometry checks and starts from (:func:`solve_moduli`,
-    :func:`bondcontact.fem.fourier_moduli.solve_moduli`): ``(rtol, cases, started, start)``, the cases one per
-    modulus ratio, ``started`` the clocks and ``start`` the coarsest mesh scale; a bad option raises first."""
-    from dataclasses import replace
+#: the fields of a case that a sweep may vary on shared mesh levels: the materials and the overlap
+SWEPT_FIELDS = ("particle_modulus", "modulus_ratio", "partner_modulus_ratio", "poisson", "poisson_bond",
+                "partner_poisson", "overlap_ratio")
+
+
+def sweep_cases(cases, rtol: float, loaded_section: str, element_order: int, errors: str, mesh_scale: float | None):
+    """What every sweep on one geometry checks and starts from (:func:`solve_cases`,
+    :func:`bondcontact.fem.fourier_moduli.solve_cases`): ``(rtol, cases, started, start)``, ``started`` the
+    clocks and ``start`` the coarsest mesh scale.  A bad option, or cases that differ in more than
+    :data:`SWEPT_FIELDS` (their levels would not be the same meshes), raise first."""
+    from dataclasses import fields
 
     rtol = check("rtol", rtol)
     check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
     check_choice("element_order", element_order, ELEMENT_ORDERS)
     check_choice("errors", errors, ("raise", "return"))
-    cases = [replace(case, modulus_ratio=float(m)) for m in modulus_ratios]
+    cases = list(cases)
+    if not cases:
+        raise ValueError("a sweep needs at least one case")
+    for f in fields(cases[0]):
+        if f.name not in SWEPT_FIELDS and any(getattr(c, f.name) != getattr(cases[0], f.name) for c in cases):
+            raise ValueError(f"the cases of a sweep share their geometry: they differ in {f.name}")
     started = time.perf_counter(), time.process_time()
     return rtol, cases, started, MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
+
+
+def sweep_setup(case: BondedPair, modulus_ratios, rtol: float, loaded_section: str, element_order: int,
+                errors: str, mesh_scale: float | None):
+    """:func:`sweep_cases` of ``case`` at each Ep/Eb of ``modulus_ratios`` (the rest of ``case`` fixed)."""
+    from dataclasses import replace
+
+    return sweep_cases([replace(case, modulus_ratio=float(m)) for m in modulus_ratios], rtol, loaded_section,
+                       element_order, errors, mesh_scale)
 
 
 def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, loaded_section: str = "free",
                  element_order: int = 2, mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
                  sizes: MeshSizes = MeshSizes(), max_dofs: int = MAX_DOFS, allow_unconverged: bool = False,
                  errors: str = "raise", build=None, solve_on=None, model: str = "axisymmetric") -> list:
-    """:func:`solve` ``case`` at each Ep/Eb of ``modulus_ratios`` (the rest of ``case`` fixed) on shared levels.
+    """:func:`solve` ``case`` at each Ep/Eb of ``modulus_ratios`` (the rest of ``case`` fixed) on shared levels:
+    :func:`solve_cases` of those cases."""
+    from dataclasses import replace
+
+    return solve_cases([replace(case, modulus_ratio=float(m)) for m in modulus_ratios], rtol, loaded_section,
+                       element_order, mesh_scale, ratio, max_levels, sizes, max_dofs, allow_unconverged, errors,
+                       build, solve_on, model)
+
+
+def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element_order: int = 2,
+                mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
+                sizes: MeshSizes = MeshSizes(), max_dofs: int = MAX_DOFS, allow_unconverged: bool = False,
+                errors: str = "raise", build=None, solve_on=None, model: str = "axisymmetric") -> list:
+    """:func:`solve` each of ``cases`` -- one geometry, any moduli and Poisson ratios (:data:`SWEPT_FIELDS`) --
+    on shared levels.
 
     One refinement ladder for the geometry (:func:`~bondcontact.fem.refinement.refine_many`): each level is
-    meshed and assembled once (per material, at unit modulus) and solved for every modulus whose own ladder
-    has not yet been accepted; refinement goes on until every modulus meets ``rtol`` (or its budget is
-    spent).  Each result is what :func:`solve` gives for that case alone: the same levels, the same arrays,
-    the same operations (tests/test_speed.py).  Only one level is held at a time.  A ladder that does not
-    converge raises its :class:`~bondcontact.fem.result.ConvergenceError` (``errors="raise"``) or takes its
-    place in the list (``errors="return"``), unless ``allow_unconverged``.  ``build`` (default
-    :func:`build_level`), ``solve_on`` (default the half model's solve of an assembled level) and ``model`` let
-    the full pair (:func:`bondcontact.fem.axisymmetric_pair.solve_moduli`) sweep on the same ladder.
+    meshed and assembled once (per material and Lame part: every modulus and Poisson ratio) and solved
+    for every case whose own ladder has not yet been accepted; refinement goes on until every case meets
+    ``rtol`` (or its budget is spent).  Each result is what :func:`solve` gives for that case alone: the same
+    levels, the same arrays, the same operations (tests/test_speed.py).  Only one level is held at a time.
+    A ladder that does not converge raises its :class:`~bondcontact.fem.result.ConvergenceError`
+    (``errors="raise"``) or takes its place in the list (``errors="return"``), unless ``allow_unconverged``.
+    ``build`` (default :func:`build_level`), ``solve_on`` (default the half model's
+    solve of an assembled level) and ``model`` let the full pair
+    (:func:`bondcontact.fem.axisymmetric_pair.solve_moduli`) sweep on the same ladder.
     """
     solve_on = _solve_assembled if solve_on is None else solve_on
-    rtol, cases, started, start = sweep_setup(case, modulus_ratios, rtol, loaded_section, element_order, errors,
-                                              mesh_scale)
+    rtol, cases, started, start = sweep_cases(cases, rtol, loaded_section, element_order, errors, mesh_scale)
+    build = build_level if build is None else build
     holder = LevelCache(max_dofs=0, build=build)  # stores nothing: the level is held here, one at a time
 
     def level_at_many(s: float, active: list) -> dict:

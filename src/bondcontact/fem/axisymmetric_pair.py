@@ -36,7 +36,7 @@ from .mesh2d_pair import mesh_pair_model
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["materials", "dirichlet", "build_level", "solve_assembled", "solve_mesh", "level_of", "solve_level", "solve",
-           "solve_moduli"]
+           "solve_moduli", "solve_cases"]
 
 
 def materials(case: BondedPair) -> dict[str, tuple[float, float]]:
@@ -77,7 +77,8 @@ def _forces(level: AssembledLevel, case_or_moduli, u_i: float, u_j: float):
     """``(force, check_force, x, t_solve)`` of the sections moved by ``u_i`` (up) and ``u_j`` (down)."""
     t0 = time.perf_counter()
     mats = materials(case_or_moduli) if isinstance(case_or_moduli, BondedPair) else case_or_moduli
-    data = level.stiffness.data({name: E for name, (E, _) in mats.items()})
+    data = level.stiffness.data({name: E for name, (E, _) in mats.items()},
+                                {name: nu for name, (_, nu) in mats.items()})
     x = np.zeros(level.stiffness.pattern.n)
     zj, zi = level.loaded_z, level.mid_z
     x[zi], x[zj] = u_i, -u_j
@@ -145,6 +146,14 @@ def solve(case: BondedPair, rtol: float = 1e-3, **options) -> FEResult:
     from .axisymmetric import solve as solve_ladder
 
     return solve_ladder(case, rtol, level=solve_level, model="axisymmetric_pair", **options)
+
+
+def solve_cases(cases, rtol: float = 1e-3, **options) -> list:
+    """:func:`solve` each of ``cases`` (one geometry; any moduli and Poisson ratios) on mesh levels they share,
+    with the half model's sweep (:func:`bondcontact.fem.axisymmetric.solve_cases`)."""
+    from .axisymmetric import solve_cases as sweep
+
+    return sweep(cases, rtol, build=build_level, solve_on=solve_assembled, model="axisymmetric_pair", **options)
 
 
 def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, **options) -> list:

@@ -96,7 +96,7 @@ from .refinement import Budget, conclude, refine
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["FOURIER_LOADS", "CLASSES", "torsion_elasticity", "mode1_elasticity", "element", "strain_operators",
-           "elasticity_matrix", "assemble",
+           "elasticity_matrix", "lame_matrices", "assemble",
            "Constraints", "constraints", "solve_columns", "solve_class", "class_matrix", "lateral_matrix",
            "rigid_body_residual", "lateral_summary", "half_lateral", "solve_mesh", "solve_level", "solve",
            "centre_height"]
@@ -190,6 +190,14 @@ def elasticity_matrix(problem: str, E: float, nu: float) -> np.ndarray:
     D[:3, :3] = lam
     D[np.arange(6), np.arange(6)] += np.array([2.0 * mu] * 3 + [mu] * 3)
     return D
+
+
+def lame_matrices(problem: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(D_lambda, D_mu)`` with :func:`elasticity_matrix` ``= lambda D_lambda + mu D_mu`` (torsion has no lambda
+    part: ``D_lambda = 0``)."""
+    if problem == "torsion":
+        return np.zeros((2, 2)), np.eye(2)
+    return np.pad(np.ones((3, 3)), ((0, 3), (0, 3))), np.diag([2.0, 2.0, 2.0, 1.0, 1.0, 1.0])
 
 
 def assemble(mesh, materials: dict[str, tuple[float, float]], problem: str, element_order: int = 2):

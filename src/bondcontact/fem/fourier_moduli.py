@@ -1,7 +1,7 @@
-r"""Several moduli on one geometry for the Fourier loads (torsion, bending, shear): each mesh level is assembled
-once per material at unit modulus and every modulus is a sum of data arrays on one sparsity pattern
-(:func:`assemble_parts`); :func:`solve_moduli` runs the one refinement loop per modulus on shared levels
-(:func:`bondcontact.fem.refinement.refine_many`).  Split from :mod:`bondcontact.fem.fourier`, whose forms,
+r"""Several cases on one geometry for the Fourier loads (torsion, bending, shear): each mesh level is assembled
+once per material and Lame part, and every choice of moduli and Poisson ratios is a sum of data arrays on one
+sparsity pattern (:func:`assemble_parts`); :func:`solve_cases` runs the one refinement loop per case on shared
+levels (:func:`bondcontact.fem.refinement.refine_many`).  Split from :mod:`bondcontact.fem.fourier`, whose forms,
 constraints and class solves it uses.
 """
 
@@ -11,22 +11,32 @@ import time
 
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
-from .axisymmetric import element_stiffness, intorder, sweep_setup
-from .fourier import (CLASSES, FOURIER_LOADS, centre_height, constraints, elasticity_matrix, element, lateral_summary,
-                      level_info, own_force, strain_operators)
+from .axisymmetric import intorder, lame_parts, spread, sweep_cases
+from .fourier import (
+    CLASSES,
+    FOURIER_LOADS,
+    centre_height,
+    constraints,
+    element,
+    lame_matrices,
+    lateral_summary,
+    level_info,
+    own_force,
+    strain_operators,
+)
 from .linalg import Constrained, Pattern
 from .mesh2d import MeshSizes, mesh_half_model
 from .mesher import check_jacobians
 from .refinement import Budget
 from .result import Level, check_choice
 
-__all__ = ["assemble_parts", "solve_moduli"]
+__all__ = ["assemble_parts", "solve_moduli", "solve_cases"]
 
 
 def assemble_parts(mesh, poissons: dict[str, float], problem: str, element_order: int = 2):
     """:class:`~bondcontact.fem.axisymmetric.Stiffness` of ``problem`` on ``mesh``: one data array per subdomain
-    at unit Young's modulus (``poissons``: subdomain -> Poisson ratio), so ``K(E) = sum_m E_m K_m`` for any
-    moduli (:meth:`~bondcontact.fem.axisymmetric.Stiffness.data`); the integrals of :func:`assemble`."""
+    and Lame part (``poissons``: subdomain -> the default Poisson ratio), so any moduli and Poisson ratios are a
+    sum of data arrays (:meth:`~bondcontact.fem.axisymmetric.Stiffness.data`); the integrals of :func:`assemble`."""
     from skfem import Basis
 
     from .axisymmetric import Stiffness
@@ -39,13 +49,8 @@ def assemble_parts(mesh, poissons: dict[str, float], problem: str, element_order
     basis = Basis(mesh, elem, intorder=q)
     pattern = Pattern(basis.element_dofs, basis.N)
     B, W = strain_operators(kind, basis)
-    parts = {}
-    for name, nu in poissons.items():
-        elements = mesh.subdomains[name]
-        parts[name] = pattern.assemble(element_stiffness(B[elements], W[elements], elasticity_matrix(kind, 1.0, nu)),
-                                       elements)
-        parts[name].setflags(write=False)  # shared by every modulus solved on this level
-    return Stiffness(basis, pattern, parts, least, time.perf_counter() - t0)
+    parts = lame_parts(pattern, B, W, {name: mesh.subdomains[name] for name in poissons}, lame_matrices(kind))
+    return Stiffness(basis, pattern, parts, dict(poissons), least, time.perf_counter() - t0)
 
 
 class _SharedLevel:
@@ -61,7 +66,7 @@ class _SharedLevel:
                                         self.problem, element_order)
         self.loaded_section = loaded_section
         self._classes: dict = {}
-        self._factored: dict = {}  # class -> (Ep, Eb) of its solver's factorisation
+        self._factored: dict = {}  # class -> the Lame coefficients of its solver's factorisation
 
     def _class(self, problem: str):
         if problem not in self._classes:
@@ -73,22 +78,21 @@ class _SharedLevel:
         """:func:`solve_class`'s ``forces`` and ``midplane`` of each of ``problems`` at ``case``'s moduli.
 
         A class whose solver was factorised at other moduli is given the spectral spread between the two:
-        ``K = Ep K_sphere + Eb K_bond`` with both parts positive semi-definite, so the eigenvalues of
-        ``K'^-1 K`` lie between Ep/Ep' and Eb/Eb' (a Rayleigh quotient of two positive sums), and on large
+        ``K = sum_m (lambda_m K_m^lambda + mu_m K_m^mu)`` with every part positive semi-definite, so the
+        eigenvalues of ``K'^-1 K`` lie between the smallest and the largest ratio of the coefficients
+        (:func:`bondcontact.fem.axisymmetric.spread`; at equal Poisson ratios, Ep/Ep' and Eb/Eb'), and on large
         levels :class:`~bondcontact.fem.linalg.Constrained` solves neighbouring moduli by CG on the factors
         it has instead of refactorising."""
-        moduli = (case.Ep, case.Eb)
-        data = self.stiffness.data({"sphere": case.Ep, "bond": case.Eb})
+        moduli, poissons = {"sphere": case.Ep, "bond": case.Eb}, {"sphere": case.poisson, "bond": case.poisson_bond}
+        coefficients = self.stiffness.coefficients(moduli, poissons)
+        data = self.stiffness.data(moduli, poissons)
         out = {}
         for problem in problems:
             c, solver = self._class(problem)
-            spread = None
-            if problem in self._factored:
-                ratios = [a / b for a, b in zip(moduli, self._factored[problem])]
-                spread = max(ratios) / min(ratios)
-            solved = solver.solve_many(data, list(c.motions.values()), spread=spread)
+            bound = spread(coefficients, self._factored[problem]) if problem in self._factored else None
+            solved = solver.solve_many(data, list(c.motions.values()), spread=bound)
             if solver.last == "factorised":
-                self._factored[problem] = moduli
+                self._factored[problem] = coefficients
             forces, midplane = {}, {}
             for j, (_, reaction) in zip(c.motions, solved):
                 for i, m in c.motions.items():
@@ -99,16 +103,24 @@ class _SharedLevel:
         return out
 
 
-def solve_moduli(case: BondedPair, load: str, modulus_ratios, rtol: float = 1e-3, loaded_section: str = "free",
-                 element_order: int = 2, mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
-                 sizes: MeshSizes = MeshSizes(), max_dofs: int = AXISYMMETRIC_MAX_DOFS,
-                 allow_unconverged: bool = False, lateral: bool = True, errors: str = "raise") -> list:
-    """:func:`solve` ``load`` of ``case`` at each Ep/Eb of ``modulus_ratios`` on shared mesh levels.
+def solve_moduli(case: BondedPair, load: str, modulus_ratios, rtol: float = 1e-3, **options) -> list:
+    """:func:`solve_cases` of ``case`` at each Ep/Eb of ``modulus_ratios`` (the rest of ``case`` fixed)."""
+    from dataclasses import replace
 
-    As :func:`bondcontact.fem.axisymmetric.solve_moduli`: one ladder for the geometry
+    return solve_cases([replace(case, modulus_ratio=float(m)) for m in modulus_ratios], load, rtol, **options)
+
+
+def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "free",
+                element_order: int = 2, mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
+                sizes: MeshSizes = MeshSizes(), max_dofs: int = AXISYMMETRIC_MAX_DOFS,
+                allow_unconverged: bool = False, lateral: bool = True, errors: str = "raise") -> list:
+    """:func:`solve` ``load`` of each of ``cases`` (one geometry; any moduli and Poisson ratios) on shared levels.
+
+    As :func:`bondcontact.fem.axisymmetric.solve_cases`: one ladder for the geometry
     (:func:`~bondcontact.fem.refinement.refine_many`), each level meshed and assembled once (per material, at
-    unit modulus) and solved for every modulus not yet accepted, until every modulus meets ``rtol`` or its
-    budget is spent; each modulus's levels, values and estimate are those of :func:`solve` alone (to
+    unit modulus and Lame part: every modulus and Poisson ratio) and solved for every case not yet accepted,
+    until every case meets ``rtol`` or its budget is spent; each case's levels, values and estimate are those of
+    :func:`solve` alone (to
     round-off: the moduli scale the assembled matrices instead of the element matrices; tests/test_fourier.py).
     With ``lateral``, bending and shear complete the lateral matrix on each modulus's finest level, as
     :func:`solve` does.  ``errors``: a ladder that does not converge raises (``"raise"``) or its
@@ -118,8 +130,7 @@ def solve_moduli(case: BondedPair, load: str, modulus_ratios, rtol: float = 1e-3
     from .result import ConvergenceError
 
     check_choice("load", load, FOURIER_LOADS)
-    rtol, cases, started, start = sweep_setup(case, modulus_ratios, rtol, loaded_section, element_order, errors,
-                                              mesh_scale)
+    rtol, cases, started, start = sweep_cases(cases, rtol, loaded_section, element_order, errors, mesh_scale)
     current: dict = {}
     matrices: dict = {}
     other = {"bending": "shear", "shear": "bending"}.get(load)

@@ -24,8 +24,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["Pattern", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes", "solve_constrained",
-           "single_threaded_blas", "peak_rss_mb"]
+__all__ = ["Pattern", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes",
+           "solve_constrained", "single_threaded_blas", "peak_rss_mb"]
 
 #: Systems with fewer unknowns than this are solved directly (SuperLU).
 DIRECT_MAX_DOFS = 5_000
@@ -174,15 +174,15 @@ class Constrained:
     """``K x = 0`` on the free dofs of a symmetric positive definite matrix of ``pattern``, ``x[prescribed]`` given.
 
     The free block's upper triangle is an index array into ``K``'s data, made
-    once per pattern and set of prescribed dofs.  It is factorised as L D L^T
+    once per pattern and set of prescribed dofs.  It is factorised
     by CHOLMOD (Chen, Davis, Hager, Rajamanickam; supernodal L L^T) or QDLDL
     (Stellato, Goulart, Banjac; L D L^T without pivoting, which a positive
     definite matrix does not need), as :data:`FACTORISATION` says: the first
     solve computes the fill-reducing (AMD) ordering and the elimination tree,
     later solves on the same pattern (other moduli on one mesh) refactorise the
-    numbers only, and give bit for bit what a first solve would -- or, given a bound on their spectral spread against the
-    last factorised matrix (:meth:`solve_many`), are solved by CG preconditioned
-    with its factors, which agrees with a factorisation to round-off.  Raises
+    numbers only, and give bit for bit what a first solve would -- or, given a
+    bound on their spectral spread against the last factorised matrix
+    (:meth:`solve_many`), are solved by CG preconditioned with its factors, which agrees with a factorisation to round-off.  Raises
     :class:`SolverError` if the relative residual on the free dofs exceeds ``tol``.
     """
 

@@ -23,7 +23,7 @@ from collections.abc import Callable, Sequence
 from ..case import BondedPair, ParameterError
 
 __all__ = ["LOADS", "UNITS", "MISSING", "Stiffness", "StiffnessMany", "register", "available", "reason_missing",
-           "fe_stiffness", "fe_stiffness_moduli", "normalisation", "lateral_matrix", "LoadUnavailable"]
+           "fe_stiffness", "fe_stiffness_moduli", "fe_stiffness_cases", "normalisation", "lateral_matrix", "LoadUnavailable"]
 
 #: every load of the stiffness set, in the order the atlas and the JSON list them.
 LOADS: tuple[str, ...] = ("normal", "torsion", "bending", "shear", "coupling")
@@ -40,9 +40,10 @@ MISSING: dict[str, str] = {load: "not computed: no finite-element model of this 
 #: ladder stops before rtol
 Stiffness = Callable[[BondedPair, str, float], tuple[float, float]]
 
-#: (case, load, modulus_ratios, rtol) -> per modulus ratio, (stiffness, estimate) or the ConvergenceError of its
-#: ladder: the same values as ``Stiffness`` at each Ep/Eb, computed on mesh levels the moduli share
-StiffnessMany = Callable[[BondedPair, str, Sequence[float], float], list]
+#: (cases, load, rtol) -> per case, (stiffness, estimate) or the ConvergenceError of its ladder: the same values
+#: as ``Stiffness`` of each case, computed on mesh levels the cases share (one geometry; any moduli and Poisson
+#: ratios: bondcontact.fem.axisymmetric.SWEPT_FIELDS)
+StiffnessMany = Callable[[Sequence[BondedPair], str, float], list]
 
 _REGISTRY: dict[str, Stiffness] = {}
 #: load -> (the Stiffness it goes with, StiffnessMany): used only while that Stiffness is the registered one
@@ -56,8 +57,8 @@ class LoadUnavailable(ParameterError):
 def register(load: str, function: Stiffness, many: StiffnessMany | None = None) -> None:
     """Make ``load`` available, computed by ``function(case, load, rtol)``.
 
-    ``many(case, load, modulus_ratios, rtol)``, if given, computes the same for every Ep/Eb of a geometry at
-    once (:func:`fe_stiffness_moduli`); without it, that loops over ``function``.
+    ``many(cases, load, rtol)``, if given, computes the same for several cases of one geometry at once
+    (:func:`fe_stiffness_cases`); without it, that loops over ``function``.
     """
     if load not in LOADS:
         raise ValueError(f"unknown load {load!r}; allowed: {', '.join(LOADS)}")
@@ -98,31 +99,36 @@ def fe_stiffness(case: BondedPair, load: str, rtol: float) -> tuple[float, float
 
 
 def fe_stiffness_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], rtol: float) -> list:
-    """:func:`fe_stiffness` of ``case`` at each Ep/Eb of ``modulus_ratios``: per ratio ``(value, estimate)``, or
-    the :class:`~bondcontact.fem.result.ConvergenceError` of a ladder that stopped before rtol.
+    """:func:`fe_stiffness` of ``case`` at each Ep/Eb of ``modulus_ratios``: :func:`fe_stiffness_cases` of those."""
+    from dataclasses import replace
 
-    Through the load's ``many`` function where one is registered (one geometry's mesh levels shared by its
-    moduli), else one :func:`fe_stiffness` per ratio.  :class:`LoadUnavailable` before any work, as there.
+    return fe_stiffness_cases([replace(case, modulus_ratio=float(m)) for m in modulus_ratios], load, rtol)
+
+
+def fe_stiffness_cases(cases: Sequence[BondedPair], load: str, rtol: float) -> list:
+    """:func:`fe_stiffness` of each of ``cases`` (one geometry: they may differ in their moduli and Poisson
+    ratios only): per case ``(value, estimate)``, or the :class:`~bondcontact.fem.result.ConvergenceError` of
+    a ladder that stopped before rtol.
+
+    Through the load's ``many`` function where one is registered (the geometry's mesh levels shared by every
+    case), else one :func:`fe_stiffness` per case.  :class:`LoadUnavailable` before any work, as there.
     """
     if load not in _REGISTRY:
         raise LoadUnavailable(f"load {load!r}: {reason_missing(load)}; available: {', '.join(available())}")
     function = _REGISTRY[load]
     if load in _MANY and _MANY[load][0] is function:
-        return _MANY[load][1](case, load, modulus_ratios, rtol)
-    return _one_by_one(function, case, load, modulus_ratios, rtol)
+        return _MANY[load][1](list(cases), load, rtol)
+    return _one_by_one(function, cases, load, rtol)
 
 
-def _one_by_one(function: Stiffness, case: BondedPair, load: str, modulus_ratios: Sequence[float],
-                rtol: float) -> list:
-    """``function`` at each Ep/Eb, a ladder's ConvergenceError in place of its value."""
-    from dataclasses import replace
-
+def _one_by_one(function: Stiffness, cases: Sequence[BondedPair], load: str, rtol: float) -> list:
+    """``function`` of each case, a ladder's ConvergenceError in place of its value."""
     from .result import ConvergenceError
 
     out = []
-    for m in modulus_ratios:
+    for case in cases:
         try:
-            out.append(function(replace(case, modulus_ratio=float(m)), load, rtol))
+            out.append(function(case, load, rtol))
         except ConvergenceError as exc:
             out.append(exc)
     return out
@@ -138,17 +144,20 @@ def _checked(case: BondedPair, load: str) -> None:
 
 
 #: the shear solves of the last geometry, whose lateral matrices also give the coupling: (case, rtol) -> FEResult.
-#: Every modulus ratio of the geometry is kept (a few kB each), as the atlas asks for the shear at all of
-#: them before the coupling at all of them (one case at a time for the full pair): keeping only the last
-#: solve redid every shear solve but the last one for the coupling.
+#: Every modulus ratio and Poisson pair of the geometry is kept (a few kB each), as the atlas asks for the
+#: shear at all of them before the coupling at all of them (one case at a time for the full pair): keeping
+#: only the last solve redid every shear solve but the last one for the coupling.
 _LAST_SHEAR: dict = {}
 
 
 def _geometry(case: BondedPair) -> tuple:
-    """``case`` without its modulus ratio: the cases whose shear solves :data:`_LAST_SHEAR` keeps together."""
+    """``case`` without its materials (moduli and Poisson ratios: an atlas job's cases of one geometry): the
+    cases whose shear solves :data:`_LAST_SHEAR` keeps together."""
     from dataclasses import fields
 
-    return tuple(getattr(case, f.name) for f in fields(case) if f.name != "modulus_ratio")
+    from .axisymmetric import SWEPT_FIELDS
+
+    return tuple(getattr(case, f.name) for f in fields(case) if f.name not in SWEPT_FIELDS)
 
 
 def _solve(case: BondedPair, load: str, rtol: float):
@@ -178,28 +187,33 @@ def _fe(case: BondedPair, load: str, rtol: float) -> tuple[float, float]:
     return result.stiffness_normalised, result.estimated_rel_error
 
 
-#: the last shear sweep, whose lateral matrices also give the coupling: (case, moduli, rtol) -> results
+#: the last shear sweep, whose lateral matrices also give the coupling: (cases, rtol, kernel, factorisation) -> results
 _LAST_SHEAR_SWEEP: dict = {}
 
 
-def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], rtol: float) -> list:
+def _solve_cases(cases: Sequence[BondedPair], load: str, rtol: float) -> list | None:
+    """The shared-level sweep of the model ``solve_case(model="auto")`` picks for these cases (one geometry), or
+    None where that model has none (then the cases are solved one by one)."""
     from .models import resolve_model
 
-    chosen, _ = resolve_model("auto", case, load)
-    ratios = tuple(float(m) for m in modulus_ratios)
+    chosen = {resolve_model("auto", c, load)[0] for c in cases}
+    if len(chosen) != 1:
+        return None  # an equal and an unequal pair in one list: each to its own model
+    (chosen,) = chosen
+    cases = tuple(cases)
     if chosen == "axisymmetric_pair":
         if load != "normal":  # the full pair's Fourier modes: no shared-level sweep yet, one case at a time
             return None
-        from .axisymmetric_pair import solve_moduli
+        from .axisymmetric_pair import solve_cases
 
-        return solve_moduli(case, ratios, rtol=rtol, loaded_section="free", errors="return")
+        return solve_cases(cases, rtol=rtol, loaded_section="free", errors="return")
     if chosen != "axisymmetric":
         return None
     if load == "normal":
-        from .axisymmetric import solve_moduli
+        from .axisymmetric import solve_cases
 
-        return solve_moduli(case, ratios, rtol=rtol, loaded_section="free", errors="return")
-    from .fourier_moduli import solve_moduli
+        return solve_cases(cases, rtol=rtol, loaded_section="free", errors="return")
+    from .fourier_moduli import solve_cases
 
     # lateral=False: a sweep's consumers read the load's own value and, for the coupling, the shear class's
     # own moment (:func:`_coupling`), never the other class's entries of the lateral matrix, whose one more
@@ -207,13 +221,13 @@ def _solve_moduli(case: BondedPair, load: str, modulus_ratios: Sequence[float], 
     if load == "shear":
         from . import linalg, mesh2d
 
-        key = (case, ratios, rtol, mesh2d.KERNEL, linalg.FACTORISATION)  # another kernel or solver: solved anew
+        key = (cases, rtol, mesh2d.KERNEL, linalg.FACTORISATION)  # another kernel or solver: solved anew
         if key not in _LAST_SHEAR_SWEEP:
             _LAST_SHEAR_SWEEP.clear()
-            _LAST_SHEAR_SWEEP[key] = solve_moduli(case, "shear", ratios, rtol=rtol, loaded_section="free",
-                                                  errors="return", lateral=False)
+            _LAST_SHEAR_SWEEP[key] = solve_cases(cases, "shear", rtol=rtol, loaded_section="free", errors="return",
+                                                 lateral=False)
         return _LAST_SHEAR_SWEEP[key]
-    return solve_moduli(case, load, ratios, rtol=rtol, loaded_section="free", errors="return", lateral=False)
+    return solve_cases(cases, load, rtol=rtol, loaded_section="free", errors="return", lateral=False)
 
 
 def _coupling(result) -> float:
@@ -224,19 +238,17 @@ def _coupling(result) -> float:
     return 0.5 * result.levels[-1]["info"]["section_forces"]["shear"]["w,t"]
 
 
-def _fe_many(case: BondedPair, load: str, modulus_ratios: Sequence[float], rtol: float) -> list:
-    """:func:`_fe` at every Ep/Eb of ``modulus_ratios``, on mesh levels they share (the half model)."""
-    from dataclasses import replace
-
+def _fe_many(cases: Sequence[BondedPair], load: str, rtol: float) -> list:
+    """:func:`_fe` of each of ``cases`` (one geometry), on mesh levels they share."""
     from .result import ConvergenceError
 
-    _checked(case, load)
-    results = _solve_moduli(case, "shear" if load == "coupling" else load, modulus_ratios, rtol)
+    for case in cases:
+        _checked(case, load)
+    results = _solve_cases(cases, "shear" if load == "coupling" else load, rtol)
     if results is None:
-        return _one_by_one(_fe, case, load, modulus_ratios, rtol)
+        return _one_by_one(_fe, cases, load, rtol)
     out = []
-    for m, result in zip(modulus_ratios, results):
-        c = replace(case, modulus_ratio=float(m))
+    for c, result in zip(cases, results):
         if isinstance(result, ConvergenceError):
             out.append(result)
         elif load == "coupling":

@@ -1,7 +1,7 @@
 # The stiffness atlas (bondcontact.studies.atlas): FE batches over config atlas/, their merge, the FE check
 # points off the grid, the closed-form fit, the evaluator's measured error, the DEM codes' defaults against
 # the atlas, and the figures. Included only when config atlas/build is true (`make atlas`), so `make
-# reproduce` never builds it. One job = one gap, Poisson pair and Rj/Ri: every Rb and every Ep/Eb of it.
+# reproduce` never builds it. One job = one gap and Rj/Ri: every Rb, Ep/Eb and Poisson pair of it.
 # seconds of work each: on a cluster they run in the Snakemake process (the batches are the SLURM jobs)
 # Helpers: workflow/rules/atlas_common.smk.
 

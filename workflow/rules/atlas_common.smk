@@ -8,12 +8,11 @@ ATLAS_JOBS = atlas_grid_jobs(ATLAS_GRID)
 
 
 def atlas_job(wildcards):
-    """The job's parameters (gap, Poisson pair, Rj/Ri) for the key in its file name."""
+    """The job's parameters (gap, Rj/Ri, every Poisson pair) for the key in its file name."""
     job = ATLAS_JOBS[wildcards.atlas_job]
     return {
         "gap_ratio": job.gap_ratio,
-        "poisson": job.poisson,
-        "poisson_bond": job.poisson_bond,
+        "poisson_pairs": [list(pair) for pair in job.poisson_pairs],
         "radius_ratio": job.radius_ratio,
     }
 
@@ -36,4 +35,4 @@ def atlas_outputs():
 
 
 wildcard_constraints:
-    atlas_job=r"gap[0-9.e+-]+_nu[0-9.]+-[0-9.]+_rr[0-9.]+",
+    atlas_job=r"gap[0-9.e+-]+_rr[0-9.]+",

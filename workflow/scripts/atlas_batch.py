@@ -1,4 +1,4 @@
-"""Glue for rule atlas_batch: one gap, Poisson pair and Rj/Ri; every Rb/Rp and Ep/Eb of the grid -> netCDF."""
+"""Glue for rule atlas_batch: one gap and Rj/Ri; every Rb/Rp, Ep/Eb and Poisson pair of the grid -> netCDF."""
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
@@ -11,7 +11,8 @@ p = snakemake.params
 job = Job(**p.job)
 grid = grid_from_config({"rtol": p.rtol, "loads": p.loads, "bond_radius_ratios": p.bond_radius_ratios,
                          "modulus_ratios": p.modulus_ratios, "gap_ratios": [job.gap_ratio], "poisson": [],
-                         "poisson_pairs": [[job.poisson, job.poisson_bond]], "radius_ratios": [job.radius_ratio]})
+                         "poisson_pairs": [list(pair) for pair in job.poisson_pairs],
+                         "radius_ratios": [job.radius_ratio]})
 ds = solve_job(job, grid, log=sys.stderr)
 attach_provenance(ds, config={"scale": SCALE, "rtol": p.rtol, "loads": p.loads,
                               "bond_radius_ratios": p.bond_radius_ratios, "modulus_ratios": p.modulus_ratios,

@@ -10,9 +10,10 @@ until the FE model takes unequal pairs, Rj/Ri = 1 only.  The rest of the grid as
 dataset's attributes (``loads_not_computed``, ``radius_ratios_not_computed``) with the reason, and never
 filled with an invented value.
 
-A job (:func:`solve_job`) is one gap, Poisson pair and size ratio: every bond radius of it, each solved
-for every modulus ratio in turn, so a model that reuses a geometry's mesh and per-material matrices
-across moduli pays once per geometry.  :func:`merge` joins the jobs into the atlas.
+A job (:func:`solve_job`) is one gap and size ratio: every bond radius of it, each solved for every modulus
+ratio and Poisson pair at once, so a model that reuses a geometry's mesh, sparsity pattern and strain
+operators across moduli and Poisson ratios pays for them once per geometry.  :func:`merge` joins the jobs
+into the atlas.
 """
 
 from __future__ import annotations
@@ -62,7 +63,7 @@ def VARIABLE_ATTRS(load: str) -> dict[str, tuple[str, str]]:
 
 #: the timing variable (one per load; named as provenance.VOLATILE_VARIABLES expects)
 WALL_TIME_ATTRS = {"wall_time": ("wall time of each FE solve, all mesh levels, meshing included (in a batch: the "
-                                 "geometry's, shared equally among its moduli)", "s"),
+                                 "geometry's, shared equally among its cases)", "s"),
                    "cpu_time": ("CPU time of each FE solve, as wall_time", "s"),
                    "load": ("load of the FE solve (normal, torsion, bending, shear, coupling)", None)}
 
@@ -79,12 +80,14 @@ def unequal_pairs_supported() -> bool:
 
 @dataclass(frozen=True)
 class Job:
-    """One batch: a gap, a Poisson pair and a size ratio; all bond radii and moduli of the grid."""
+    """One batch: a gap and a size ratio; all bond radii, moduli and Poisson pairs ``(nu_p, nu_b)`` of the grid."""
 
     gap_ratio: float
-    poisson: float
-    poisson_bond: float
+    poisson_pairs: tuple[tuple[float, float], ...]
     radius_ratio: float = 1.0
+
+    def __post_init__(self) -> None:  # from a config or JSON: lists of lists
+        object.__setattr__(self, "poisson_pairs", tuple((float(p), float(b)) for p, b in self.poisson_pairs))
 
 
 @dataclass(frozen=True)
@@ -143,8 +146,8 @@ def grid_from_config(atlas: Mapping) -> AtlasGrid:
 
 
 def job_key(job: Job) -> str:
-    """The job's name in file names: ``gap<g>_nu<p>-<b>_rr<r>``."""
-    return f"gap{job.gap_ratio:g}_nu{job.poisson:g}-{job.poisson_bond:g}_rr{job.radius_ratio:g}"
+    """The job's name in file names: ``gap<g>_rr<r>`` (its Poisson pairs are its parameters: editing them reruns it)."""
+    return f"gap{job.gap_ratio:g}_rr{job.radius_ratio:g}"
 
 
 def jobs(grid: AtlasGrid) -> dict[str, Job]:
@@ -152,16 +155,15 @@ def jobs(grid: AtlasGrid) -> dict[str, Job]:
     out = {}
     for rr in grid.computed_radius_ratios:
         for g in grid.gap_ratios:
-            for p, b in grid.poisson_pairs:
-                job = Job(g, p, b, rr)
-                out[job_key(job)] = job
+            job = Job(g, grid.poisson_pairs, rr)
+            out[job_key(job)] = job
     return out
 
 
-def _case(job: Job, bond_radius_ratio: float, modulus_ratio: float) -> BondedPair:
+def _case(job: Job, bond_radius_ratio: float, modulus_ratio: float, pair: tuple[float, float]) -> BondedPair:
     extra = {"partner_radius_ratio": job.radius_ratio} if job.radius_ratio != 1.0 else {}
     return BondedPair(bond_radius_ratio=bond_radius_ratio, modulus_ratio=modulus_ratio, gap_ratio=job.gap_ratio,
-                      poisson=job.poisson, poisson_bond=job.poisson_bond, **SCALE, **extra)
+                      poisson=pair[0], poisson_bond=pair[1], **SCALE, **extra)
 
 
 def _solve(case: BondedPair, load: str, rtol: float) -> tuple[float, float, float, float, str]:
@@ -180,16 +182,16 @@ def _solve(case: BondedPair, load: str, rtol: float) -> tuple[float, float, floa
         return math.nan, math.nan, math.nan, 0.0, str(exc)
 
 
-def _solve_moduli(job: Job, bond_radius_ratio: float, modulus_ratios: Sequence[float], load: str, rtol: float):
-    """Per modulus ratio (value, estimate, converged, message) of one geometry's FE stiffness, and the
-    ``(wall, cpu)`` seconds of the whole geometry (its moduli share the mesh levels:
-    :func:`bondcontact.fem.loads.fe_stiffness_moduli`)."""
+def _solve_cases(job: Job, bond_radius_ratio: float, modulus_ratios: Sequence[float], load: str, rtol: float):
+    """Per Poisson pair and modulus ratio (pairs outer), (value, estimate, converged, message) of one geometry's
+    FE stiffness, and the ``(wall, cpu)`` seconds of the whole geometry (its cases share the mesh levels:
+    :func:`bondcontact.fem.loads.fe_stiffness_cases`)."""
     started = time.perf_counter(), time.process_time()
+    cases = [_case(job, bond_radius_ratio, m, pair) for pair in job.poisson_pairs for m in modulus_ratios]
     try:
-        results = loads_.fe_stiffness_moduli(_case(job, bond_radius_ratio, modulus_ratios[0]), load,
-                                             modulus_ratios, rtol)
+        results = loads_.fe_stiffness_cases(cases, load, rtol)
     except loads_.LoadUnavailable as exc:
-        return [(math.nan, math.nan, math.nan, str(exc))] * len(modulus_ratios), (0.0, 0.0)
+        return [(math.nan, math.nan, math.nan, str(exc))] * len(cases), (0.0, 0.0)
     rows = []
     for result in results:
         if isinstance(result, ConvergenceError):
@@ -200,32 +202,35 @@ def _solve_moduli(job: Job, bond_radius_ratio: float, modulus_ratios: Sequence[f
 
 
 def solve_job(job: Job, grid: AtlasGrid, log=None) -> xr.Dataset:
-    """Solve one job: every bond radius (outer loop), every computed load, all modulus ratios at once.
+    """Solve one job: every bond radius (outer loop), every computed load, all Poisson pairs and moduli at once.
 
-    The moduli of a geometry and load share one refinement ladder whose levels are meshed and assembled
-    once (:func:`bondcontact.fem.loads.fe_stiffness_moduli`); each modulus's value is that of its own
-    ladder.  ``wall_time`` and ``cpu_time`` are the geometry's, shared equally among its moduli.
+    The cases of a geometry and load share one refinement ladder whose levels are meshed and assembled
+    once (:func:`bondcontact.fem.loads.fe_stiffness_cases`); each case's value is that of its own
+    ladder.  ``wall_time`` and ``cpu_time`` are the geometry's, shared equally among its cases.
     """
-    lam, mr = grid.bond_radius_ratios, grid.modulus_ratios
-    shape = (1, len(lam), len(mr), 1, 1)
+    lam, mr, pairs = grid.bond_radius_ratios, grid.modulus_ratios, job.poisson_pairs
+    shape = (1, len(lam), len(mr), 1, len(pairs))
     loads = grid.computed_loads
     out = {load: np.full((5,) + shape, np.nan) for load in loads}
     failures, refused = [], {}
+    n = len(mr) * len(pairs)
     for i, x in enumerate(lam):
         for load in loads:  # the coupling right after the shear: it reads the shear sweep's lateral matrices
-            rows, (wall, cpu) = _solve_moduli(job, x, mr, load, grid.rtol)
-            for j, (m, (value, err, ok, why)) in enumerate(zip(mr, rows)):
-                out[load][:, 0, i, j, 0, 0] = value, err, ok, wall / len(mr), cpu / len(mr)
+            rows, (wall, cpu) = _solve_cases(job, x, mr, load, grid.rtol)
+            for k, (value, err, ok, why) in enumerate(rows):
+                q, j = divmod(k, len(mr))
+                out[load][:, 0, i, j, 0, q] = value, err, ok, wall / n, cpu / n
                 if why and ok == 0.0:
                     failures.append(why)
                 elif why:
                     refused.setdefault(load, why)
                 if log is not None:
-                    print(f"{load} Rb/Rp={x:g} Ep/Eb={m:g} {job_key(job)}: {value:.6g} (est. {err:.2g})"
-                          f"{' NOT CONVERGED' if why and ok == 0.0 else ''}", file=log, flush=True)
+                    print(f"{load} Rb/Rp={x:g} Ep/Eb={mr[j]:g} nu={pairs[q][0]:g}/{pairs[q][1]:g} {job_key(job)}: "
+                          f"{value:.6g} (est. {err:.2g}){' NOT CONVERGED' if why and ok == 0.0 else ''}", file=log,
+                          flush=True)
             if log is not None:
-                print(f"{load} Rb/Rp={x:g} {job_key(job)}: {len(mr)} moduli in {cpu:.2f} CPU-s ({wall:.2f} s wall)",
-                      file=log, flush=True)
+                print(f"{load} Rb/Rp={x:g} {job_key(job)}: {len(mr)} moduli x {len(pairs)} Poisson pairs in "
+                      f"{cpu:.2f} CPU-s ({wall:.2f} s wall)", file=log, flush=True)
     data = {}
     for load in loads:
         s = SYMBOLS[load]
@@ -237,8 +242,9 @@ def solve_job(job: Job, grid: AtlasGrid, log=None) -> xr.Dataset:
         data,
         coords={"load": list(loads), "radius_ratio": [job.radius_ratio],
                 "bond_radius_ratio": list(lam), "modulus_ratio": list(mr),
-                "gap_ratio": [job.gap_ratio], "poisson_pair": [0],
-                "poisson": ("poisson_pair", [job.poisson]), "poisson_bond": ("poisson_pair", [job.poisson_bond])},
+                "gap_ratio": [job.gap_ratio], "poisson_pair": np.arange(len(pairs)),
+                "poisson": ("poisson_pair", [p for p, _ in pairs]),
+                "poisson_bond": ("poisson_pair", [b for _, b in pairs])},
         attrs={"title": f"FE stiffness of one atlas job ({job_key(job)})", "failures": "\n".join(failures),
                "not_computed": "\n".join(refused.values()), "job": job_key(job)},
     )
@@ -254,16 +260,17 @@ def _with_cf_attrs(ds: xr.Dataset, loads: Sequence[str]) -> xr.Dataset:
     return ds
 
 
-def _pair_index(grid: AtlasGrid, ds: xr.Dataset) -> int:
-    pair = (float(ds.poisson.values[0]), float(ds.poisson_bond.values[0]))
-    return grid.poisson_pairs.index(pair)
+def _pair_indices(grid: AtlasGrid, ds: xr.Dataset) -> list[int]:
+    """The grid's index of each Poisson pair of a batch."""
+    pairs = zip(ds.poisson.values.tolist(), ds.poisson_bond.values.tolist())
+    return [grid.poisson_pairs.index((float(p), float(b))) for p, b in pairs]
 
 
 def merge(batches: Sequence[xr.Dataset], grid: AtlasGrid) -> xr.Dataset:
     """Join the jobs into the atlas, with CF attributes and what was not computed (and why)."""
     parts = []
     for ds in batches:
-        parts.append(ds.assign_coords(poisson_pair=[_pair_index(grid, ds)]))
+        parts.append(ds.assign_coords(poisson_pair=_pair_indices(grid, ds)))
     atlas = xr.combine_by_coords([p.drop_vars(["poisson", "poisson_bond"]) for p in parts],
                                  combine_attrs="drop")
     pairs = np.array(grid.poisson_pairs)
@@ -330,10 +337,11 @@ def solve_points(points: Sequence[Mapping], grid: AtlasGrid, log=None) -> xr.Dat
     out = {load: np.full((5, len(points)), np.nan) for load in loads}
     failures = []
     for i, p in enumerate(points):
-        job = Job(p["gap_ratio"], p["poisson"], p["poisson_bond"], p["radius_ratio"])
+        pair = (p["poisson"], p["poisson_bond"])
+        job = Job(p["gap_ratio"], (pair,), p["radius_ratio"])
         for load in loads:  # the coupling right after the shear: it reads that solve's lateral matrix
             cpu = time.process_time()
-            value, err, ok, wall, why = _solve(_case(job, p["bond_radius_ratio"], p["modulus_ratio"]), load,
+            value, err, ok, wall, why = _solve(_case(job, p["bond_radius_ratio"], p["modulus_ratio"], pair), load,
                                                grid.rtol)
             out[load][:, i] = value, err, ok, wall, time.process_time() - cpu
             if why:

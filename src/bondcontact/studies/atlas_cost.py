@@ -24,7 +24,8 @@ def cost_rows(benchmarks: Sequence[Mapping], batches: Sequence[xr.Dataset], grid
     per_gap: dict[float, list[float]] = {}
     rows = []
     for bench, ds in zip(benchmarks, batches):
-        n = int(np.prod([ds.sizes[d] for d in ("bond_radius_ratio", "modulus_ratio")])) * len(grid.computed_loads)
+        n = int(np.prod([ds.sizes[d] for d in ("bond_radius_ratio", "modulus_ratio", "poisson_pair")]))
+        n *= len(grid.computed_loads)
         g = float(ds.gap_ratio.values[0])
         per_gap.setdefault(g, []).append(float(bench["cpu_time"]) / n)
         rows.append({"grid": "this run", "job": ds.attrs.get("job", ""), "gap_ratio": g, "cases": n,

@@ -8,7 +8,7 @@ the same bit for bit; a Fourier load's agree to round-off (its sweep scales asse
 load, CPU-s per case of both (from the batches' own ``cpu_time``) and their ratio.
 
     .venv/bin/python benchmarks/bench_atlas_pairs.py [--bond-radius-ratios 0.045,0.27,0.82] [--gap-ratio 0.0173]
-        [--pairs 0.1/0.1,0.25/0.25,0.4/0.4] [--loads normal,torsion,bending,shear,coupling]
+        [--pairs 0.1/0.1,0.25/0.25,0.4/0.4] [--loads normal,torsion,bending,shear,coupling] [--radius-ratio 1]
 """
 
 import argparse
@@ -28,24 +28,26 @@ def main() -> None:
     ap.add_argument("--gap-ratio", type=float, default=0.0173)
     ap.add_argument("--pairs", default="0.1/0.1,0.25/0.25,0.4/0.4")
     ap.add_argument("--loads", default="normal,torsion,bending,shear,coupling")
+    ap.add_argument("--radius-ratio", type=float, default=1.0, help="Rj/Ri (1: the half model; else the full pair)")
     args = ap.parse_args()
     pairs = tuple(tuple(float(x) for x in p.split("/")) for p in args.pairs.split(","))
     lam = tuple(float(x) for x in args.bond_radius_ratios.split(","))
     loads = tuple(args.loads.split(","))
     grid = AtlasGrid(bond_radius_ratios=lam, modulus_ratios=MODULI, gap_ratios=(args.gap_ratio,),
-                     poisson_pairs=pairs, radius_ratios=(1.0,), loads=loads, rtol=1e-3)
+                     poisson_pairs=pairs, radius_ratios=(args.radius_ratio,), loads=loads, rtol=1e-3)
     solve_job(Job(args.gap_ratio, ((0.25, 0.25),)), AtlasGrid(lam[:1], (1.0,), (args.gap_ratio,), ((0.25, 0.25),),
                                                                (1.0,), ("bending",), 1e-3))  # start-up
     ax.LEVELS.clear()
     t = time.process_time()
-    apart = [solve_job(Job(args.gap_ratio, (pair,)), grid) for pair in pairs]
+    apart = [solve_job(Job(args.gap_ratio, (pair,), args.radius_ratio), grid) for pair in pairs]
     t_apart = time.process_time() - t
     ax.LEVELS.clear()
     t = time.process_time()
-    together = solve_job(Job(args.gap_ratio, pairs), grid)
+    together = solve_job(Job(args.gap_ratio, pairs, args.radius_ratio), grid)
     t_together = time.process_time() - t
     n = len(lam) * len(MODULI) * len(pairs)
-    print(f"Rb/Rp {args.bond_radius_ratios}, Lc/Rp {args.gap_ratio:g}, nine Ep/Eb, Poisson pairs {args.pairs} "
+    print(f"Rj/Ri {args.radius_ratio:g}, Rb/Rp {args.bond_radius_ratios}, Lc/Rp {args.gap_ratio:g}, nine Ep/Eb, "
+          f"Poisson pairs {args.pairs} "
           f"({n} cases per load); CPU-s per case, apart -> together")
     symbols = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
     for load in loads:

@@ -167,10 +167,10 @@ def test_load_registry_sweep_is_the_per_case_path_and_the_coupling_reuses_the_sh
 
 
 def test_the_full_pairs_coupling_reuses_every_shear_solve_of_its_geometry(monkeypatch):
-    # The full pair (Rj/Ri = 2) has no shared-level sweep: the atlas asks for the shear at every Ep/Eb of a
-    # geometry, then for the coupling at every one. The coupling must be read from those shear solves (one
-    # solve_case per modulus in all, none for the coupling), and be what that solve's lateral matrix says,
-    # exactly: it is the same FEResult. A new geometry starts afresh.
+    # Case by case (loads.fe_stiffness, as the atlas's check points ask: the shear at every Ep/Eb of a
+    # geometry, then the coupling at every one), the full pair's (Rj/Ri = 2) coupling must be read from those
+    # shear solves (one solve_case per modulus in all, none for the coupling), and be what that solve's lateral
+    # matrix says, exactly: it is the same FEResult. A new geometry starts afresh.
     from dataclasses import replace
 
     from bondcontact.fem import loads, models
@@ -180,8 +180,8 @@ def test_the_full_pairs_coupling_reuses_every_shear_solve_of_its_geometry(monkey
     monkeypatch.setattr(models, "solve_case", lambda case, **kw: solved.append(case) or solve_case(case, **kw))
     monkeypatch.setattr(loads, "_LAST_SHEAR", {})
     case, ratios = BondedPair(0.3, 1.0, gap_ratio=0.07, partner_radius_ratio=2.0), [0.5, 4.0]
-    shear = loads.fe_stiffness_moduli(case, "shear", ratios, 1e-2)
-    coupling = loads.fe_stiffness_moduli(case, "coupling", ratios, 1e-2)
+    shear = [loads.fe_stiffness(replace(case, modulus_ratio=m), "shear", 1e-2) for m in ratios]
+    coupling = [loads.fe_stiffness(replace(case, modulus_ratio=m), "coupling", 1e-2) for m in ratios]
     assert [c.modulus_ratio for c in solved] == ratios
     for ratio, (value, err) in zip(ratios, coupling):
         c = replace(case, modulus_ratio=ratio)
@@ -239,14 +239,17 @@ def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypat
     assert level._class("shear")[1].last == "factorised"
 
 
-@pytest.mark.parametrize("model,load", [("half", "normal"), ("half", "bending"), ("pair", "normal")])
+@pytest.mark.parametrize("model,load", [("half", "normal"), ("half", "bending"), ("pair", "normal"),
+                                        ("pair", "torsion"), ("pair", "bending"), ("pair", "shear"),
+                                        ("pair", "coupling")])
 def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load):
     # An atlas job solves every Poisson pair and modulus of a geometry on shared levels (fem.loads.
     # fe_stiffness_cases): one mesh, pattern and strain operators per level, the element matrices assembled
     # at each Poisson ratio. Each case must get what it gets alone, bit for bit: the same levels, the same
     # arrays, the same operations (the parts at a Poisson ratio are those a mesh of that ratio alone gets) --
     # for the normal load; a Fourier load's single solve scales the element matrices by the moduli and its sweep
-    # the assembled ones, so there the two agree to round-off (1e-9, as for its sweep over moduli above).
+    # the assembled ones (the full pair's also condenses where the sweep factorises), so there the two agree to
+    # round-off (1e-9, as for its sweep over moduli above). The coupling has no estimate (NaN).
     from dataclasses import replace
 
     from bondcontact.fem import loads
@@ -260,9 +263,9 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
     alone = [loads.fe_stiffness(c, load, 1e-2) for c in cases]
     if load == "normal":
         assert swept == alone
-    else:
+    else:  # the full pair's Fourier sweep: Cholesky on assembled parts against condensation (measured <= 7e-12)
         assert [v for v, _ in swept] == pytest.approx([v for v, _ in alone], rel=1e-9)
-        assert [e for _, e in swept] == pytest.approx([e for _, e in alone], rel=1e-6)
+        assert [e for _, e in swept] == pytest.approx([e for _, e in alone], rel=1e-6, nan_ok=True)
     assert len({value for value, _ in swept}) == len(cases)  # the Poisson ratios and moduli did reach the solves
 
 

@@ -74,7 +74,8 @@ from .mesh2d_pair import mesh_pair_model
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "section_forces", "relative_motion",
-           "stiffness_of", "lateral_summary", "pair_lateral", "solve_mesh", "solve_level", "solve"]
+           "stiffness_of", "lateral_summary", "pair_lateral", "solve_mesh", "solve_level", "solve", "solve_cases",
+           "coupling_of"]
 
 #: The problems on the full pair: torsion (mode 0), rigid sections (mode 1, the lateral matrix) and
 #: frictionless sections in bending (mode 1, U_z prescribed).
@@ -263,3 +264,80 @@ def solve(case: BondedPair, load: str, rtol: float = 1e-3, max_dofs: int = 2 * A
 
     return solve_ladder(case, load, rtol, max_dofs=max_dofs, level=solve_level, model="axisymmetric_pair",
                         lateral_of=pair_lateral, **options)
+
+
+class _SharedLevel:
+    """One full-pair mesh level of ``load`` for a geometry: the mesh, its stiffness per material and Lame part
+    (:func:`bondcontact.fem.fourier_moduli.assemble_parts`), the load's problem's constraints and one Cholesky
+    solver (symbolic part made once, the numbers refactorised per case)."""
+
+    def __init__(self, case: BondedPair, load: str, mesh_scale: float, element_order: int, loaded_section: str,
+                 sizes: MeshSizes):
+        from .fourier_moduli import assemble_parts
+        from .linalg import Constrained
+
+        grade = load == "shear" or (load == "bending" and loaded_section == "clamped")  # as solve_level
+        self.am = mesh_pair_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=grade)
+        self.problem = problem_of(load, loaded_section)
+        self.stiffness = assemble_parts(self.am.mesh, {name: nu for name, (_, nu) in materials(case).items()},
+                                        "torsion" if load == "torsion" else "bending", element_order)
+        self.constraints = constraints(self.stiffness.basis, self.problem)
+        self.solver = Constrained(self.stiffness.pattern, self.constraints.D)
+
+    def forces(self, case: BondedPair) -> np.ndarray:
+        """:func:`section_forces` of the problem at ``case``'s moduli and Poisson ratios."""
+        mats = materials(case)
+        data = self.stiffness.data({n: E for n, (E, _) in mats.items()}, {n: nu for n, (_, nu) in mats.items()})
+        names = MOTIONS[self.problem]
+        solved = self.solver.solve_many(data, [self.constraints.motions[n] for n in names])
+        return np.array([[self.constraints.motions[m] @ reaction for _, reaction in solved] for m in names])
+
+
+def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "free", element_order: int = 2,
+                mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
+                sizes: MeshSizes = MeshSizes(), max_dofs: int = 2 * AXISYMMETRIC_MAX_DOFS,
+                allow_unconverged: bool = False, errors: str = "raise") -> list:
+    """:func:`solve` ``load`` of each of ``cases`` (one geometry; any moduli and Poisson ratios) on shared levels.
+
+    As :func:`bondcontact.fem.fourier_moduli.solve_cases` for the half model: one ladder for the geometry, each
+    level meshed and assembled once (per material and Lame part) and solved for every case not yet accepted;
+    each case's levels, values and estimate are those of :func:`solve` alone, to round-off (the sweep's
+    Cholesky and assembled parts against the single solve's condensation and element matrices;
+    tests/test_fourier_pair.py).  No lateral matrix: the coupling of a shear sweep is :func:`coupling_of` its
+    finest level.  ``errors`` as there.
+    """
+    from .axisymmetric import sweep_cases
+    from .refinement import Budget, conclude_many, refine_many
+
+    check_choice("load", load, FOURIER_LOADS)
+    rtol, cases, started, start = sweep_cases(cases, rtol, loaded_section, element_order, errors, mesh_scale)
+    z_i, z_j = centres(cases[0])
+
+    def level_at_many(s: float, active: list) -> dict:
+        level = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
+        t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
+        out = {}
+        for n, k in enumerate(active):
+            t1 = time.perf_counter()
+            G = level.forces(cases[k])
+            value, check_value = stiffness_of(load, level.problem, G @ relative_motion(load, level.problem),
+                                              z_j - z_i)
+            out[k] = Level(mesh_scale=s, element_order=element_order, ndofs=int(level.stiffness.pattern.n),
+                           value=value, check_value=check_value, min_scaled_jacobian=level.am.min_scaled_jacobian,
+                           t_mesh_s=0.0 if n else t_mesh, t_assemble_s=0.0 if n else t_assemble,
+                           t_solve_s=time.perf_counter() - t1,
+                           info={"section_forces": {level.problem: G.tolist()}, **level.am.counts,
+                                 "reused": n > 0})
+        return out
+
+    refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))
+    return conclude_many(refs, cases, errors, lambda c: f"{c.label()}, load={load}", model="axisymmetric_pair",
+                         loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,
+                         load=load)
+
+
+def coupling_of(result) -> float:
+    """The coupling (N) of a full-pair shear result from its finest level's rigid-section forces: ``M_i`` of
+    the relative translation, :func:`lateral_summary`'s ``coupling`` (the same forces, the same operations)."""
+    G = np.array(result.levels[-1]["info"]["section_forces"]["lateral"])
+    return float((G @ relative_motion("shear", "lateral"))[1])

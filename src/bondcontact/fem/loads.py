@@ -201,19 +201,22 @@ def _solve_cases(cases: Sequence[BondedPair], load: str, rtol: float) -> list | 
         return None  # an equal and an unequal pair in one list: each to its own model
     (chosen,) = chosen
     cases = tuple(cases)
-    if chosen == "axisymmetric_pair":
-        if load != "normal":  # the full pair's Fourier modes: no shared-level sweep yet, one case at a time
-            return None
-        from .axisymmetric_pair import solve_cases
-
-        return solve_cases(cases, rtol=rtol, loaded_section="free", errors="return")
-    if chosen != "axisymmetric":
+    if chosen not in ("axisymmetric", "axisymmetric_pair"):
         return None
     if load == "normal":
-        from .axisymmetric import solve_cases
+        if chosen == "axisymmetric_pair":
+            from .axisymmetric_pair import solve_cases
+        else:
+            from .axisymmetric import solve_cases
 
         return solve_cases(cases, rtol=rtol, loaded_section="free", errors="return")
-    from .fourier_moduli import solve_cases
+    if chosen == "axisymmetric_pair":
+        from .fourier_pair import solve_cases as pair_cases
+
+        def solve_cases(cases, load, lateral, **options):  # the full pair's sweep has no lateral matrix to skip
+            return pair_cases(cases, load, **options)
+    else:
+        from .fourier_moduli import solve_cases
 
     # lateral=False: a sweep's consumers read the load's own value and, for the coupling, the shear class's
     # own moment (:func:`_coupling`), never the other class's entries of the lateral matrix, whose one more
@@ -224,17 +227,21 @@ def _solve_cases(cases: Sequence[BondedPair], load: str, rtol: float) -> list | 
         key = (cases, rtol, mesh2d.KERNEL, linalg.FACTORISATION)  # another kernel or solver: solved anew
         if key not in _LAST_SHEAR_SWEEP:
             _LAST_SHEAR_SWEEP.clear()
-            _LAST_SHEAR_SWEEP[key] = solve_cases(cases, "shear", rtol=rtol, loaded_section="free", errors="return",
-                                                 lateral=False)
+            _LAST_SHEAR_SWEEP[key] = solve_cases(cases, "shear", rtol=rtol, loaded_section="free",
+                                                 errors="return", lateral=False)
         return _LAST_SHEAR_SWEEP[key]
     return solve_cases(cases, load, rtol=rtol, loaded_section="free", errors="return", lateral=False)
 
 
 def _coupling(result) -> float:
-    """The coupling (N) of a shear result from its finest level's shear-class forces: the moment conjugate to
-    the rotation ``w`` per unit translation ``t``, halved as every load's value is (per relative motion) --
-    the ``coupling`` of :func:`bondcontact.fem.lateral.lateral_summary`, ``S[1, 0] / 2``, which needs no
-    bending-class solve."""
+    """The coupling (N) of a shear result from its finest level's forces.  The half model: the shear class's
+    moment conjugate to the rotation ``w`` per unit translation ``t``, halved as every load's value is (per
+    relative motion) -- the ``coupling`` of :func:`bondcontact.fem.lateral.lateral_summary`, ``S[1, 0] / 2``,
+    which needs no bending-class solve.  The full pair: :func:`bondcontact.fem.fourier_pair.coupling_of`."""
+    if result.model == "axisymmetric_pair":
+        from .fourier_pair import coupling_of
+
+        return coupling_of(result)
     return 0.5 * result.levels[-1]["info"]["section_forces"]["shear"]["w,t"]
 
 

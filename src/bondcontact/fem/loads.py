@@ -23,7 +23,8 @@ from collections.abc import Callable, Sequence
 from ..case import BondedPair, ParameterError
 
 __all__ = ["LOADS", "UNITS", "MISSING", "Stiffness", "StiffnessMany", "register", "available", "reason_missing",
-           "fe_stiffness", "fe_stiffness_moduli", "fe_stiffness_cases", "normalisation", "lateral_matrix", "LoadUnavailable"]
+           "fe_stiffness", "fe_stiffness_moduli", "fe_stiffness_cases", "normalisation", "lateral_matrix",
+           "LoadUnavailable"]
 
 #: every load of the stiffness set, in the order the atlas and the JSON list them.
 LOADS: tuple[str, ...] = ("normal", "torsion", "bending", "shear", "coupling")

@@ -33,8 +33,8 @@ from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["axisymmetric_elasticity", "elasticity_matrix", "strain_operators", "element_stiffness", "Stiffness",
-           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "assemble_matrix", "element", "dirichlet", "solve_mesh", "LevelCache",
-           "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_setup", "sweep_cases",
+           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "assemble_matrix", "element", "dirichlet",
+           "solve_mesh", "LevelCache", "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_cases",
            "SWEPT_FIELDS", "MAX_DOFS", "intorder"]
 
 
@@ -421,15 +421,6 @@ def sweep_cases(cases, rtol: float, loaded_section: str, element_order: int, err
             raise ValueError(f"the cases of a sweep share their geometry: they differ in {f.name}")
     started = time.perf_counter(), time.process_time()
     return rtol, cases, started, MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
-
-
-def sweep_setup(case: BondedPair, modulus_ratios, rtol: float, loaded_section: str, element_order: int,
-                errors: str, mesh_scale: float | None):
-    """:func:`sweep_cases` of ``case`` at each Ep/Eb of ``modulus_ratios`` (the rest of ``case`` fixed)."""
-    from dataclasses import replace
-
-    return sweep_cases([replace(case, modulus_ratio=float(m)) for m in modulus_ratios], rtol, loaded_section,
-                       element_order, errors, mesh_scale)
 
 
 def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, loaded_section: str = "free",

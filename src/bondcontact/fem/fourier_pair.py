@@ -296,20 +296,22 @@ class _SharedLevel:
 def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "free", element_order: int = 2,
                 mesh_scale: float | None = None, ratio: float = 0.5, max_levels: int = 7,
                 sizes: MeshSizes = MeshSizes(), max_dofs: int = 2 * AXISYMMETRIC_MAX_DOFS,
-                allow_unconverged: bool = False, errors: str = "raise") -> list:
+                allow_unconverged: bool = False, errors: str = "raise", lateral: bool = False) -> list:
     """:func:`solve` ``load`` of each of ``cases`` (one geometry; any moduli and Poisson ratios) on shared levels.
 
     As :func:`bondcontact.fem.fourier_moduli.solve_cases` for the half model: one ladder for the geometry, each
     level meshed and assembled once (per material and Lame part) and solved for every case not yet accepted;
     each case's levels, values and estimate are those of :func:`solve` alone, to round-off (the sweep's
     Cholesky and assembled parts against the single solve's condensation and element matrices;
-    tests/test_fourier_pair.py).  No lateral matrix: the coupling of a shear sweep is :func:`coupling_of` its
-    finest level.  ``errors`` as there.
+    tests/test_speed.py).  No lateral matrix (``lateral=True`` is refused): the coupling of a shear sweep is
+    :func:`coupling_of` its finest level.  ``errors`` as there.
     """
     from .axisymmetric import sweep_cases
     from .refinement import Budget, conclude_many, refine_many
 
     check_choice("load", load, FOURIER_LOADS)
+    if lateral:
+        raise ValueError("the full pair's sweep does not complete the lateral matrix: solve a case for it")
     rtol, cases, started, start = sweep_cases(cases, rtol, loaded_section, element_order, errors, mesh_scale)
     z_i, z_j = centres(cases[0])
 

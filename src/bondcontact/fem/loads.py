@@ -188,7 +188,7 @@ def _fe(case: BondedPair, load: str, rtol: float) -> tuple[float, float]:
     return result.stiffness_normalised, result.estimated_rel_error
 
 
-#: the last shear sweep, whose lateral matrices also give the coupling: (cases, rtol, kernel, factorisation) -> results
+#: the last shear sweep, whose finest levels also give the coupling: (cases, rtol, kernel, factorisation) -> results
 _LAST_SHEAR_SWEEP: dict = {}
 
 
@@ -212,10 +212,7 @@ def _solve_cases(cases: Sequence[BondedPair], load: str, rtol: float) -> list | 
 
         return solve_cases(cases, rtol=rtol, loaded_section="free", errors="return")
     if chosen == "axisymmetric_pair":
-        from .fourier_pair import solve_cases as pair_cases
-
-        def solve_cases(cases, load, lateral, **options):  # the full pair's sweep has no lateral matrix to skip
-            return pair_cases(cases, load, **options)
+        from .fourier_pair import solve_cases
     else:
         from .fourier_moduli import solve_cases
 

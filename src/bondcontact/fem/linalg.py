@@ -46,15 +46,15 @@ def _factorisation() -> str:
 
 #: The sparse Cholesky of :class:`Constrained`: ``"cholmod"``, CHOLMOD's supernodal L L^T (SuiteSparse, through
 #: cvxopt: the optional extra ``fast``; GPL-3), or ``"qdldl"``, QDLDL's up-looking L D L^T (Apache-2.0), which
-#: every install has.  Both are direct and agree to round-off; CHOLMOD's numeric factorisation was 4-9 times
-#: faster on the Fourier loads' levels of 46k-712k unknowns (0.093 against 0.375 s, 0.53 against 4.7 s, 7.1
-#: against 54 s; benchmarks/bench_factorisation.py), QDLDL's solves have no dense kernels.
+#: every install has.  Both are direct and agree to round-off; CHOLMOD's refactorisation was 3.4-7.7 times
+#: faster on bending levels of 46k-712k unknowns (0.105 against 0.357 s, 0.66 against 4.34 s, 7.1 against
+#: 54 s; benchmarks/bench_factorisation.py).
 FACTORISATION = _factorisation()
 #: ...on systems of at least this many unknowns; smaller ones take QDLDL, which is as fast or faster there
 #: (refactorisations at 2.4k, 3.6k and 8.3k unknowns: x0.9, x1.1 and x1.3 for CHOLMOD; 0.0019 s at 2.4k)
 CHOLMOD_MIN_DOFS = 5_000
-#: With QDLDL, :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix whose
-#: spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16, 8-19 CG steps
+#: With QDLDL, :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix
+#: whose spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16, 8-19 CG steps
 #: measured; at 10, 11 steps at 99k unknowns took 1.35 s against 1.56 s for a refactorisation)...
 PCG_MAX_SPREAD = 4.0
 #: ...and which has at least this many unknowns per right-hand side (each right-hand side is one CG run,
@@ -62,8 +62,9 @@ PCG_MAX_SPREAD = 4.0
 #: 2.0 s refactorised, at 42k two (shear, 15-19 steps each) made a shear sweep at Lc/Rp 0.001 slower (0.97 ->
 #: 1.35 CPU-s per case with PCG_MIN_DOFS 40k); a refactorisation is 17 times a CG step at 99k, 58 times at 194k...
 PCG_MIN_DOFS = 80_000
-#: ...or, with CHOLMOD, this many, whose refactorisation costs only 10-15 solves (0.53 s against 0.047 s at
-#: 180k unknowns), about what CG's 8-19 steps cost
+#: ...or, with CHOLMOD, this many: its refactorisation costs about 14 of its solves (0.66 s against 0.049 s at
+#: 179k unknowns, bench_factorisation.py), no more than CG's 8-19 steps (each a solve and a product), so CG is
+#: kept off the levels the models reach (an estimate from those timings; CG on CHOLMOD's factors was not timed)
 PCG_MIN_DOFS_CHOLMOD = 1_000_000
 #: ...to this relative residual on the free dofs, about a direct solve's own (1e-14 measured at 99k-194k
 #: unknowns): the section forces then agree with a refactorisation's within 6e-12 relative at Rb/Rp 0.27

@@ -183,7 +183,8 @@ class Constrained:
     later solves on the same pattern (other moduli on one mesh) refactorise the
     numbers only, and give bit for bit what a first solve would -- or, given a
     bound on their spectral spread against the last factorised matrix
-    (:meth:`solve_many`), are solved by CG preconditioned with its factors, which agrees with a factorisation to round-off.  Raises
+    (:meth:`solve_many`), are solved by CG preconditioned with its factors,
+    which agrees with a factorisation to round-off.  Raises
     :class:`SolverError` if the relative residual on the free dofs exceeds ``tol``.
     """
 

@@ -35,7 +35,7 @@ from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choi
 __all__ = ["axisymmetric_elasticity", "elasticity_matrix", "strain_operators", "element_stiffness", "Stiffness",
            "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "assemble_matrix", "element", "dirichlet",
            "solve_mesh", "LevelCache", "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_cases",
-           "SWEPT_FIELDS", "MAX_DOFS", "intorder"]
+           "geometry", "SWEPT_FIELDS", "MAX_DOFS", "intorder"]
 
 
 def axisymmetric_elasticity(E: float, nu: float):
@@ -259,11 +259,12 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_
 
 
 class LevelCache:
-    """Assembled mesh levels of this process, by CAD kernel, geometry, Poisson ratios, mesh scale, order, section
+    """Assembled mesh levels of this process, by CAD kernel, factorisation, geometry, mesh scale, order, section
     and sizes.
 
-    A level does not depend on the moduli or the overlap, so a sweep over
-    Ep/Eb on one geometry meshes and assembles each level once; every case
+    A level does not depend on the moduli, the Poisson ratios (it is assembled
+    per Lame part) or the overlap, so a sweep over them on one geometry meshes
+    and assembles each level once; every case
     then runs the one refinement loop on the cached levels and gets exactly
     what it would get alone (the same arrays, the same operations).  At most
     ``max_dofs`` dofs are kept (about 2 kB per dof: 0.4 GB at the default), least recently used first out.
@@ -281,10 +282,9 @@ class LevelCache:
         from . import linalg, mesh2d
 
         # the CAD kernel makes another mesh, and a level holds its solver: a level cached under one kernel or
-        # factorisation is not another's
-        return (mesh2d.KERNEL, linalg.FACTORISATION, case.bond_radius_ratio, case.gap_ratio, case.particle_radius,
-                case.poisson, case.poisson_bond, case.partner_radius_ratio, case.partner_poisson, float(mesh_scale),
-                element_order, loaded_section, sizes)
+        # factorisation is not another's; the materials are not in the key (every solve on a level passes its own)
+        return (mesh2d.KERNEL, linalg.FACTORISATION, geometry(case), float(mesh_scale), element_order, loaded_section,
+                sizes)
 
     def get(self, case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes):
         """``(level, reused)``: the assembled level, and whether it came from the cache."""
@@ -402,6 +402,13 @@ SWEPT_FIELDS = ("particle_modulus", "modulus_ratio", "partner_modulus_ratio", "p
                 "partner_poisson", "overlap_ratio")
 
 
+def geometry(case: BondedPair) -> tuple:
+    """``case``'s fields but :data:`SWEPT_FIELDS`: what its mesh levels depend on."""
+    from dataclasses import fields
+
+    return tuple(getattr(case, f.name) for f in fields(case) if f.name not in SWEPT_FIELDS)
+
+
 def sweep_cases(cases, rtol: float, loaded_section: str, element_order: int, errors: str, mesh_scale: float | None):
     """What every sweep on one geometry checks and starts from (:func:`solve_cases`,
     :func:`bondcontact.fem.fourier_moduli.solve_cases`): ``(rtol, cases, started, start)``, ``started`` the
@@ -416,9 +423,10 @@ def sweep_cases(cases, rtol: float, loaded_section: str, element_order: int, err
     cases = list(cases)
     if not cases:
         raise ValueError("a sweep needs at least one case")
-    for f in fields(cases[0]):
-        if f.name not in SWEPT_FIELDS and any(getattr(c, f.name) != getattr(cases[0], f.name) for c in cases):
-            raise ValueError(f"the cases of a sweep share their geometry: they differ in {f.name}")
+    if any(geometry(c) != geometry(cases[0]) for c in cases):
+        names = [f.name for f in fields(cases[0]) if f.name not in SWEPT_FIELDS]
+        differ = [n for n in names if any(getattr(c, n) != getattr(cases[0], n) for c in cases)]
+        raise ValueError(f"the cases of a sweep share their geometry: they differ in {', '.join(differ)}")
     started = time.perf_counter(), time.process_time()
     return rtol, cases, started, MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
 

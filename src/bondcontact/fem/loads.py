@@ -154,11 +154,9 @@ _LAST_SHEAR: dict = {}
 def _geometry(case: BondedPair) -> tuple:
     """``case`` without its materials (moduli and Poisson ratios: an atlas job's cases of one geometry): the
     cases whose shear solves :data:`_LAST_SHEAR` keeps together."""
-    from dataclasses import fields
+    from .axisymmetric import geometry
 
-    from .axisymmetric import SWEPT_FIELDS
-
-    return tuple(getattr(case, f.name) for f in fields(case) if f.name not in SWEPT_FIELDS)
+    return geometry(case)
 
 
 def _solve(case: BondedPair, load: str, rtol: float):

@@ -15,7 +15,7 @@ import pytest
 from bondcontact.case import BondedPair, ParameterError
 from bondcontact.fem import axisymmetric as half
 from bondcontact.fem import axisymmetric_pair as full
-from bondcontact.fem import mesh2d_pair, solid3d
+from bondcontact.fem import mesh2d_pair, reduced, solid3d
 from bondcontact.fem.mesh2d import mesh_half_model
 from bondcontact.fem.models import resolve_model, solve_case
 from bondcontact.fem.refinement import estimate
@@ -160,9 +160,11 @@ def test_a_pair_the_meshes_cannot_take_is_refused_before_any_mesh(monkeypatch, p
         BondedPair(1.5, 2.0, partner_radius_ratio=2.0)
 
 
-def test_a_pair_moduli_sweep_equals_single_solves():
+def test_a_pair_moduli_sweep_equals_single_solves(monkeypatch):
     # The full pair's sweep over Ep/Eb meshes and assembles each level once and solves every modulus on it
     # with the single solve's operations, so each result is the single solve's bit for bit (no tolerance).
+    # Without the reduced basis of the large levels (tests/test_reduced.py checks that one within its bound).
+    monkeypatch.setattr(reduced, "ENABLED", False)
     ratios = [0.5, 2.0, 5.0]
     swept = full.solve_moduli(UNEQUAL, ratios, rtol=1e-2)
     assert [lv["info"]["reused"] for lv in swept[1].levels] == [True] * len(swept[1].levels)

@@ -29,6 +29,7 @@ from ..case import BondedPair, check
 from .linalg import Constrained, Pattern
 from .mesh2d import MAX_MESH_SCALE, AxisymmetricMesh, MeshSizes, mesh_half_model
 from .mesher import check_jacobians, intorder
+from .reduced import case_coefficients, for_sweep, order, reduced_info
 from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
@@ -212,13 +213,16 @@ def assemble_matrix(mesh, materials: dict[str, tuple[float, float]], element_ord
 
 
 def _solve(stiffness: Stiffness, constrained: Constrained, moduli: dict[str, float], u: float, loaded_z, mid_z,
-           poissons: dict[str, float] | None = None):
-    """Solve one load on an assembled mesh: ``(force, midplane_force, x, t_solve)``."""
+           poissons: dict[str, float] | None = None, reduced=None):
+    """Solve one load on an assembled mesh: ``(force, midplane_force, x, t_solve)`` (by ``reduced``, a
+    :class:`~bondcontact.fem.reduced.ReducedBasis` of the level, if given)."""
     t0 = time.perf_counter()
-    data = stiffness.data(moduli, poissons)
     x = np.zeros(stiffness.pattern.n)
     x[loaded_z] = -u
-    x, reaction = constrained.solve(data, x)
+    if reduced is not None:
+        x, reaction = reduced.solve_many(stiffness.coefficients(moduli, poissons), [x])[0]
+    else:
+        x, reaction = constrained.solve(stiffness.data(moduli, poissons), x)
     return -float(np.sum(reaction[loaded_z])), float(np.sum(reaction[mid_z])), x, time.perf_counter() - t0
 
 
@@ -248,6 +252,7 @@ class AssembledLevel:
     constrained: Constrained
     loaded_z: np.ndarray
     mid_z: np.ndarray
+    reduced: object = None  # a sweep's ReducedBasis on this level (bondcontact.fem.reduced), if it uses one
 
 
 def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> AssembledLevel:
@@ -346,11 +351,12 @@ def _solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh
     am, stiffness = level.mesh, level.stiffness
     force, midplane_force, x, t_sol = _solve(stiffness, level.constrained, {"sphere": case.Ep, "bond": case.Eb},
                                              case.u, level.loaded_z, level.mid_z,
-                                             {"sphere": case.poisson, "bond": case.poisson_bond})
+                                             {"sphere": case.poisson, "bond": case.poisson_bond}, level.reduced)
     out = Level(mesh_scale=mesh_scale, element_order=element_order, ndofs=int(stiffness.pattern.n), value=force,
                 check_value=midplane_force, min_scaled_jacobian=am.min_scaled_jacobian,
                 t_mesh_s=0.0 if reused else am.meshing_time_s,
-                t_assemble_s=0.0 if reused else stiffness.t_assemble_s, t_solve_s=t_sol, info={"reused": reused})
+                t_assemble_s=0.0 if reused else stiffness.t_assemble_s, t_solve_s=t_sol,
+                info={"reused": reused, **reduced_info(level.reduced)})
     return out, x
 
 
@@ -454,8 +460,11 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
     One refinement ladder for the geometry (:func:`~bondcontact.fem.refinement.refine_many`): each level is
     meshed and assembled once (per material and Lame part: every modulus and Poisson ratio) and solved
     for every case whose own ladder has not yet been accepted; refinement goes on until every case meets
-    ``rtol`` (or its budget is spent).  Each result is what :func:`solve` gives for that case alone: the same
-    levels, the same arrays, the same operations (tests/test_speed.py).  Only one level is held at a time.
+    ``rtol`` (or its budget is spent).  On levels of fewer than :data:`~bondcontact.fem.reduced.REDUCED_MIN_NNZ`
+    nonzeros each result is what :func:`solve` gives for that case alone: the same levels, the same arrays, the
+    same operations (tests/test_speed.py); on larger ones the cases are solved in a certified reduced basis
+    (:mod:`bondcontact.fem.reduced`: within ``rtol/100`` of the level's value, the bound added to the
+    estimate; tests/test_reduced.py), unless ``BONDCONTACT_REDUCED_BASIS=off``.  Only one level is held at a time.
     A ladder that does not converge raises its :class:`~bondcontact.fem.result.ConvergenceError`
     (``errors="raise"``) or takes its place in the list (``errors="return"``), unless ``allow_unconverged``.
     ``build`` (default :func:`build_level`), ``solve_on`` (default the half model's
@@ -469,6 +478,10 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
 
     def level_at_many(s: float, active: list) -> dict:
         level, _ = holder.get(cases[active[0]], s, element_order, loaded_section, sizes)
+        level.reduced = for_sweep(level.constrained, level.stiffness.pattern, level.stiffness.parts, LAME_MATRICES,
+                                  len(active), rtol)
+        if level.reduced is not None:
+            active = [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
         return {k: solve_on(level, n > 0, cases[k], s, element_order)[0] for n, k in enumerate(active)}
 
     refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))

@@ -33,6 +33,7 @@ from .axisymmetric import AssembledLevel, assemble
 from .linalg import Constrained
 from .mesh2d import AxisymmetricMesh, MeshSizes
 from .mesh2d_pair import mesh_pair_model
+from .reduced import reduced_info
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["materials", "dirichlet", "build_level", "solve_assembled", "solve_mesh", "level_of", "solve_level", "solve",
@@ -77,12 +78,14 @@ def _forces(level: AssembledLevel, case_or_moduli, u_i: float, u_j: float):
     """``(force, check_force, x, t_solve)`` of the sections moved by ``u_i`` (up) and ``u_j`` (down)."""
     t0 = time.perf_counter()
     mats = materials(case_or_moduli) if isinstance(case_or_moduli, BondedPair) else case_or_moduli
-    data = level.stiffness.data({name: E for name, (E, _) in mats.items()},
-                                {name: nu for name, (_, nu) in mats.items()})
+    moduli, poissons = {name: E for name, (E, _) in mats.items()}, {name: nu for name, (_, nu) in mats.items()}
     x = np.zeros(level.stiffness.pattern.n)
     zj, zi = level.loaded_z, level.mid_z
     x[zi], x[zj] = u_i, -u_j
-    x, reaction = level.constrained.solve(data, x)
+    if level.reduced is not None:
+        x, reaction = level.reduced.solve_many(level.stiffness.coefficients(moduli, poissons), [x])[0]
+    else:
+        x, reaction = level.constrained.solve(level.stiffness.data(moduli, poissons), x)
     return -float(np.sum(reaction[zj])), float(np.sum(reaction[zi])), x, time.perf_counter() - t0
 
 
@@ -94,7 +97,7 @@ def solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh_
                 value=force, check_value=check_force, min_scaled_jacobian=am.min_scaled_jacobian,
                 t_mesh_s=0.0 if reused else am.meshing_time_s,
                 t_assemble_s=0.0 if reused else level.stiffness.t_assemble_s, t_solve_s=t_sol,
-                info={**am.counts, "reused": reused})
+                info={**am.counts, "reused": reused, **reduced_info(level.reduced)})
     return out, x
 
 
@@ -160,7 +163,8 @@ def solve_moduli(case: BondedPair, modulus_ratios, rtol: float = 1e-3, **options
     """:func:`solve` at each Ep/Eb of ``modulus_ratios`` on mesh levels they share: each level of the full pair
     is meshed and assembled once (:func:`build_level`) and solved for every modulus still refining, with the
     half model's sweep (:func:`bondcontact.fem.axisymmetric.solve_moduli`, the same options); each result is
-    what :func:`solve` gives alone, bit for bit (tests/test_pair.py)."""
+    what :func:`solve` gives alone, bit for bit (tests/test_pair.py), except on the levels the sweep solves in a
+    certified reduced basis (:mod:`bondcontact.fem.reduced`)."""
     from .axisymmetric import solve_moduli as sweep
 
     return sweep(case, modulus_ratios, rtol, build=build_level, solve_on=solve_assembled, model="axisymmetric_pair",

@@ -27,6 +27,7 @@ from .fourier import (
 from .linalg import Constrained, Pattern
 from .mesh2d import MeshSizes, mesh_half_model
 from .mesher import check_jacobians
+from .reduced import REDUCED_KEYS, case_coefficients, for_sweep, order, reduced_info
 from .refinement import Budget
 from .result import Level, check_choice
 
@@ -65,14 +66,23 @@ class _SharedLevel:
         self.stiffness = assemble_parts(self.am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond},
                                         self.problem, element_order)
         self.loaded_section = loaded_section
+        self.sweep: tuple[int, float] | None = None  # (cases, rtol) of a sweep that may solve in a reduced basis
         self._classes: dict = {}
         self._factored: dict = {}  # class -> the Lame coefficients of its solver's factorisation
 
     def _class(self, problem: str):
         if problem not in self._classes:
             c = constraints(self.stiffness.basis, problem, self.loaded_section)
-            self._classes[problem] = (c, Constrained(self.stiffness.pattern, c.D))
+            solver = Constrained(self.stiffness.pattern, c.D)
+            reduced = None if self.sweep is None else for_sweep(
+                solver, self.stiffness.pattern, self.stiffness.parts,
+                lame_matrices("torsion" if problem == "torsion" else "mode1"), *self.sweep)
+            self._classes[problem] = (c, solver, reduced)
         return self._classes[problem]
+
+    def reduced(self, problem: str):
+        """The reduced basis of ``problem``'s class on this level (None if it is solved case by case)."""
+        return self._class(problem)[2]
 
     def solve(self, case: BondedPair, problems) -> dict:
         """:func:`solve_class`'s ``forces`` and ``midplane`` of each of ``problems`` at ``case``'s moduli.
@@ -85,21 +95,25 @@ class _SharedLevel:
         it has instead of refactorising."""
         moduli, poissons = {"sphere": case.Ep, "bond": case.Eb}, {"sphere": case.poisson, "bond": case.poisson_bond}
         coefficients = self.stiffness.coefficients(moduli, poissons)
-        data = self.stiffness.data(moduli, poissons)
+        data = None if self.sweep is not None else self.stiffness.data(moduli, poissons)
         out = {}
         for problem in problems:
-            c, solver = self._class(problem)
-            bound = spread(coefficients, self._factored[problem]) if problem in self._factored else None
-            solved = solver.solve_many(data, list(c.motions.values()), spread=bound)
-            if solver.last == "factorised":
-                self._factored[problem] = coefficients
+            c, solver, reduced = self._class(problem)
+            if reduced is not None:
+                solved = reduced.solve_many(coefficients, list(c.motions.values()))
+            else:
+                bound = spread(coefficients, self._factored[problem]) if problem in self._factored else None
+                data = self.stiffness.data(moduli, poissons) if data is None else data
+                solved = solver.solve_many(data, list(c.motions.values()), spread=bound)
+                if solver.last == "factorised":
+                    self._factored[problem] = coefficients
             forces, midplane = {}, {}
             for j, (_, reaction) in zip(c.motions, solved):
                 for i, m in c.motions.items():
                     forces[(i, j)] = float(m @ reaction)
                 for i, m in c.midplane.items():
                     midplane[(i, j)] = float(m @ reaction)
-            out[problem] = {"forces": forces, "midplane": midplane}
+            out[problem] = {"forces": forces, "midplane": midplane, **reduced_info(reduced)}
         return out
 
 
@@ -120,8 +134,9 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
     (:func:`~bondcontact.fem.refinement.refine_many`), each level meshed and assembled once (per material, at
     unit modulus and Lame part: every modulus and Poisson ratio) and solved for every case not yet accepted,
     until every case meets ``rtol`` or its budget is spent; each case's levels, values and estimate are those of
-    :func:`solve` alone (to
-    round-off: the moduli scale the assembled matrices instead of the element matrices; tests/test_fourier.py).
+    :func:`solve` alone (to round-off: the moduli scale the assembled matrices instead of the element matrices;
+    tests/test_fourier.py), except on levels large enough for the certified reduced basis of
+    :mod:`bondcontact.fem.reduced` (within ``rtol/100``, the bound added to the estimate).
     With ``lateral``, bending and shear complete the lateral matrix on each modulus's finest level, as
     :func:`solve` does.  ``errors``: a ladder that does not converge raises (``"raise"``) or its
     :class:`~bondcontact.fem.result.ConvergenceError` takes its place in the list (``"return"``).
@@ -137,8 +152,11 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
 
     def level_at_many(s: float, active: list) -> dict:
         level = current["level"] = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
+        level.sweep = (len(active), rtol)
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}
+        if level.reduced(load) is not None:
+            active = [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
         for n, k in enumerate(active):
             t1 = time.perf_counter()
             solved = level.solve(cases[k], (load,))  # the class of each load is named after it
@@ -147,7 +165,8 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
                            value=value, check_value=check_value, min_scaled_jacobian=level.am.min_scaled_jacobian,
                            t_mesh_s=0.0 if n else t_mesh, t_assemble_s=0.0 if n else t_assemble,
                            t_solve_s=time.perf_counter() - t1,
-                           info={"section_forces": level_info(solved), "reused": n > 0})
+                           info={"section_forces": level_info(solved), "reused": n > 0,
+                                 **{key: solved[load][key] for key in REDUCED_KEYS if key in solved[load]}})
         return out
 
     def finish(k, ref) -> None:

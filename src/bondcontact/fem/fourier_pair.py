@@ -67,10 +67,11 @@ import numpy as np
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
-from .fourier import FOURIER_LOADS, Constraints, assemble, solve_columns
+from .fourier import FOURIER_LOADS, Constraints, assemble, lame_matrices, solve_columns
 from .lateral import record, rigid_body_residual
 from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
+from .reduced import case_coefficients, for_sweep, order, reduced_info
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "section_forces", "relative_motion",
@@ -283,13 +284,18 @@ class _SharedLevel:
                                         "torsion" if load == "torsion" else "bending", element_order)
         self.constraints = constraints(self.stiffness.basis, self.problem)
         self.solver = Constrained(self.stiffness.pattern, self.constraints.D)
+        self.reduced = None  # a sweep's ReducedBasis (bondcontact.fem.reduced), set by solve_cases
 
     def forces(self, case: BondedPair) -> np.ndarray:
         """:func:`section_forces` of the problem at ``case``'s moduli and Poisson ratios."""
         mats = materials(case)
-        data = self.stiffness.data({n: E for n, (E, _) in mats.items()}, {n: nu for n, (_, nu) in mats.items()})
+        moduli, poissons = {n: E for n, (E, _) in mats.items()}, {n: nu for n, (_, nu) in mats.items()}
         names = MOTIONS[self.problem]
-        solved = self.solver.solve_many(data, [self.constraints.motions[n] for n in names])
+        motions = [self.constraints.motions[n] for n in names]
+        if self.reduced is not None:
+            solved = self.reduced.solve_many(self.stiffness.coefficients(moduli, poissons), motions)
+        else:
+            solved = self.solver.solve_many(self.stiffness.data(moduli, poissons), motions)
         return np.array([[self.constraints.motions[m] @ reaction for _, reaction in solved] for m in names])
 
 
@@ -303,8 +309,10 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
     level meshed and assembled once (per material and Lame part) and solved for every case not yet accepted;
     each case's levels, values and estimate are those of :func:`solve` alone, to round-off (the sweep's
     Cholesky and assembled parts against the single solve's condensation and element matrices;
-    tests/test_speed.py).  No lateral matrix (``lateral=True`` is refused): the coupling of a shear sweep is
-    :func:`coupling_of` its finest level.  ``errors`` as there.
+    tests/test_speed.py), except on levels large enough for the certified reduced basis of
+    :mod:`bondcontact.fem.reduced` (within ``rtol/100``, the bound added to the estimate).  No lateral matrix
+    (``lateral=True`` is refused): the coupling of a shear sweep is :func:`coupling_of` its finest level.
+    ``errors`` as there.
     """
     from .axisymmetric import sweep_cases
     from .refinement import Budget, conclude_many, refine_many
@@ -317,6 +325,10 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
 
     def level_at_many(s: float, active: list) -> dict:
         level = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
+        level.reduced = for_sweep(level.solver, level.stiffness.pattern, level.stiffness.parts,
+                                  lame_matrices("torsion" if load == "torsion" else "mode1"), len(active), rtol)
+        if level.reduced is not None:
+            active = [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}
         for n, k in enumerate(active):
@@ -329,7 +341,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
                            t_mesh_s=0.0 if n else t_mesh, t_assemble_s=0.0 if n else t_assemble,
                            t_solve_s=time.perf_counter() - t1,
                            info={"section_forces": {level.problem: G.tolist()}, **level.am.counts,
-                                 "reused": n > 0})
+                                 "reused": n > 0, **reduced_info(level.reduced)})
         return out
 
     refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))

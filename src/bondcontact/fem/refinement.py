@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .result import LOADS, STIFFNESS_UNITS, ConvergenceError, FEResult, Level, check_choice, stiffness_scale
 
@@ -195,6 +195,14 @@ def refine(level_at: Callable[[float], Level], start: float, ratio: float, rtol:
     return Refinement(levels, est, converged, "" if converged else limit, rtol)
 
 
+def with_reduced(est: Estimate, levels: Sequence[Level]) -> Estimate:
+    """``est`` with the largest certified reduced-basis error of the three levels it rests on added to its
+    ``rel_error`` (a sweep's level solved in a reduced basis, :mod:`bondcontact.fem.reduced`, records the
+    bound as ``info["reduced_bound"]``: its value is the level's to within that, relative)."""
+    bound = max((float(lv.info.get("reduced_bound", 0.0)) for lv in levels[-3:]), default=0.0)
+    return replace(est, rel_error=est.rel_error + bound) if bound > 0.0 else est
+
+
 def refine_many(level_at_many: Callable[[float, list], dict], keys: Sequence, start: float, ratio: float,
                 rtol: float, budget: Budget = Budget(), min_levels: int = 3, safety: float = SAFETY_FACTOR,
                 finish: Callable[[object, Refinement], None] | None = None) -> dict:
@@ -242,7 +250,8 @@ def refine_many(level_at_many: Callable[[float, list], dict], keys: Sequence, st
         active = []
         for k in going:
             levels[k].append(solved[k])
-            est[k] = estimate([lv.mesh_scale for lv in levels[k]], [lv.value for lv in levels[k]], safety)
+            est[k] = with_reduced(estimate([lv.mesh_scale for lv in levels[k]], [lv.value for lv in levels[k]],
+                                           safety), levels[k])
             if len(levels[k]) >= min_levels and est[k].accepts(rtol):
                 stop(k)
             else:

@@ -128,3 +128,18 @@ def test_the_order_starts_spread_then_walks_to_neighbours():
     cases = [replace(CASE, modulus_ratio=m) for m in (0.01, 0.1, 1.0, 10.0, 100.0)]
     seq = reduced.order([reduced.case_coefficients(c) for c in cases], seeds=3)
     assert seq[0] == 2 and set(seq[1:3]) == {0, 4} and sorted(seq) == list(range(5))
+
+
+def test_the_shear_memo_does_not_serve_one_switch_setting_to_the_other(monkeypatch):
+    # the registry keeps the last shear sweep (the coupling reads it); its values depend on the switch, so
+    # a sweep asked with the basis off after one with it on is solved anew, not served from the memo
+    from bondcontact.fem import loads
+
+    cases = [replace(CASE, modulus_ratio=m) for m in (0.5, 2.0)]
+    calls = []
+    real = fourier_moduli.solve_cases
+    monkeypatch.setattr(fourier_moduli, "solve_cases", lambda *a, **k: calls.append(1) or real(*a, **k))
+    for enabled in (True, False, False):
+        monkeypatch.setattr(reduced, "ENABLED", enabled)
+        loads.fe_stiffness_cases(cases, "shear", 1e-2)
+    assert len(calls) == 2

@@ -272,7 +272,9 @@ class LevelCache:
     and assembles each level once; every case
     then runs the one refinement loop on the cached levels and gets exactly
     what it would get alone (the same arrays, the same operations).  At most
-    ``max_dofs`` dofs are kept (about 2 kB per dof: 0.4 GB at the default), least recently used first out.
+    ``max_dofs`` dofs are kept, least recently used first out: about 3 kB per dof with the Lame parts and a
+    CHOLMOD factor (the process's resident memory grew by 3.1 and 3.3 kB per dof for normal-load levels of
+    31k and 120k dofs, their arrays 0.9 kB), so 0.6-0.7 GB at the default.
     """
 
     def __init__(self, max_dofs: int = 200_000, build=None):

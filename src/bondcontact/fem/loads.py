@@ -218,9 +218,10 @@ def _solve_cases(cases: Sequence[BondedPair], load: str, rtol: float) -> list | 
     # own moment (:func:`_coupling`), never the other class's entries of the lateral matrix, whose one more
     # factorisation on each modulus's finest level was a third of a bending sweep (benchmarks/bench_atlas_batch.py)
     if load == "shear":
-        from . import linalg, mesh2d
+        from . import linalg, mesh2d, reduced
 
-        key = (cases, rtol, mesh2d.KERNEL, linalg.FACTORISATION)  # another kernel or solver: solved anew
+        # another kernel, factorisation or reduced-basis switch: solved anew
+        key = (cases, rtol, mesh2d.KERNEL, linalg.FACTORISATION, reduced.ENABLED)
         if key not in _LAST_SHEAR_SWEEP:
             _LAST_SHEAR_SWEEP.clear()
             _LAST_SHEAR_SWEEP[key] = solve_cases(cases, "shear", rtol=rtol, loaded_section="free",

@@ -127,9 +127,11 @@ def provenance(config: Mapping, command: str | None = None, repo: str | Path | N
     attrs.update({f"version_{name.replace('-', '_')}": version for name, version in package_versions().items()})
     import os
 
-    # the one environment variable that changes how numbers are computed (the sparse factorisation; round-off)
-    if os.environ.get("BONDCONTACT_FACTORISATION"):
-        attrs["environment_BONDCONTACT_FACTORISATION"] = os.environ["BONDCONTACT_FACTORISATION"]
+    # the environment variables that change how numbers are computed: the sparse factorisation (round-off) and
+    # the sweeps' reduced basis (within rtol/100, bondcontact.fem.reduced)
+    for name in ("BONDCONTACT_FACTORISATION", "BONDCONTACT_REDUCED_BASIS"):
+        if os.environ.get(name):
+            attrs[f"environment_{name}"] = os.environ[name]
     return attrs
 
 

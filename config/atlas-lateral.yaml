@@ -2,18 +2,19 @@
 # (src/bondcontact/surrogate/data/stiffness_atlas_lateral.nc) and the lateral closed forms' fit: an overlay on
 # config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-lateral.yaml
-# 6 x 5 x 3 x 3 = 270 cases per load and 12 check points. Smaller than the normal load's
-# (config/atlas-moderate.yaml) because bending costs ~10x the other loads (stiff bonds at small Rb/Rp need
-# 300k-dof levels); nu = nu_b = 0.1, 0.25, 0.4.
+# 9 x 9 x 5 x 3 = 1215 cases per load and 24 check points: the default grid's nine Ep/Eb, every other
+# Rb/Rp of it, five log-spaced gaps 0.001-0.3 (its seven's ends and middle), nu = nu_b = 0.1, 0.25, 0.4. Smaller than
+# the normal load's (config/atlas-normal.yaml) because bending costs ~5x the normal load (stiff bonds at
+# small Rb/Rp need 200k-dof levels).
 atlas:
   build: true
   rtol: 1.0e-3
   loads: [torsion, bending, shear, coupling]
-  bond_radius_ratios: [0.02, 0.07, 0.2, 0.45, 0.75, 1.0]
-  modulus_ratios: [0.01, 0.1, 1.0, 10.0, 100.0]
-  gap_ratios: [0.001, 0.0173, 0.3]
+  bond_radius_ratios: [0.02, 0.045, 0.09, 0.16, 0.27, 0.45, 0.7, 0.92, 1.0]
+  modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 1.0, 3.16, 10.0, 31.6, 100.0]
+  gap_ratios: [0.001, 0.00416, 0.0173, 0.0721, 0.3]
   poisson: [0.1, 0.25, 0.4]
   poisson_pairs: []
   radius_ratios: [1]
-  check_points: 12
+  check_points: 24
   check_seed: 14

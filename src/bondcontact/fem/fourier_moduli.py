@@ -66,7 +66,9 @@ class _SharedLevel:
         self.stiffness = assemble_parts(self.am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond},
                                         self.problem, element_order)
         self.loaded_section = loaded_section
-        self.sweep: tuple[int, float] | None = None  # (cases, rtol) of a sweep that may solve in a reduced basis
+        # (load, cases, rtol) of a sweep whose load's class may solve in a reduced basis (its bound goes into that
+        # load's estimates; the other class, which completes a lateral matrix, is factorised case by case)
+        self.sweep: tuple[str, int, float] | None = None
         self._classes: dict = {}
         self._factored: dict = {}  # class -> the Lame coefficients of its solver's factorisation
 
@@ -74,9 +76,9 @@ class _SharedLevel:
         if problem not in self._classes:
             c = constraints(self.stiffness.basis, problem, self.loaded_section)
             solver = Constrained(self.stiffness.pattern, c.D)
-            reduced = None if self.sweep is None else for_sweep(
+            reduced = None if self.sweep is None or self.sweep[0] != problem else for_sweep(
                 solver, self.stiffness.pattern, self.stiffness.parts,
-                lame_matrices("torsion" if problem == "torsion" else "mode1"), *self.sweep)
+                lame_matrices("torsion" if problem == "torsion" else "mode1"), *self.sweep[1:])
             self._classes[problem] = (c, solver, reduced)
         return self._classes[problem]
 
@@ -152,7 +154,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
 
     def level_at_many(s: float, active: list) -> dict:
         level = current["level"] = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
-        level.sweep = (len(active), rtol)
+        level.sweep = (load, len(active), rtol)  # the class of each load is named after it
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}
         if level.reduced(load) is not None:

@@ -129,6 +129,40 @@ def test_evaluator_interpolates_a_smooth_residual_between_nodes():
     assert np.max(np.abs(ev(lam, mr, g, nu) / exact - 1)) < 0.01
 
 
+def test_evaluator_follows_unequal_poisson_ratios_from_the_atlas_pairs():
+    # Pairs with nu_b != nu_p (the default grid's four) fix three terms of the residual's change with
+    # Delta = nu_b - nu_p at each node; a residual of exactly that form (smooth coefficients) is then followed
+    # at off-grid unequal pairs to spline accuracy, where the mean's residual alone misses it by ~Delta terms.
+    lam = np.array([0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0])
+    mr = np.array([0.01, 0.1, 1.0, 10.0, 100.0])
+    gap = np.array([0.001, 0.01, 0.1, 0.3])
+    pairs = [(0.1, 0.1), (0.25, 0.25), (0.4, 0.4), (0.2, 0.3), (0.3, 0.2), (0.25, 0.4), (0.25, 0.1)]
+
+    def res(lam, mr, g, nu, nub):
+        d, m = nub - nu, 0.5 * (nu + nub)
+        a = 0.3 + 0.1 * np.log(lam) / 4
+        return 0.05 * np.sin(np.log(lam)) + 0.02 * np.log(g) + m + a * d + 0.5 * d**2 + 0.8 * d * (m - 0.25)
+
+    grids = np.meshgrid(lam, mr, gap, indexing="ij")
+    k = np.stack([cf.kn(*grids, nu, nub, params=PARAMS) * np.exp(res(*grids, nu, nub)) for nu, nub in pairs],
+                 axis=-1)
+    dims = ("radius_ratio", "bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair")
+    ds = xr.Dataset({"kn": (dims, k[None]), "kn_estimated_rel_error": (dims, np.full((1,) + k.shape, 1e-4))},
+                    coords={"radius_ratio": [1.0], "bond_radius_ratio": lam, "modulus_ratio": mr, "gap_ratio": gap,
+                            "poisson_pair": np.arange(len(pairs)), "poisson": ("poisson_pair", [p[0] for p in pairs]),
+                            "poisson_bond": ("poisson_pair", [p[1] for p in pairs])},
+                    attrs={"rtol": 1e-3, "loads_computed": "normal"})
+    rng = np.random.default_rng(3)
+    n = 200
+    q = (np.exp(rng.uniform(np.log(a), np.log(b), n)) for a, b in ((0.02, 1), (0.01, 100), (0.001, 0.3)))
+    lam_q, mr_q, g_q = q
+    nu, nub = rng.uniform(0.15, 0.35, n), rng.uniform(0.15, 0.35, n)
+    exact = cf.kn(lam_q, mr_q, g_q, nu, nub, params=PARAMS) * np.exp(res(lam_q, mr_q, g_q, nu, nub))
+    with_pairs = np.abs(Atlas(ds, params=PARAMS)(lam_q, mr_q, g_q, nu, nub) / exact - 1)
+    mean_only = np.abs(Atlas(ds.isel(poisson_pair=[0, 1, 2]), params=PARAMS)(lam_q, mr_q, g_q, nu, nub) / exact - 1)
+    assert with_pairs.max() < 0.01 and with_pairs.max() < 0.2 * mean_only.max()
+
+
 @pytest.mark.parametrize("name, value, domain", [
     ("bond_radius_ratio", 0.01, "[0.02, 1]"), ("modulus_ratio", 200.0, "[0.01, 100]"),
     ("gap_ratio", 1e-4, "[0.001, 0.3]"), ("poisson", 0.45, "[0.1, 0.4]")])

@@ -169,15 +169,44 @@ def evaluator_errors(atlas_path, check: xr.Dataset | None, atlas: xr.Dataset, pa
         if name not in sets or not len(sets[name][1]):
             continue
         p, v = sets[name]
+        label = {"fit": "nodes_even", "held_out_nodes": "nodes_odd"}.get(name, name)
+        if name == "unequal_poisson_nodes" and ev._pairs is not None:
+            # the evaluator fits its nu_b != nu_p terms on these nodes: each pair is measured by an evaluator
+            # built without it
+            out[f"{label} (each pair left out)"] = _pairs_left_out(atlas_path, atlas, params, load)
+            continue
         args = [p[key] for key in POINT_KEYS]
         inside = ev.covers(*args)
-        label = {"fit": "nodes_even", "held_out_nodes": "nodes_odd"}.get(name, name)
         if not inside.any():
             continue
         p_in = {key: np.asarray(x)[inside] for key, x in p.items()}
         k = ev(*[p_in[key] for key in POINT_KEYS])
         out[label] = {**cf.error_summary(k / v[inside] - 1.0, p_in), "refused": int((~inside).sum())}
     return out
+
+
+def _pairs_left_out(atlas_path, atlas: xr.Dataset, params, load: str) -> dict:
+    """The evaluator's error on each unequal Poisson pair's nodes, by an evaluator built from the atlas without
+    that pair (with fewer pairs than its three terms need it has no correction: the mean's residual alone)."""
+    from ..surrogate.evaluator import Atlas
+
+    with xr.open_dataset(atlas_path) as ds:
+        ds = ds.load()
+    unequal = np.flatnonzero(ds.poisson.values != ds.poisson_bond.values)
+    errors, points, refused = [], {key: [] for key in POINT_KEYS}, 0
+    for q in unequal:
+        ev = Atlas(ds.isel(poisson_pair=[i for i in range(ds.sizes["poisson_pair"]) if i != q]), load=load,
+                   params=params)
+        p, v = split(ds.isel(poisson_pair=[q]), None, SYMBOLS[load])["unequal_poisson_nodes"]
+        args = [p[key] for key in POINT_KEYS]
+        inside = ev.covers(*args)
+        refused += int((~inside).sum())
+        if inside.any():
+            errors.append(ev(*[np.asarray(a)[inside] for a in args]) / v[inside] - 1.0)
+            for key in POINT_KEYS:
+                points[key].append(np.asarray(p[key])[inside])
+    points = {key: np.concatenate(x) for key, x in points.items()}
+    return {**cf.error_summary(np.concatenate(errors), points), "refused": refused}
 
 
 def error_rows(errors: Mapping[str, Mapping], method: str) -> list[dict]:

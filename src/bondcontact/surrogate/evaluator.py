@@ -14,9 +14,11 @@ bending and shear, and the statics' -(1 + g/2) times the shear's for the couplin
 which carries the rigid-punch, layer and cylinder asymptotes, so the spline only has to follow a smooth
 residual of a few per cent (the stiffness itself spans six decades over the atlas).  Degree 3 on axes with
 at least four nodes, less on shorter ones; the spline interpolates, so it returns the FE values at the nodes
-(to round-off).  For :math:`\nu_b \ne \nu_p` the residual is taken at the pair's mean Poisson ratio and the
-reference evaluated with both; the error this adds is measured on the atlas's unequal pairs and on the check
-points (``atlas_evaluator`` table).
+(to round-off).  For :math:`\nu_b \ne \nu_p` the reference is evaluated with both and the residual is the
+equal-pair spline's at the pair's mean Poisson ratio plus a change with :math:`\Delta = \nu_b - \nu_p`
+(:meth:`Atlas._pair_correction`: three terms per node, fitted on the atlas's unequal pairs and interpolated
+like the residual); its error is measured on the check points and, each unequal pair left out in turn, on
+the atlas's unequal pairs (``atlas_evaluator`` table).
 
 Outside the grid's box the evaluator refuses (:class:`OutsideDomain`, naming the parameter, its value and
 the domain); a node whose FE ladder did not converge leaves a hole: queries in a cell touching it refuse too.
@@ -56,6 +58,12 @@ _AXES = (
     ("gap_ratio", "gap_ratio", "Lc/Ri"),
     ("poisson", "poisson", "nu_i (particles)"),
 )
+
+
+#: the terms of the residual's change with nu_b - nu_p at fixed mean (:meth:`Atlas._pair_correction`):
+#: Delta, Delta^2 and Delta (mean - 0.25), fitted on the atlas's pairs with nu_b != nu_p (the default grid's
+#: four: Delta = +-0.1 at mean 0.25, +0.15 at 0.325, -0.15 at 0.175)
+NPAIRTERMS = 3
 
 
 class OutsideDomain(ParameterError):
@@ -171,6 +179,7 @@ class Atlas:
             degrees.append(deg)
         self._spline = _Spline(NdBSpline(tuple(knots), c, tuple(degrees)), nodes, _bad_cells(valid), source,
                                dict(ds.attrs))
+        self._pairs = self._pair_correction(ds, symbol, coords, nodes, degrees)
         self.rtol = float(ds.attrs.get("rtol", math.nan))
         node_errors = sub[f"{symbol}_estimated_rel_error"].values
         # NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
@@ -204,8 +213,61 @@ class Atlas:
         self.check_domain(bond_radius_ratio=lam, modulus_ratio=mr, gap_ratio=gap, poisson=nu, poisson_bond=nub)
         x = self._points(lam, mr, gap, 0.5 * (nu + nub))
         self._check_holes(x)
-        y = self._spline.spline(x).reshape(lam.shape)
-        return np.exp(y) * self.reference(lam, mr, gap, nu, nub)
+        y = self._spline.spline(x)
+        if self._pairs is not None:
+            d = np.ravel(nub - nu)
+            m = np.ravel(0.5 * (nu + nub)) - 0.25
+            terms = (d, d**2, d * m)
+            y = y + sum(spl(x[:, :3]) * t for spl, t in zip(self._pairs, terms))
+        return np.exp(y.reshape(lam.shape)) * self.reference(lam, mr, gap, nu, nub)
+
+    def _pair_correction(self, ds, symbol: str, coords, nodes, degrees):
+        r"""Splines ``(A, B, C)`` over the first three axes of the residual's change with
+        :math:`\Delta = \nu_b - \nu_p` at the mean :math:`\bar\nu`,
+        :math:`y(\nu_p, \nu_b) = y(\bar\nu, \bar\nu) + A\,\Delta + B\,\Delta^2 + C\,\Delta(\bar\nu - 1/4)`,
+        fitted at each node by least squares on the atlas's pairs with :math:`\nu_b \ne \nu_p` (None unless
+        they determine the three terms).  A node whose unequal pairs did not converge takes its neighbours'
+        values."""
+        from scipy.interpolate import NdBSpline, make_interp_spline
+
+        unequal = np.flatnonzero(ds.poisson.values != ds.poisson_bond.values)
+        delta = ds.poisson_bond.values[unequal] - ds.poisson.values[unequal]
+        mean = 0.5 * (ds.poisson_bond.values[unequal] + ds.poisson.values[unequal])
+        design = np.stack([delta, delta**2, delta * (mean - 0.25)], axis=-1)
+        if len(unequal) == 0 or np.linalg.matrix_rank(design) < NPAIRTERMS:
+            return None
+        rr = int(np.flatnonzero(ds.radius_ratio.values == 1.0)[0])
+        grids = np.meshgrid(*coords[:3], indexing="ij")
+        d = []
+        for q in unequal:
+            nu, nub = float(ds.poisson.values[q]), float(ds.poisson_bond.values[q])
+            k = ds[symbol].isel(radius_ratio=rr, poisson_pair=q).transpose(
+                "bond_radius_ratio", "modulus_ratio", "gap_ratio").values
+            y = np.log(k / self.reference(grids[0], grids[1], grids[2], nu, nub))
+            x = self._points(grids[0], grids[1], grids[2], np.full(grids[0].shape, 0.5 * (nu + nub)))
+            d.append(y - self._spline.spline(x).reshape(y.shape))
+        d = np.stack(d, axis=-1)  # (..., pair)
+        coef = np.full((*d.shape[:-1], NPAIRTERMS), np.nan)
+        ok = np.isfinite(d)
+        for pattern in {tuple(row) for row in ok.reshape(-1, len(unequal))}:
+            use = np.array(pattern)
+            if np.linalg.matrix_rank(design[use]) < NPAIRTERMS:
+                continue
+            where = (ok == use).all(axis=-1)
+            coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
+        out = []
+        for j in range(NPAIRTERMS):
+            c = _fill_holes(coef[..., j])
+            knots = []
+            for axis, x in enumerate(nodes[:3]):
+                if len(x) == 1:
+                    x = np.array([x[0] - 1.0, x[0] + 1.0])
+                    c = np.concatenate([c, c], axis=axis)
+                spl = make_interp_spline(x, c, k=min(degrees[axis], len(x) - 1), axis=axis)
+                c = np.moveaxis(spl.c, 0, axis)
+                knots.append(spl.t)
+            out.append(NdBSpline(tuple(knots), c, tuple(degrees[:3])))
+        return tuple(out)
 
     def covers(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, poisson_bond=None) -> np.ndarray:
         """True where :meth:`__call__` answers: inside the box and in a cell with every corner converged."""

@@ -26,7 +26,9 @@ section (:math:`\psi(1) = 0`),
 .. math::  C_s = \frac{1-\nu_p^2 (1-\lambda)^q}{2 a}\,\psi(\lambda)\,\Phi(\beta),
 
 with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one;
-the :math:`(1-\lambda)^q` lets the half-space's :math:`1-\nu^2` fade to the 1 of a short column.
+the :math:`(1-\lambda)^q` lets the half-space's :math:`1-\nu^2` fade to the 1 of a short column.  Under a stiff
+bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch, :math:`1/` :func:`bonded_punch_ratio`, with no
+fitted factor (the FE necks at :math:`\lambda = 0.02`, :math:`E_p/E_b \le 0.1` sit within 1 % of it).
 
 **Limits, exact by construction** (tests/test_surrogate.py):
 
@@ -63,7 +65,7 @@ __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns"
 CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 
 #: names of the fitted constants, in the order of the parameter vector
-PARAMETER_NAMES = ("psi_exponent", "psi_linear", "phi_stiff", "phi_soft", "phi_width", "conf_spheres",
+PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
                    "conf_shape", "poisson_fade")
 
@@ -163,6 +165,26 @@ def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         phi2[small] = 1.0 - s / 2 + s**2 / 3
         phi1[small] = 0.5 - s / 3 + s**2 / 4
     return phi1, phi2
+
+
+#: Gregory's coefficients: x/ln(1 + x) = 1 + sum_n G_n x^n
+_GREGORY = (1 / 2, -1 / 12, 1 / 24, -19 / 720, 3 / 160, -863 / 60480, 275 / 24192)
+
+
+def _excess(x: np.ndarray) -> np.ndarray:
+    """x/ln(1 + x) - 1, by its series below x = 0.01 (the difference cancels there; the series' remainder is
+    ~0.02 x^7 relative, 2e-16 at the switch)."""
+    x = np.asarray(x, dtype=float)
+    small = x < 0.01
+    xs = np.where(small, 1.0, x)
+    out = xs / np.log1p(xs) - 1.0
+    if small.any():
+        s = x[small]
+        acc = np.zeros_like(s)
+        for c in reversed(_GREGORY):
+            acc = (acc + c) * s
+        out[small] = acc
+    return out
 
 
 def core_columns(lam, gap, beta_eff, eta=1.0) -> np.ndarray:
@@ -272,30 +294,36 @@ def kn_block(p, t: Terms) -> np.ndarray:
     lam, beta, gap, nu, one_lam = t.lam, t.beta, t.gap, t.nu, t.one_lam
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1
     psi = one_lam ** p[0] * (1.0 + p[1] * lam * one_lam)
-    # Phi: the punch under a stiff bond (towards the bonded rigid punch) -> 1 at beta = 1 -> under a soft one
-    x = np.tanh(np.log(beta) / p[4])
-    phi = 1.0 + np.where(x < 0, -x * (p[2] / bonded_punch_ratio(nu) - 1.0), x * (p[3] - 1.0))
+    # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
+    # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02 matches it within 1 % for Ep/Eb <= 0.1),
+    # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
+    stiff_side = np.maximum(1.0 - beta, 0.0) ** p[2] * (1.0 / bonded_punch_ratio(nu) - 1.0)
+    phi = 1.0 + stiff_side + np.tanh(np.log(np.maximum(beta, 1.0)) / p[4]) * (p[3] - 1.0)
     # f: confinement of the lens (rigid-plate solution at the lens's shape factor), reduced by the spheres' own
     # compliance to the layer's pressure (S M_b/(E_p beta) against 1); none for beta <= 1
     S = t.shape_factor
     f = confinement(p[13] * S * t.soft / (1.0 + p[5] * S * t.m_nub / beta), t.nub, t.m_nub)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
-    # with the gap widened by the spheres' compliance, g' = g + c f/beta
+    # with the gap widened by the spheres' deflection under that load, which sits within r ~ sqrt(g') of the
+    # axis: g' = g + c (1 - nu^2) (f/beta) sqrt(g'), solved for sqrt(g')
     lam2 = t.lam2
-    g_eff = gap + p[11] * f / beta
-    a_layer2 = np.clip(2.0 * (lam2 / np.log1p(lam2 / g_eff) - g_eff), 1e-12, lam2)
+    A = p[11] * (1.0 - nu * nu) * f / beta
+    g_eff = (0.5 * (A + np.sqrt(A * A + 4.0 * gap))) ** 2
+    a_layer2 = np.clip(2.0 * g_eff * _excess(lam2 / g_eff), 1e-12, lam2)
     chi = beta / (beta + p[9])
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
     # the punch's (1 - nu^2) of a half-space fades towards the 1 of a short column as the disc covers the section
     Cs = (1.0 - nu * nu * one_lam ** p[14]) / (2.0 * a_eff) * psi * phi
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
-    # the bond is not stiffer (computed only where it is)
+    # the bond is not stiffer (computed only where it is).  Its reach is the annulus outside the bond over the
+    # bond's radius, (1 - lambda)/lambda, so that it vanishes for a small bond (exp(-sqrt(1/p7)) did not: it
+    # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %)
     rim = np.zeros_like(lam)
     k = np.flatnonzero(t.stiff)
     if k.size:
-        rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / p[7]))
+        rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft
     core = _core_columns(t.sa, t.w, gap, beta / f, eta)
@@ -326,9 +354,9 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 # --- the fit -------------------------------------------------------------------------------------------
 
 #: starting values and bounds of the constants (physical: exponents and gains positive)
-_START = np.array([0.55, 0.0, 1.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.1, 1.0, 1.0, 1.0])
-_LO = np.array([0.05, -2.0, 0.8, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0])
-_HI = np.array([3.0, 2.0, 1.3, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 10.0])
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 1.0])
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0])
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 10.0])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

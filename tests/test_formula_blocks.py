@@ -26,12 +26,12 @@ ODD = {"normal": list(cf._START), "torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending
        "shear": [0.6, 0.8, 1.3, 1.5, 0.2, 0.4]}
 #: the values at POINTS with ODD from the code before the fast path (commit 191d7b4: ``kn`` and
 #: ``closed_form_lateral.evaluate`` on these arrays); the normal load's from its closed form as changed on branch
-#: closed-form-kn (issue 14 item 2: the stiff side's bonded punch, the rim's reach, the loaded zone's gap), ``kn``
-#: pair by pair with scalar inputs, the per-pair path (the old formula gave 0.0218771, 0.308508, 2.92483, 0.139863,
-#: 1.51768, 0.0328265)
+#: closed-form-kn (issue 14 item 2: the stiff side's bonded punch, the rim's reach, the loaded zone's gap, the lens's
+#: local confinement), ``kn`` pair by pair with scalar inputs, the per-pair path (the old formula gave 0.0218771,
+#: 0.308508, 2.92483, 0.139863, 1.51768, 0.0328265)
 BEFORE = {
-    "normal": [0.02187692548088135, 0.3089976219300299, 2.917982628872028, 0.13850428260856631, 1.517677610429852,
-               0.03281650843070562],
+    "normal": [0.021881336036693382, 0.3139231988244845, 3.128498974688484, 0.13710652879424526, 1.517677610429852,
+               0.03268769923680946],
     "torsion": [9.705772812377839e-06, 0.016079996107269543, 2.7337872285819738, 0.003762484134900594,
                 0.2918610789288177, 7.359788394626389e-05],
     "bending": [5.576896542078119e-06, 0.01897727791995017, 11.206674990879776, 0.006858438944545893,

@@ -52,17 +52,66 @@ def test_small_neck_is_the_rigid_punch_neck(gap, nu):
     assert float(cf.kn(lam, 1.0, gap, nu, nu, params=PARAMS)) == pytest.approx(float(neck), rel=1e-4)
 
 
+def local_f(r, lam, gap, nub, shape, gradient, spheres=0.0, beta=np.inf):
+    # the lens's local confinement at radius r (closed_form's module docstring), from its definition:
+    # S = shape ell/(2 t), 1/ell = 1/lam + gradient t'/t, t = g + 2 (1 - sqrt(1 - r^2)), reduced by the spheres
+    s = math.sqrt(1 - r * r)
+    t, slope = gap + 2 * (1 - s), 2 * r / s
+    S = shape * (1 - 1 / beta) / (2 * t * (1 / lam + gradient * slope / t))
+    S /= 1 + spheres * S * float(cf.confined_ratio(nub)) / beta
+    return float(cf.confinement(S, nub)), t, s
+
+
 @pytest.mark.parametrize("lam, gap", [(0.05, 0.3), (0.3, 0.01), (1.0, 0.001)])
 @pytest.mark.parametrize("nub", [0.1, 0.4])
 def test_soft_bond_is_the_layer_spring(lam, gap, nub):
-    # Ep/Eb -> inf: the spheres are rigid, k -> (Eb/Ep) f int 2 pi r dr / t(r), the lens of bond with the
-    # confinement of a layer bonded between rigid plates at the lens's shape factor (times the fitted shape
-    # constant, the one constant left in that limit; the contrast factor tends to 1). The spheres' share is
-    # O(Rp/(beta Lc)): 1e-7 at beta = 1e10.
+    # Ep/Eb -> inf: the spheres are rigid, k -> (Eb/Ep) int 2 pi r f(r) dr / t(r), the lens of bond with each
+    # column confined as a layer bonded between rigid plates at its own shape factor (the fitted shape and
+    # gradient constants are the ones left in that limit; the contrast factor tends to 1), by adaptive
+    # quadrature to 1e-10.  The spheres' share is O(Rp/(beta Lc)): 1e-7 at beta = 1e10; the closed form's
+    # 24-point rule (test_local_confinement_is_its_integral) differs by at most 4.2e-6 here (measured).
     beta = 1e10
-    S = float(cf.shape_factor(lam, gap)) * PARAMS[13]
-    layer = float(cf.confinement(S, nub) * cf.lens_columns(lam, gap)) / beta
-    assert float(cf.kn(lam, beta, gap, 0.25, nub, params=PARAMS)) == pytest.approx(layer, rel=1e-6)
+
+    def integrand(r):
+        f, t, _ = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14])
+        return 2 * math.pi * r * f / t
+
+    kw = dict(epsabs=0, epsrel=1e-10, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
+    layer = quad(integrand, 0, lam, **kw)[0]
+    assert float(cf.kn(lam, beta, gap, 0.25, nub, params=PARAMS)) == pytest.approx(layer / beta, rel=1e-5)
+
+
+#: soft bonds across the lens's regimes (a disc, thin and thick lenses, a bond at the equator; nu_b 0.1 to 0.4)
+POINTS_SOFT = [(0.02, 10.0, 0.0173, 0.4), (0.3, 3.0, 0.001, 0.25), (1.0, 100.0, 0.001, 0.4), (0.6, 1.5, 0.3, 0.1),
+               (0.95, 30.0, 0.02, 0.35)]
+
+
+@pytest.mark.parametrize("lam, beta, gap, nub", POINTS_SOFT)
+def test_local_confinement_is_its_integral(lam, beta, gap, nub):
+    # R = int 2 pi r dr / (2 eta (s - s_a) + beta t / f(r)) over the same with f = 1, and f's load-weighted
+    # mean: the 24-point Gauss-Legendre rule in ln(1 + r^2/g) against adaptive quadrature (1e-11); they agree
+    # to 4.7e-6 at worst here (measured: the thin lens at lambda = 1), asserted to 1e-5
+    eta, sa = 0.8, math.sqrt(1 - lam * lam)
+    t = cf.Terms(lam, beta, gap, 0.25, nub)
+    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, np.array([eta]))
+
+    def column(r, with_f, weight=False):
+        f, th, s = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14], PARAMS[5], beta)
+        value = 2 * math.pi * r / (2 * eta * (s - sa) + beta * th / (f if with_f else 1.0))
+        return value * f if weight else value
+
+    kw = dict(epsabs=0, epsrel=1e-11, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
+    held, free = quad(column, 0, lam, args=(True,), **kw)[0], quad(column, 0, lam, args=(False,), **kw)[0]
+    assert float(R[0]) == pytest.approx(held / free, rel=1e-5)
+    assert float(f_mean[0]) == pytest.approx(quad(column, 0, lam, args=(True, True), **kw)[0] / held, rel=1e-5)
+    assert float(R[0]) > 1.0
+
+
+def test_no_confinement_where_the_bond_is_not_softer():
+    # beta <= 1: f = 1 and R = 1 exactly (the homogeneous cylinder and the neck limits rely on it)
+    t = cf.Terms(np.array([0.3, 1.0, 0.7]), np.array([1.0, 0.5, 0.01]), 0.01, 0.3)
+    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, 1.0)
+    assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
 
 
 def test_lens_columns_is_the_free_column_for_a_thin_neck():

@@ -12,21 +12,36 @@ loaded through a disc of radius :math:`\lambda` and held at their equators) and 
 
 **Core** as parallel columns, each the two caps (height :math:`s(r) - s_a`, :math:`s(r) = \sqrt{1-r^2}`)
 and the bond (local thickness :math:`t(r) = g + 2(1 - s(r))`) in series, the bond's modulus raised by
-its confinement :math:`f \ge 1`:
+its confinement :math:`f(r) \ge 1`:
 
-.. math::  K_c = \int_0^\lambda \frac{2\pi r\,dr}{2(s(r) - s_a) + \beta t(r)/f}
-           = \frac{2\pi w}{D_a}\Bigl[w\,\phi_1(u) + s_a\,\phi_2(u)\Bigr],
+.. math::  K_c = \int_0^\lambda \frac{2\pi r\,dr}{2(s(r) - s_a) + \beta t(r)/f(r)},
+
+for a constant :math:`f`
+
+.. math::  K_c = \frac{2\pi w}{D_a}\Bigl[w\,\phi_1(u) + s_a\,\phi_2(u)\Bigr],
 
 with :math:`w = 1 - s_a`, :math:`A = 2(1 - \beta/f)`, :math:`D_a = (\beta/f)(g + 2w)`, :math:`u = A w/D_a`,
-:math:`\phi_2(u) = \ln(1+u)/u`, :math:`\phi_1(u) = (1 - \phi_2(u))/u` (:func:`core_columns`).
+:math:`\phi_2(u) = \ln(1+u)/u`, :math:`\phi_1(u) = (1 - \phi_2(u))/u` (:func:`core_columns`).  The
+confinement of a lens is local: each column's bond is the rigid-plate layer (:func:`confinement`) at its
+own shape factor :math:`S(r) = \ell(r)/(2 t(r))`, whose lateral length :math:`\ell` is the bond's radius
+for a flat layer and the distance over which the lens thickens, :math:`t/t'`, where it thickens fast:
+:math:`1/\ell = 1/\lambda + c\,t'(r)/t(r)`.  Measured against FE with spheres 10^4 times stiffer than the
+bond (63 cases, :math:`\lambda` 0.02--1, :math:`g` 0.001--0.3, :math:`\nu_b` 0.1--0.4, rtol 1e-3; computed for
+this form, not part of the atlas), one shape factor of the lens's mean thickness (the form before) left a thin
+lens under a wide bond 26 % short of its confinement (1.36 against 1.79 at :math:`\lambda = 1`, :math:`g =
+0.001`, :math:`\nu_b = 0.4`, with its fitted shape constant 0.97); the local one, with the fitted constants, is
+10 % short there, its worst, and 0.9 % off in the median.  :math:`K_c` is then the constant-:math:`f` closed
+form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1, both by one 24-point
+Gauss--Legendre rule in :math:`\ln(1 + r^2/g)` (in which the free columns' weight :math:`r/t` is nearly
+uniform; :func:`local_confinement`).
 
 **Truncated sphere**: the rigid-punch compliance of a half-space, reduced as the disc covers more of the
 section (:math:`\psi(1) = 0`),
 
-.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda)^q}{2 a}\,\psi(\lambda)\,\Phi(\beta),
+.. math::  C_s = \frac{1-\nu_p^2}{2 a}\,\psi(\lambda)\,\Phi(\beta),
 
-with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one;
-the :math:`(1-\lambda)^q` lets the half-space's :math:`1-\nu^2` fade to the 1 of a short column.  Under a stiff
+with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one.
+(A fade of :math:`\nu_p^2` with :math:`(1-\lambda)^q` was fitted to :math:`q = 0` twice, and dropped.)  Under a stiff
 bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch, :math:`1/` :func:`bonded_punch_ratio`, with no
 fitted factor (the FE necks at :math:`\lambda = 0.02`, :math:`E_p/E_b \le 0.1` sit within 1 % of it).
 
@@ -37,12 +52,12 @@ fitted factor (the FE necks at :math:`\lambda = 0.02`, :math:`E_p/E_b \le 0.1` s
   punch_factor 1/2 (times :math:`\Phi`, which is 1 where the bond is as stiff as the particle);
 - :math:`\lambda = 1`, :math:`\beta = 1`, :math:`\nu_b = \nu_p`: :math:`C_s = 0`, :math:`f = 1` and the
   columns have the constant height :math:`2 + g`: the homogeneous cylinder :math:`\pi/(2+g)` exactly;
-- :math:`\beta \to \infty` (layer dominates): :math:`k \to (f/\beta) \int 2\pi r\,dr/t(r)`, the lens of
-  bond between rigid spheres, free (:math:`f = 1`) for a thick layer, confined towards the uniaxial-strain
+- :math:`\beta \to \infty` (layer dominates): :math:`k \to (1/\beta) \int 2\pi r f(r)\,dr/t(r)`, the lens
+  of bond between rigid spheres, free (:math:`f = 1`) for a thick layer, confined towards the uniaxial-strain
   modulus :math:`M_b/E_b = (1-\nu_b)/((1+\nu_b)(1-2\nu_b))` for a thin one.
 
 The fitted terms (:data:`PARAMETER_NAMES`, 15 constants) are :math:`\psi`, :math:`\Phi`, the
-confinement's shape and contrast factors, the loaded radius under a soft bond, the caps' spreading and
+confinement's shape, gradient and contrast factors, the loaded radius under a soft bond, the caps' spreading and
 the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term); their constants
 come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
@@ -58,7 +73,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
+__all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
+           "local_confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
            "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
@@ -67,7 +83,7 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 #: names of the fitted constants, in the order of the parameter vector
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
-                   "conf_shape", "poisson_fade")
+                   "conf_shape", "conf_gradient")
 
 
 def edge(lam):
@@ -267,7 +283,8 @@ def confinement(S, nu, m=None) -> np.ndarray:
     """
     from scipy.special import i0e, i1e
 
-    S, nu, m = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (S, nu, confined_ratio(nu) if m is None else m)))
+    m = confined_ratio(nu) if m is None else m
+    S, nu, m = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (S, nu, m)))
     shape = S.shape
     S, nu, m = np.ravel(S), np.ravel(nu), np.ravel(m)
     G_over_M = 1.0 / (2.0 * (1.0 + nu) * m)
@@ -281,6 +298,45 @@ def confinement(S, nu, m=None) -> np.ndarray:
     B *= m - 1.0
     B += 1.0
     return shaped(B, shape)
+
+
+#: the 24-point Gauss--Legendre rule of the lens's local confinement, on [-1, 1]
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(24)
+
+
+def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarray, np.ndarray]:
+    r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
+
+    :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
+    and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
+    factor ``shape`` :math:`\cdot\,\ell/(2t)` times the contrast :math:`1 - 1/\beta`, reduced by the spheres'
+    compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
+    \text{gradient}\cdot t'/t`.  Both integrals by one 24-point Gauss--Legendre rule in :math:`u = \ln(1 +
+    r^2/g)`; 1 and 1 exactly where the bond is at least as stiff as the particles (no confinement).
+    """
+    R = np.ones_like(t.lam)
+    f_mean = np.ones_like(t.lam)
+    k = np.flatnonzero(t.soft)
+    if not k.size:
+        return R, f_mean
+    lam, beta, gap, soft = (a[k, None] for a in (t.lam, t.beta, t.gap, t.soft))
+    nub, m, sa, eta_k = (np.asarray(a)[k, None] for a in (t.nub, t.m_nub, t.sa, np.broadcast_to(eta, t.lam.shape)))
+    U = np.log1p(t.lam2[k, None] / gap)
+    u = 0.5 * U * (_GAUSS_X + 1.0)
+    r2 = gap * np.expm1(u)
+    s = np.sqrt(np.maximum(1.0 - r2, 0.0))
+    th = gap + 2.0 * r2 / (1.0 + s)
+    slope = 2.0 * np.sqrt(r2) / np.maximum(s, 1e-12)  # t'(r)
+    S = shape * soft / (2.0 * th * (1.0 / lam + gradient * slope / th))
+    S /= 1.0 + spheres * S * m / beta
+    f = confinement(S, nub, np.broadcast_to(m, S.shape))
+    caps = 2.0 * eta_k * (s - sa)
+    e = np.exp(u)
+    free = e / (caps + beta * th)
+    held = e / (caps + beta * th / f)
+    R[k] = (held @ _GAUSS_W) / (free @ _GAUSS_W)
+    f_mean[k] = ((f * held) @ _GAUSS_W) / (held @ _GAUSS_W)
+    return R, f_mean
 
 
 def _evaluate(p, lam, beta, gap, nu, nub):
@@ -299,22 +355,22 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
     stiff_side = np.maximum(1.0 - beta, 0.0) ** p[2] * (1.0 / bonded_punch_ratio(nu) - 1.0)
     phi = 1.0 + stiff_side + np.tanh(np.log(np.maximum(beta, 1.0)) / p[4]) * (p[3] - 1.0)
-    # f: confinement of the lens (rigid-plate solution at the lens's shape factor), reduced by the spheres' own
-    # compliance to the layer's pressure (S M_b/(E_p beta) against 1); none for beta <= 1
-    S = t.shape_factor
-    f = confinement(p[13] * S * t.soft / (1.0 + p[5] * S * t.m_nub / beta), t.nub, t.m_nub)
+    # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
+    chi = beta / (beta + p[9])
+    eta = 1.0 - (1.0 - p[10]) * chi * t.soft
+    # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
+    # pressure (S M_b/(E_p beta) against 1); none for beta <= 1.  R: its effect on the core, f_mean: its mean
+    R, f_mean = local_confinement(p[13], p[14], p[5], t, eta)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
     # with the gap widened by the spheres' deflection under that load, which sits within r ~ sqrt(g') of the
     # axis: g' = g + c (1 - nu^2) (f/beta) sqrt(g'), solved for sqrt(g')
     lam2 = t.lam2
-    A = p[11] * (1.0 - nu * nu) * f / beta
+    A = p[11] * (1.0 - nu * nu) * f_mean / beta
     g_eff = (0.5 * (A + np.sqrt(A * A + 4.0 * gap))) ** 2
     a_layer2 = np.clip(2.0 * g_eff * _excess(lam2 / g_eff), 1e-12, lam2)
-    chi = beta / (beta + p[9])
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
-    # the punch's (1 - nu^2) of a half-space fades towards the 1 of a short column as the disc covers the section
-    Cs = (1.0 - nu * nu * one_lam ** p[14]) / (2.0 * a_eff) * psi * phi
+    Cs = (1.0 - nu * nu) / (2.0 * a_eff) * psi * phi
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
     # the bond is not stiffer (computed only where it is).  Its reach is the annulus outside the bond over the
@@ -324,9 +380,8 @@ def kn_block(p, t: Terms) -> np.ndarray:
     k = np.flatnonzero(t.stiff)
     if k.size:
         rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
-    # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
-    eta = 1.0 - (1.0 - p[10]) * chi * t.soft
-    core = _core_columns(t.sa, t.w, gap, beta / f, eta)
+    core = _core_columns(t.sa, t.w, gap, beta, eta)
+    core *= R
     core += rim
     return 1.0 / (2.0 * Cs + 1.0 / core)
 
@@ -347,16 +402,18 @@ def constants() -> dict:
 
 def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
     """Normalised normal stiffness :math:`K_n/(E_p R_p)` of the closed form (broadcasts; no range check here)."""
-    p = np.asarray([constants()["closed_form"]["constants"][n] for n in PARAMETER_NAMES] if params is None else params, dtype=float)
+    if params is None:
+        params = [constants()["closed_form"]["constants"][n] for n in PARAMETER_NAMES]
+    p = np.asarray(params, dtype=float)
     return _evaluate(p, lam, beta, gap, nu, nu if nub is None else nub)
 
 
 # --- the fit -------------------------------------------------------------------------------------------
 
 #: starting values and bounds of the constants (physical: exponents and gains positive)
-_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 1.0])
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5])
 _LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0])
-_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 10.0])
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

@@ -69,7 +69,8 @@ def test_soft_bond_is_the_layer_spring(lam, gap, nub):
     # column confined as a layer bonded between rigid plates at its own shape factor (the fitted shape and
     # gradient constants are the ones left in that limit; the contrast factor tends to 1), by adaptive
     # quadrature to 1e-10.  The spheres' share is O(Rp/(beta Lc)): 1e-7 at beta = 1e10; the closed form's
-    # 24-point rule (test_local_confinement_is_its_integral) differs by at most 4.2e-6 here (measured).
+    # 6-point rule (test_local_confinement_is_its_integral) differs by 2.1e-4 at most here (measured: the thin
+    # lens at lambda = 1, nu_b = 0.4; 1.6e-5 at lambda = 0.3, under 1e-7 for the disc)
     beta = 1e10
 
     def integrand(r):
@@ -78,7 +79,7 @@ def test_soft_bond_is_the_layer_spring(lam, gap, nub):
 
     kw = dict(epsabs=0, epsrel=1e-10, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
     layer = quad(integrand, 0, lam, **kw)[0]
-    assert float(cf.kn(lam, beta, gap, 0.25, nub, params=PARAMS)) == pytest.approx(layer / beta, rel=1e-5)
+    assert float(cf.kn(lam, beta, gap, 0.25, nub, params=PARAMS)) == pytest.approx(layer / beta, rel=5e-4)
 
 
 #: soft bonds across the lens's regimes (a disc, thin and thick lenses, a bond at the equator; nu_b 0.1 to 0.4)
@@ -89,8 +90,9 @@ POINTS_SOFT = [(0.02, 10.0, 0.0173, 0.4), (0.3, 3.0, 0.001, 0.25), (1.0, 100.0, 
 @pytest.mark.parametrize("lam, beta, gap, nub", POINTS_SOFT)
 def test_local_confinement_is_its_integral(lam, beta, gap, nub):
     # R = int 2 pi r dr / (2 eta (s - s_a) + beta t / f(r)) over the same with f = 1, and f's load-weighted
-    # mean: the 24-point Gauss-Legendre rule in ln(1 + r^2/g) against adaptive quadrature (1e-11); they agree
-    # to 4.7e-6 at worst here (measured: the thin lens at lambda = 1), asserted to 1e-5
+    # mean: the 6-point Gauss-Legendre rule in ln(1 + r^2/g) against adaptive quadrature (1e-11); they agree
+    # to 5.1e-4 at worst here (measured: f's mean on the thin lens at lambda = 1; R there 8.4e-5, elsewhere
+    # 2e-5 or better), asserted to 1e-3
     eta, sa = 0.8, math.sqrt(1 - lam * lam)
     t = cf.Terms(lam, beta, gap, 0.25, nub)
     R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, np.array([eta]))
@@ -102,9 +104,22 @@ def test_local_confinement_is_its_integral(lam, beta, gap, nub):
 
     kw = dict(epsabs=0, epsrel=1e-11, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
     held, free = quad(column, 0, lam, args=(True,), **kw)[0], quad(column, 0, lam, args=(False,), **kw)[0]
-    assert float(R[0]) == pytest.approx(held / free, rel=1e-5)
-    assert float(f_mean[0]) == pytest.approx(quad(column, 0, lam, args=(True, True), **kw)[0] / held, rel=1e-5)
+    assert float(R[0]) == pytest.approx(held / free, rel=1e-3)
+    assert float(f_mean[0]) == pytest.approx(quad(column, 0, lam, args=(True, True), **kw)[0] / held, rel=1e-3)
     assert float(R[0]) > 1.0
+
+
+def test_rigid_plate_factor_is_the_bessel_ratio():
+    # B(x) = 1 - 2 I1(x)/(x I0(x)) (scipy's scaled Bessel functions; the series x^2/8 - x^4/48 below 1e-4) against
+    # the table's interpolation, log-uniform over 1e-6 <= x <= 1e7: measured 2.8e-6 at worst, asserted to 5e-6
+    from scipy.special import i0e, i1e
+
+    x = np.exp(np.random.default_rng(1).uniform(np.log(1e-6), np.log(1e7), 200000))
+    exact = np.where(x > 1e-4, 1 - 2 * i1e(x) / (x * i0e(np.maximum(x, 1e-4))), x * x / 8 - x**4 / 48)
+    np.testing.assert_allclose(cf.rigid_plate_factor(x), exact, rtol=5e-6)
+    m = float(cf.confined_ratio(0.3))  # the same B as confinement's: x^2 = 48 (G/M) S^2 at S = 3
+    B = float(cf.rigid_plate_factor(np.array([3.0 * math.sqrt(48 / (2 * 1.3 * m))]))[0])
+    assert float(cf.confinement(3.0, 0.3)) == pytest.approx(1 + (m - 1) * B, rel=1e-5)
 
 
 def test_no_confinement_where_the_bond_is_not_softer():

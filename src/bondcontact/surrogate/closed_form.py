@@ -31,7 +31,7 @@ this form, not part of the atlas), one shape factor of the lens's mean thickness
 lens under a wide bond 26 % short of its confinement (1.36 against 1.79 at :math:`\lambda = 1`, :math:`g =
 0.001`, :math:`\nu_b = 0.4`, with its fitted shape constant 0.97); the local one, with the fitted constants, is
 10 % short there, its worst, and 0.9 % off in the median.  :math:`K_c` is then the constant-:math:`f` closed
-form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1, both by one 24-point
+form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1, both by one 6-point
 Gauss--Legendre rule in :math:`\ln(1 + r^2/g)` (in which the free columns' weight :math:`r/t` is nearly
 uniform; :func:`local_confinement`).
 
@@ -74,8 +74,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
-           "local_confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
-           "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
+           "rigid_plate_factor", "local_confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio",
+           "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
 CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
@@ -300,8 +300,40 @@ def confinement(S, nu, m=None) -> np.ndarray:
     return shaped(B, shape)
 
 
-#: the 24-point Gauss--Legendre rule of the lens's local confinement, on [-1, 1]
-_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(24)
+#: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a
+#: 400-point rule on 1e5 random soft pairs of the domain (its worst a thin lens reaching the equator, where s(r) has
+#: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at 1.4 and 1.7 times the cost
+#: (tests/test_surrogate.py holds it to adaptive quadrature)
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+
+
+@lru_cache(maxsize=1)
+def _rigid_plate_table() -> tuple[float, float, np.ndarray, np.ndarray]:
+    r"""(ln x_0, 1/h, ln B, its differences) of :func:`confinement`'s :math:`B(x) = 1 - 2 I_1(x)/(x I_0(x))` on
+    6001 points equally spaced in ln x over :math:`10^{-3} \le x \le 10^6`."""
+    from scipy.special import i0e, i1e
+
+    lx = np.linspace(np.log(1e-3), np.log(1e6), 6001)
+    x = np.exp(lx)
+    lB = np.log(1.0 - 2.0 * i1e(x) / (x * i0e(x)))
+    return float(lx[0]), float(1.0 / (lx[1] - lx[0])), lB, np.diff(lB)
+
+
+def rigid_plate_factor(x) -> np.ndarray:
+    r""":math:`B(x)` of :func:`confinement` by linear interpolation of ln B in ln x on a table
+    (:func:`_rigid_plate_table`), extrapolated linearly beyond it (to the series :math:`x^2/8` below x = 1e-3,
+    where ln B is linear in ln x; by less than 1e-5 above 1 beyond 1e6, where B is within 2e-6 of 1): good to
+    2e-6 relative for 1e-6 <= x <= 1e7 (tests/test_surrogate.py); the fast path of :func:`local_confinement`."""
+    l0, inv_h, lB, dlB = _rigid_plate_table()
+    pos = np.log(x)
+    pos -= l0
+    pos *= inv_h
+    i = pos.astype(np.intp)
+    np.clip(i, 0, len(dlB) - 1, out=i)
+    pos -= i
+    pos *= dlB[i]
+    pos += lB[i]
+    return np.exp(pos, out=pos)
 
 
 def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarray, np.ndarray]:
@@ -311,31 +343,52 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarr
     and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
     factor ``shape`` :math:`\cdot\,\ell/(2t)` times the contrast :math:`1 - 1/\beta`, reduced by the spheres'
     compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
-    \text{gradient}\cdot t'/t`.  Both integrals by one 24-point Gauss--Legendre rule in :math:`u = \ln(1 +
-    r^2/g)`; 1 and 1 exactly where the bond is at least as stiff as the particles (no confinement).
+    \text{gradient}\cdot t'/t`.  Both integrals by one 6-point Gauss--Legendre rule in :math:`u = \ln(1 +
+    r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the bond is at least as stiff as
+    the particles (no confinement).
     """
     R = np.ones_like(t.lam)
     f_mean = np.ones_like(t.lam)
     k = np.flatnonzero(t.soft)
     if not k.size:
         return R, f_mean
-    lam, beta, gap, soft = (a[k, None] for a in (t.lam, t.beta, t.gap, t.soft))
-    nub, m, sa, eta_k = (np.asarray(a)[k, None] for a in (t.nub, t.m_nub, t.sa, np.broadcast_to(eta, t.lam.shape)))
-    U = np.log1p(t.lam2[k, None] / gap)
-    u = 0.5 * U * (_GAUSS_X + 1.0)
-    r2 = gap * np.expm1(u)
-    s = np.sqrt(np.maximum(1.0 - r2, 0.0))
-    th = gap + 2.0 * r2 / (1.0 + s)
-    slope = 2.0 * np.sqrt(r2) / np.maximum(s, 1e-12)  # t'(r)
-    S = shape * soft / (2.0 * th * (1.0 / lam + gradient * slope / th))
-    S /= 1.0 + spheres * S * m / beta
-    f = confinement(S, nub, np.broadcast_to(m, S.shape))
-    caps = 2.0 * eta_k * (s - sa)
-    e = np.exp(u)
-    free = e / (caps + beta * th)
-    held = e / (caps + beta * th / f)
-    R[k] = (held @ _GAUSS_W) / (free @ _GAUSS_W)
-    f_mean[k] = ((f * held) @ _GAUSS_W) / (held @ _GAUSS_W)
+    lam, beta, gap = (a[k, None] for a in (t.lam, t.beta, t.gap))
+    m, sa = t.m_nub[k, None], t.sa[k, None]
+    eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape)[k, None]
+    inv_shape = 2.0 / (shape * t.soft[k, None])
+    e = np.log1p(t.lam2[k, None] / gap) * (0.5 * (_GAUSS_X + 1.0))
+    np.exp(e, out=e)                               # 1 + r^2/g at the nodes
+    r2 = e - 1.0
+    r2 *= gap
+    s = 1.0 - r2
+    np.sqrt(s, out=s)
+    th = 1.0 + s
+    np.divide(r2, th, out=th)
+    th *= 2.0
+    th += gap                                      # t(r) = g + 2 r^2/(1 + s)
+    # 1/S = 2 (t/lam + gradient t')/(shape contrast) + spheres M_b/beta, t' = 2 r/s
+    inv_S = np.sqrt(r2)
+    inv_S /= s
+    inv_S *= 2.0 * gradient
+    inv_S += th / lam
+    inv_S *= inv_shape
+    inv_S += spheres * m / beta
+    f = np.sqrt(24.0 / ((1.0 + t.nub[k, None]) * m)) / inv_S
+    f = rigid_plate_factor(f)
+    f *= m - 1.0
+    f += 1.0
+    caps = s - sa
+    caps *= eta2
+    bt = beta * th
+    free = caps + bt
+    np.divide(e, free, out=free)
+    bt /= f
+    bt += caps
+    held = np.divide(e, bt, out=bt)
+    hw = held @ _GAUSS_W
+    R[k] = hw / (free @ _GAUSS_W)
+    held *= f
+    f_mean[k] = (held @ _GAUSS_W) / hw
     return R, f_mean
 
 
@@ -353,8 +406,13 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02 matches it within 1 % for Ep/Eb <= 0.1),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
-    stiff_side = np.maximum(1.0 - beta, 0.0) ** p[2] * (1.0 / bonded_punch_ratio(nu) - 1.0)
-    phi = 1.0 + stiff_side + np.tanh(np.log(np.maximum(beta, 1.0)) / p[4]) * (p[3] - 1.0)
+    phi = np.ones_like(beta)
+    k = np.flatnonzero(t.stiff)
+    if k.size:
+        phi[k] += (1.0 - beta[k]) ** p[2] * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
+    k = np.flatnonzero(t.soft)
+    if k.size:
+        phi[k] += np.tanh(np.log(beta[k]) / p[4]) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft

@@ -15,7 +15,7 @@ from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate.evaluator import Atlas, OutsideDomain
 
 #: constants with every fitted term switched on (the committed ones are read where a test needs them)
-PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21])
+PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21, 0.4])
 
 
 # --- the closed form --------------------------------------------------------------------------------------

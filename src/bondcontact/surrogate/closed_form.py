@@ -38,12 +38,19 @@ uniform; :func:`local_confinement`).
 **Truncated sphere**: the rigid-punch compliance of a half-space, reduced as the disc covers more of the
 section (:math:`\psi(1) = 0`),
 
-.. math::  C_s = \frac{1-\nu_p^2}{2 a}\,\psi(\lambda)\,\Phi(\beta),
+.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^q}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
 
 with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one.
-(A fade of :math:`\nu_p^2` with :math:`(1-\lambda)^q` was fitted to :math:`q = 0` twice, and dropped.)  Under a stiff
-bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch, :math:`1/` :func:`bonded_punch_ratio`, with no
-fitted factor (the FE necks at :math:`\lambda = 0.02`, :math:`E_p/E_b \le 0.1` sit within 1 % of it).
+The :math:`(1-\lambda^2)^q` lets the half-space's :math:`1-\nu_p^2` fade to the 1 of a cylinder in uniaxial
+stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from :math:`\nu` 0.1 to 0.4, the
+half-space's factor by 18 %).  Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
+:math:`1/` :func:`bonded_punch_ratio`, with no fitted factor (the FE necks at :math:`\lambda = 0.02`,
+:math:`E_p/E_b \le 0.1` sit within 1 % of it), and the truncated sphere, a layer of height about :math:`s_a`
+bonded to the disc on one face and free to slide on the equator, is confined as one: :math:`f_s` is
+:func:`confinement` at :math:`S = \lambda/(4 s_a)` (its thin-layer limit as :math:`\lambda \to 1`; no fitted
+constant) times the contrast :math:`1 - \beta`, 1 where the bond is not stiffer.  (With a rigid bond at
+:math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math:`\nu_p` 0.1 to 0.4; the form without
+:math:`f_s` gave 11 %.)
 
 **Limits, exact by construction** (tests/test_surrogate.py):
 
@@ -56,8 +63,8 @@ fitted factor (the FE necks at :math:`\lambda = 0.02`, :math:`E_p/E_b \le 0.1` s
   of bond between rigid spheres, free (:math:`f = 1`) for a thick layer, confined towards the uniaxial-strain
   modulus :math:`M_b/E_b = (1-\nu_b)/((1+\nu_b)(1-2\nu_b))` for a thin one.
 
-The fitted terms (:data:`PARAMETER_NAMES`, 15 constants) are :math:`\psi`, :math:`\Phi`, the
-confinement's shape, gradient and contrast factors, the loaded radius under a soft bond, the caps' spreading and
+The fitted terms (:data:`PARAMETER_NAMES`, 16 constants) are :math:`\psi`, :math:`\Phi`, the Poisson fade,
+the confinement's shape, gradient and contrast factors, the loaded radius under a soft bond, the caps' spreading and
 the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term); their constants
 come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
@@ -74,8 +81,9 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
-           "rigid_plate_factor", "local_confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio",
-           "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
+           "rigid_plate_factor", "confined_fast", "local_confinement", "skeleton", "kn", "confined_ratio",
+           "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors",
+           "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
 CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
@@ -83,7 +91,7 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 #: names of the fitted constants, in the order of the parameter vector
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
-                   "conf_shape", "conf_gradient")
+                   "conf_shape", "conf_gradient", "poisson_fade")
 
 
 def edge(lam):
@@ -336,6 +344,14 @@ def rigid_plate_factor(x) -> np.ndarray:
     return np.exp(pos, out=pos)
 
 
+def confined_fast(S, nu, m) -> np.ndarray:
+    """:func:`confinement` with :math:`B` from :func:`rigid_plate_factor` (S > 0; ``m`` its :func:`confined_ratio`)."""
+    f = rigid_plate_factor(np.sqrt(24.0 / ((1.0 + nu) * m)) * S)
+    f *= m - 1.0
+    f += 1.0
+    return f
+
+
 def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarray, np.ndarray]:
     r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
 
@@ -373,10 +389,7 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarr
     inv_S += th / lam
     inv_S *= inv_shape
     inv_S += spheres * m / beta
-    f = np.sqrt(24.0 / ((1.0 + t.nub[k, None]) * m)) / inv_S
-    f = rigid_plate_factor(f)
-    f *= m - 1.0
-    f += 1.0
+    f = confined_fast(1.0 / inv_S, t.nub[k, None], m)
     caps = s - sa
     caps *= eta2
     bt = beta * th
@@ -428,7 +441,14 @@ def kn_block(p, t: Terms) -> np.ndarray:
     g_eff = (0.5 * (A + np.sqrt(A * A + 4.0 * gap))) ** 2
     a_layer2 = np.clip(2.0 * g_eff * _excess(lam2 / g_eff), 1e-12, lam2)
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
-    Cs = (1.0 - nu * nu) / (2.0 * a_eff) * psi * phi
+    # the punch's (1 - nu^2) of a half-space fades towards the 1 of a cylinder in uniaxial stress as the disc covers
+    # the section; under a stiff bond the truncated sphere, a layer of height ~s_a bonded to the disc on one face,
+    # is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times the contrast 1 - beta
+    Cs = (1.0 - nu * nu * (1.0 - lam2) ** p[15]) / (2.0 * a_eff) * psi * phi
+    k = np.flatnonzero(t.stiff)
+    if k.size:
+        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * (1.0 - beta[k])
+        Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
     # the bond is not stiffer (computed only where it is).  Its reach is the annulus outside the bond over the
@@ -469,9 +489,9 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 # --- the fit -------------------------------------------------------------------------------------------
 
 #: starting values and bounds of the constants (physical: exponents and gains positive)
-_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5])
-_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0])
-_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0])
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5])
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0])
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

@@ -129,6 +129,19 @@ def test_no_confinement_where_the_bond_is_not_softer():
     assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
 
 
+@pytest.mark.parametrize("beta", [0.01, 0.1])
+@pytest.mark.parametrize("nu", [0.1, 0.25, 0.4])
+def test_a_stiff_bond_stiffens_before_it_reaches_the_equator(beta, nu):
+    # the committed constants, between the atlas's last nodes (Rb/Rp 0.92 and 1): of the rise of kn from Rb/Rp 0.96
+    # to 1, most comes before 0.998, as in the FE (Lc/Rp 0.0173, rtol 1e-3, computed for this test with
+    # studies.atlas._solve_cases: 0.58, 0.61, 0.67 for Ep/Eb 0.01 and nu 0.1, 0.25, 0.4; 0.86, 0.87, 0.88 for 0.1);
+    # the closed form gives 0.70-0.92.  A rim narrower than the nodes resolve (width 1e-4, where a fit put it once)
+    # gave 0.03-0.44: a cliff at the equator.  And no dip on the way: kn grows from 0.9 to 0.999 in steps of 0.001.
+    k = cf.kn(np.array([0.96, 0.998, 1.0]), beta, 0.0173, nu)
+    assert (k[1] - k[0]) / (k[2] - k[0]) > 0.5
+    assert np.all(np.diff(cf.kn(np.linspace(0.9, 0.999, 100), beta, 0.0173, nu)) > 0)
+
+
 def test_lens_columns_is_the_free_column_for_a_thin_neck():
     # lambda^2 << g: t(r) ~ g, the lens is the column Eb pi Rb^2 / Lc (relative deviation ~ lambda^2/(2 g)), and
     # its shape factor that of a disc of thickness Lc, Rb/(2 Lc)

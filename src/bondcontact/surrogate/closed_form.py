@@ -453,7 +453,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
     # the bond is not stiffer (computed only where it is).  Its reach is the annulus outside the bond over the
     # bond's radius, (1 - lambda)/lambda, so that it vanishes for a small bond (exp(-sqrt(1/p7)) did not: it
-    # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %)
+    # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %); its width p7 >= 0.05 (see _LO)
     rim = np.zeros_like(lam)
     k = np.flatnonzero(t.stiff)
     if k.size:
@@ -489,8 +489,11 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 # --- the fit -------------------------------------------------------------------------------------------
 
 #: starting values and bounds of the constants (physical: exponents and gains positive)
-_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5])
-_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0])
+#: the rim's width is bounded below by 0.05: the atlas has no node between Rb/Rp 0.92 and 1 and cannot resolve it
+#: (its objective 0.0252 at 1e-4, 0.0257 at 0.05), and a narrower rim is a cliff between those nodes (FE at Rb/Rp
+#: 0.998, Ep/Eb 0.01: -35 % at width 1e-4, where the fit put it with the old bound; within 10 % at 0.05)
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5])
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0])
 _HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0])
 
 

@@ -30,7 +30,7 @@ bond (63 cases, :math:`\lambda` 0.02--1, :math:`g` 0.001--0.3, :math:`\nu_b` 0.1
 this form, not part of the atlas), one shape factor of the lens's mean thickness (the form before) left a thin
 lens under a wide bond 26 % short of its confinement (1.36 against 1.79 at :math:`\lambda = 1`, :math:`g =
 0.001`, :math:`\nu_b = 0.4`, with its fitted shape constant 0.97); the local one, with the fitted constants, is
-10 % short there, its worst, and 0.9 % off in the median.  :math:`K_c` is then the constant-:math:`f` closed
+9.5 % short there, its worst, and 0.8 % off in the median.  :math:`K_c` is then the constant-:math:`f` closed
 form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1, both by one 6-point
 Gauss--Legendre rule in :math:`\ln(1 + r^2/g)` (in which the free columns' weight :math:`r/t` is nearly
 uniform; :func:`local_confinement`).
@@ -45,8 +45,9 @@ The :math:`(1-\lambda^2)^q` lets the half-space's :math:`1-\nu_p^2` fade to the 
 stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from :math:`\nu` 0.1 to 0.4, the
 half-space's factor by 18 %).  Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
 :math:`1/` :func:`bonded_punch_ratio`, with no fitted factor (the FE necks at :math:`\lambda = 0.02`,
-:math:`E_p/E_b \le 0.1` sit within 1 % of it), and the truncated sphere, a layer of height about :math:`s_a`
-bonded to the disc on one face and free to slide on the equator, is confined as one: :math:`f_s` is
+:math:`E_p/E_b = 0.01` sit within 1.3 % of it, at 0.1 within 1.2 % but for the thinnest gap, 3.6 %), and the
+truncated sphere, a layer of height about :math:`s_a` bonded to the disc on one face and free to slide on the
+equator, is confined as one: :math:`f_s` is
 :func:`confinement` at :math:`S = \lambda/(4 s_a)` (its thin-layer limit as :math:`\lambda \to 1`; no fitted
 constant) times the contrast :math:`1 - \beta`, 1 where the bond is not stiffer.  (With a rigid bond at
 :math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math:`\nu_p` 0.1 to 0.4; the form without
@@ -310,7 +311,7 @@ def confinement(S, nu, m=None) -> np.ndarray:
 
 #: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a
 #: 400-point rule on 1e5 random soft pairs of the domain (its worst a thin lens reaching the equator, where s(r) has
-#: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at 1.4 and 1.7 times the cost
+#: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at about 1.3 and 1.7 times the cost
 #: (tests/test_surrogate.py holds it to adaptive quadrature)
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
 
@@ -331,7 +332,7 @@ def rigid_plate_factor(x) -> np.ndarray:
     r""":math:`B(x)` of :func:`confinement` by linear interpolation of ln B in ln x on a table
     (:func:`_rigid_plate_table`), extrapolated linearly beyond it (to the series :math:`x^2/8` below x = 1e-3,
     where ln B is linear in ln x; by less than 1e-5 above 1 beyond 1e6, where B is within 2e-6 of 1): good to
-    2e-6 relative for 1e-6 <= x <= 1e7 (tests/test_surrogate.py); the fast path of :func:`local_confinement`."""
+    3e-6 relative for 1e-6 <= x <= 1e7 (tests/test_surrogate.py); the fast path of :func:`local_confinement`."""
     l0, inv_h, lB, dlB = _rigid_plate_table()
     pos = np.log(x)
     pos -= l0
@@ -417,7 +418,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1
     psi = one_lam ** p[0] * (1.0 + p[1] * lam * one_lam)
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
-    # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02 matches it within 1 % for Ep/Eb <= 0.1),
+    # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
     phi = np.ones_like(beta)
     k = np.flatnonzero(t.stiff)
@@ -491,7 +492,7 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 #: starting values and bounds of the constants (physical: exponents and gains positive)
 #: the rim's width is bounded below by 0.05: the atlas has no node between Rb/Rp 0.92 and 1 and cannot resolve it
 #: (its objective 0.0252 at 1e-4, 0.0257 at 0.05), and a narrower rim is a cliff between those nodes (FE at Rb/Rp
-#: 0.998, Ep/Eb 0.01: -35 % at width 1e-4, where the fit put it with the old bound; within 10 % at 0.05)
+#: 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4, where the fit put it with the old bound; 10.1 % at 0.05)
 _START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5])
 _LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0])
 _HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0])

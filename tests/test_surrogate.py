@@ -15,7 +15,7 @@ from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate.evaluator import Atlas, OutsideDomain
 
 #: constants with every fitted term switched on (the committed ones are read where a test needs them)
-PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21])
+PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21, 0.4])
 
 
 # --- the closed form --------------------------------------------------------------------------------------
@@ -52,17 +52,94 @@ def test_small_neck_is_the_rigid_punch_neck(gap, nu):
     assert float(cf.kn(lam, 1.0, gap, nu, nu, params=PARAMS)) == pytest.approx(float(neck), rel=1e-4)
 
 
+def local_f(r, lam, gap, nub, shape, gradient, spheres=0.0, beta=np.inf):
+    # the lens's local confinement at radius r (closed_form's module docstring), from its definition:
+    # S = shape ell/(2 t), 1/ell = 1/lam + gradient t'/t, t = g + 2 (1 - sqrt(1 - r^2)), reduced by the spheres
+    s = math.sqrt(1 - r * r)
+    t, slope = gap + 2 * (1 - s), 2 * r / s
+    S = shape * (1 - 1 / beta) / (2 * t * (1 / lam + gradient * slope / t))
+    S /= 1 + spheres * S * float(cf.confined_ratio(nub)) / beta
+    return float(cf.confinement(S, nub)), t, s
+
+
 @pytest.mark.parametrize("lam, gap", [(0.05, 0.3), (0.3, 0.01), (1.0, 0.001)])
 @pytest.mark.parametrize("nub", [0.1, 0.4])
 def test_soft_bond_is_the_layer_spring(lam, gap, nub):
-    # Ep/Eb -> inf: the spheres are rigid, k -> (Eb/Ep) f int 2 pi r dr / t(r), the lens of bond with the
-    # confinement of a layer bonded between rigid plates at the lens's shape factor (times the fitted shape
-    # constant, the one constant left in that limit; the contrast factor tends to 1). The spheres' share is
-    # O(Rp/(beta Lc)): 1e-7 at beta = 1e10.
+    # Ep/Eb -> inf: the spheres are rigid, k -> (Eb/Ep) int 2 pi r f(r) dr / t(r), the lens of bond with each
+    # column confined as a layer bonded between rigid plates at its own shape factor (the fitted shape and
+    # gradient constants are the ones left in that limit; the contrast factor tends to 1), by adaptive
+    # quadrature to 1e-10.  The spheres' share is O(Rp/(beta Lc)): 1e-7 at beta = 1e10; the closed form's
+    # 6-point rule (test_local_confinement_is_its_integral) differs by 2.1e-4 at most here (measured: the thin
+    # lens at lambda = 1, nu_b = 0.4; 1.6e-5 at lambda = 0.3, under 1e-7 for the disc)
     beta = 1e10
-    S = float(cf.shape_factor(lam, gap)) * PARAMS[13]
-    layer = float(cf.confinement(S, nub) * cf.lens_columns(lam, gap)) / beta
-    assert float(cf.kn(lam, beta, gap, 0.25, nub, params=PARAMS)) == pytest.approx(layer, rel=1e-6)
+
+    def integrand(r):
+        f, t, _ = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14])
+        return 2 * math.pi * r * f / t
+
+    kw = dict(epsabs=0, epsrel=1e-10, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
+    layer = quad(integrand, 0, lam, **kw)[0]
+    assert float(cf.kn(lam, beta, gap, 0.25, nub, params=PARAMS)) == pytest.approx(layer / beta, rel=5e-4)
+
+
+#: soft bonds across the lens's regimes (a disc, thin and thick lenses, a bond at the equator; nu_b 0.1 to 0.4)
+POINTS_SOFT = [(0.02, 10.0, 0.0173, 0.4), (0.3, 3.0, 0.001, 0.25), (1.0, 100.0, 0.001, 0.4), (0.6, 1.5, 0.3, 0.1),
+               (0.95, 30.0, 0.02, 0.35)]
+
+
+@pytest.mark.parametrize("lam, beta, gap, nub", POINTS_SOFT)
+def test_local_confinement_is_its_integral(lam, beta, gap, nub):
+    # R = int 2 pi r dr / (2 eta (s - s_a) + beta t / f(r)) over the same with f = 1, and f's load-weighted
+    # mean: the 6-point Gauss-Legendre rule in ln(1 + r^2/g) against adaptive quadrature (1e-11); they agree
+    # to 5.1e-4 at worst here (measured: f's mean on the thin lens at lambda = 1; R there 8.4e-5, elsewhere
+    # 2e-5 or better), asserted to 1e-3
+    eta, sa = 0.8, math.sqrt(1 - lam * lam)
+    t = cf.Terms(lam, beta, gap, 0.25, nub)
+    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, np.array([eta]))
+
+    def column(r, with_f, weight=False):
+        f, th, s = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14], PARAMS[5], beta)
+        value = 2 * math.pi * r / (2 * eta * (s - sa) + beta * th / (f if with_f else 1.0))
+        return value * f if weight else value
+
+    kw = dict(epsabs=0, epsrel=1e-11, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
+    held, free = quad(column, 0, lam, args=(True,), **kw)[0], quad(column, 0, lam, args=(False,), **kw)[0]
+    assert float(R[0]) == pytest.approx(held / free, rel=1e-3)
+    assert float(f_mean[0]) == pytest.approx(quad(column, 0, lam, args=(True, True), **kw)[0] / held, rel=1e-3)
+    assert float(R[0]) > 1.0
+
+
+def test_rigid_plate_factor_is_the_bessel_ratio():
+    # B(x) = 1 - 2 I1(x)/(x I0(x)) (scipy's scaled Bessel functions; the series x^2/8 - x^4/48 below 1e-4) against
+    # the table's interpolation, log-uniform over 1e-6 <= x <= 1e7: measured 2.8e-6 at worst, asserted to 5e-6
+    from scipy.special import i0e, i1e
+
+    x = np.exp(np.random.default_rng(1).uniform(np.log(1e-6), np.log(1e7), 200000))
+    exact = np.where(x > 1e-4, 1 - 2 * i1e(x) / (x * i0e(np.maximum(x, 1e-4))), x * x / 8 - x**4 / 48)
+    np.testing.assert_allclose(cf.rigid_plate_factor(x), exact, rtol=5e-6)
+    m = float(cf.confined_ratio(0.3))  # the same B as confinement's: x^2 = 48 (G/M) S^2 at S = 3
+    B = float(cf.rigid_plate_factor(np.array([3.0 * math.sqrt(48 / (2 * 1.3 * m))]))[0])
+    assert float(cf.confinement(3.0, 0.3)) == pytest.approx(1 + (m - 1) * B, rel=1e-5)
+
+
+def test_no_confinement_where_the_bond_is_not_softer():
+    # beta <= 1: f = 1 and R = 1 exactly (the homogeneous cylinder and the neck limits rely on it)
+    t = cf.Terms(np.array([0.3, 1.0, 0.7]), np.array([1.0, 0.5, 0.01]), 0.01, 0.3)
+    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, 1.0)
+    assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
+
+
+@pytest.mark.parametrize("beta", [0.01, 0.1])
+@pytest.mark.parametrize("nu", [0.1, 0.25, 0.4])
+def test_a_stiff_bond_stiffens_before_it_reaches_the_equator(beta, nu):
+    # the committed constants, between the atlas's last nodes (Rb/Rp 0.92 and 1): of the rise of kn from Rb/Rp 0.96
+    # to 1, most comes before 0.998, as in the FE (Lc/Rp 0.0173, rtol 1e-3, computed for this test with
+    # studies.atlas._solve_cases: 0.58, 0.61, 0.67 for Ep/Eb 0.01 and nu 0.1, 0.25, 0.4; 0.86, 0.87, 0.88 for 0.1);
+    # the closed form gives 0.70-0.92.  A rim narrower than the nodes resolve (width 1e-4, where a fit put it once)
+    # gave 0.03-0.44: a cliff at the equator.  And no dip on the way: kn grows from 0.9 to 0.999 in steps of 0.001.
+    k = cf.kn(np.array([0.96, 0.998, 1.0]), beta, 0.0173, nu)
+    assert (k[1] - k[0]) / (k[2] - k[0]) > 0.5
+    assert np.all(np.diff(cf.kn(np.linspace(0.9, 0.999, 100), beta, 0.0173, nu)) > 0)
 
 
 def test_lens_columns_is_the_free_column_for_a_thin_neck():

@@ -12,21 +12,46 @@ loaded through a disc of radius :math:`\lambda` and held at their equators) and 
 
 **Core** as parallel columns, each the two caps (height :math:`s(r) - s_a`, :math:`s(r) = \sqrt{1-r^2}`)
 and the bond (local thickness :math:`t(r) = g + 2(1 - s(r))`) in series, the bond's modulus raised by
-its confinement :math:`f \ge 1`:
+its confinement :math:`f(r) \ge 1`:
 
-.. math::  K_c = \int_0^\lambda \frac{2\pi r\,dr}{2(s(r) - s_a) + \beta t(r)/f}
-           = \frac{2\pi w}{D_a}\Bigl[w\,\phi_1(u) + s_a\,\phi_2(u)\Bigr],
+.. math::  K_c = \int_0^\lambda \frac{2\pi r\,dr}{2(s(r) - s_a) + \beta t(r)/f(r)},
+
+for a constant :math:`f`
+
+.. math::  K_c = \frac{2\pi w}{D_a}\Bigl[w\,\phi_1(u) + s_a\,\phi_2(u)\Bigr],
 
 with :math:`w = 1 - s_a`, :math:`A = 2(1 - \beta/f)`, :math:`D_a = (\beta/f)(g + 2w)`, :math:`u = A w/D_a`,
-:math:`\phi_2(u) = \ln(1+u)/u`, :math:`\phi_1(u) = (1 - \phi_2(u))/u` (:func:`core_columns`).
+:math:`\phi_2(u) = \ln(1+u)/u`, :math:`\phi_1(u) = (1 - \phi_2(u))/u` (:func:`core_columns`).  The
+confinement of a lens is local: each column's bond is the rigid-plate layer (:func:`confinement`) at its
+own shape factor :math:`S(r) = \ell(r)/(2 t(r))`, whose lateral length :math:`\ell` is the bond's radius
+for a flat layer and the distance over which the lens thickens, :math:`t/t'`, where it thickens fast:
+:math:`1/\ell = 1/\lambda + c\,t'(r)/t(r)`.  Measured against FE with spheres 10^4 times stiffer than the
+bond (63 cases, :math:`\lambda` 0.02--1, :math:`g` 0.001--0.3, :math:`\nu_b` 0.1--0.4, rtol 1e-3; computed for
+this form, not part of the atlas), one shape factor of the lens's mean thickness (the form before) left a thin
+lens under a wide bond 26 % short of its confinement (1.36 against 1.79 at :math:`\lambda = 1`, :math:`g =
+0.001`, :math:`\nu_b = 0.4`, with its fitted shape constant 0.97); the local one, with the fitted constants, is
+9.5 % short there, its worst, and 0.8 % off in the median.  :math:`K_c` is then the constant-:math:`f` closed
+form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1, both by one 6-point
+Gauss--Legendre rule in :math:`\ln(1 + r^2/g)` (in which the free columns' weight :math:`r/t` is nearly
+uniform; :func:`local_confinement`).
 
 **Truncated sphere**: the rigid-punch compliance of a half-space, reduced as the disc covers more of the
 section (:math:`\psi(1) = 0`),
 
-.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda)^q}{2 a}\,\psi(\lambda)\,\Phi(\beta),
+.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^q}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
 
-with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one;
-the :math:`(1-\lambda)^q` lets the half-space's :math:`1-\nu^2` fade to the 1 of a short column.
+with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one.
+The :math:`(1-\lambda^2)^q` lets the half-space's :math:`1-\nu_p^2` fade to the 1 of a cylinder in uniaxial
+stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from :math:`\nu` 0.1 to 0.4, the
+half-space's factor by 18 %).  Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
+:math:`1/` :func:`bonded_punch_ratio`, with no fitted factor (the FE necks at :math:`\lambda = 0.02`,
+:math:`E_p/E_b = 0.01` sit within 1.3 % of it, at 0.1 within 1.2 % but for the thinnest gap, 3.6 %), and the
+truncated sphere, a layer of height about :math:`s_a` bonded to the disc on one face and free to slide on the
+equator, is confined as one: :math:`f_s` is
+:func:`confinement` at :math:`S = \lambda/(4 s_a)` (its thin-layer limit as :math:`\lambda \to 1`; no fitted
+constant) times the contrast :math:`1 - \beta`, 1 where the bond is not stiffer.  (With a rigid bond at
+:math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math:`\nu_p` 0.1 to 0.4; the form without
+:math:`f_s` gave 11 %.)
 
 **Limits, exact by construction** (tests/test_surrogate.py):
 
@@ -35,12 +60,12 @@ the :math:`(1-\lambda)^q` lets the half-space's :math:`1-\nu^2` fade to the 1 of
   punch_factor 1/2 (times :math:`\Phi`, which is 1 where the bond is as stiff as the particle);
 - :math:`\lambda = 1`, :math:`\beta = 1`, :math:`\nu_b = \nu_p`: :math:`C_s = 0`, :math:`f = 1` and the
   columns have the constant height :math:`2 + g`: the homogeneous cylinder :math:`\pi/(2+g)` exactly;
-- :math:`\beta \to \infty` (layer dominates): :math:`k \to (f/\beta) \int 2\pi r\,dr/t(r)`, the lens of
-  bond between rigid spheres, free (:math:`f = 1`) for a thick layer, confined towards the uniaxial-strain
+- :math:`\beta \to \infty` (layer dominates): :math:`k \to (1/\beta) \int 2\pi r f(r)\,dr/t(r)`, the lens
+  of bond between rigid spheres, free (:math:`f = 1`) for a thick layer, confined towards the uniaxial-strain
   modulus :math:`M_b/E_b = (1-\nu_b)/((1+\nu_b)(1-2\nu_b))` for a thin one.
 
-The fitted terms (:data:`PARAMETER_NAMES`, 15 constants) are :math:`\psi`, :math:`\Phi`, the
-confinement's shape and contrast factors, the loaded radius under a soft bond, the caps' spreading and
+The fitted terms (:data:`PARAMETER_NAMES`, 16 constants) are :math:`\psi`, :math:`\Phi`, the Poisson fade,
+the confinement's shape, gradient and contrast factors, the loaded radius under a soft bond, the caps' spreading and
 the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term); their constants
 come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
@@ -56,16 +81,18 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement", "skeleton", "kn", "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE",
-           "constants", "PARAMETER_NAMES", "fit", "relative_errors", "error_summary"]
+__all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
+           "rigid_plate_factor", "confined_fast", "local_confinement", "skeleton", "kn", "confined_ratio",
+           "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors",
+           "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
 CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 
 #: names of the fitted constants, in the order of the parameter vector
-PARAMETER_NAMES = ("psi_exponent", "psi_linear", "phi_stiff", "phi_soft", "phi_width", "conf_spheres",
+PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
-                   "conf_shape", "poisson_fade")
+                   "conf_shape", "conf_gradient", "poisson_fade")
 
 
 def edge(lam):
@@ -165,6 +192,26 @@ def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return phi1, phi2
 
 
+#: Gregory's coefficients: x/ln(1 + x) = 1 + sum_n G_n x^n
+_GREGORY = (1 / 2, -1 / 12, 1 / 24, -19 / 720, 3 / 160, -863 / 60480, 275 / 24192)
+
+
+def _excess(x: np.ndarray) -> np.ndarray:
+    """x/ln(1 + x) - 1, by its series below x = 0.01 (the difference cancels there; the series' remainder is
+    ~0.02 x^7 relative, 2e-16 at the switch)."""
+    x = np.asarray(x, dtype=float)
+    small = x < 0.01
+    xs = np.where(small, 1.0, x)
+    out = xs / np.log1p(xs) - 1.0
+    if small.any():
+        s = x[small]
+        acc = np.zeros_like(s)
+        for c in reversed(_GREGORY):
+            acc = (acc + c) * s
+        out[small] = acc
+    return out
+
+
 def core_columns(lam, gap, beta_eff, eta=1.0) -> np.ndarray:
     """Normalised stiffness of the core's columns (caps and lens of bond in series), :math:`K_c`.
 
@@ -245,7 +292,8 @@ def confinement(S, nu, m=None) -> np.ndarray:
     """
     from scipy.special import i0e, i1e
 
-    S, nu, m = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (S, nu, confined_ratio(nu) if m is None else m)))
+    m = confined_ratio(nu) if m is None else m
+    S, nu, m = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (S, nu, m)))
     shape = S.shape
     S, nu, m = np.ravel(S), np.ravel(nu), np.ravel(m)
     G_over_M = 1.0 / (2.0 * (1.0 + nu) * m)
@@ -261,6 +309,103 @@ def confinement(S, nu, m=None) -> np.ndarray:
     return shaped(B, shape)
 
 
+#: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a
+#: 400-point rule on 1e5 random soft pairs of the domain (its worst a thin lens reaching the equator, where s(r) has
+#: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at about 1.3 and 1.7 times the cost
+#: (tests/test_surrogate.py holds it to adaptive quadrature)
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+
+
+@lru_cache(maxsize=1)
+def _rigid_plate_table() -> tuple[float, float, np.ndarray, np.ndarray]:
+    r"""(ln x_0, 1/h, ln B, its differences) of :func:`confinement`'s :math:`B(x) = 1 - 2 I_1(x)/(x I_0(x))` on
+    6001 points equally spaced in ln x over :math:`10^{-3} \le x \le 10^6`."""
+    from scipy.special import i0e, i1e
+
+    lx = np.linspace(np.log(1e-3), np.log(1e6), 6001)
+    x = np.exp(lx)
+    lB = np.log(1.0 - 2.0 * i1e(x) / (x * i0e(x)))
+    return float(lx[0]), float(1.0 / (lx[1] - lx[0])), lB, np.diff(lB)
+
+
+def rigid_plate_factor(x) -> np.ndarray:
+    r""":math:`B(x)` of :func:`confinement` by linear interpolation of ln B in ln x on a table
+    (:func:`_rigid_plate_table`), extrapolated linearly beyond it (to the series :math:`x^2/8` below x = 1e-3,
+    where ln B is linear in ln x; by less than 1e-5 above 1 beyond 1e6, where B is within 2e-6 of 1): good to
+    3e-6 relative for 1e-6 <= x <= 1e7 (tests/test_surrogate.py); the fast path of :func:`local_confinement`."""
+    l0, inv_h, lB, dlB = _rigid_plate_table()
+    pos = np.log(x)
+    pos -= l0
+    pos *= inv_h
+    i = pos.astype(np.intp)
+    np.clip(i, 0, len(dlB) - 1, out=i)
+    pos -= i
+    pos *= dlB[i]
+    pos += lB[i]
+    return np.exp(pos, out=pos)
+
+
+def confined_fast(S, nu, m) -> np.ndarray:
+    """:func:`confinement` with :math:`B` from :func:`rigid_plate_factor` (S > 0; ``m`` its :func:`confined_ratio`)."""
+    f = rigid_plate_factor(np.sqrt(24.0 / ((1.0 + nu) * m)) * S)
+    f *= m - 1.0
+    f += 1.0
+    return f
+
+
+def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarray, np.ndarray]:
+    r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
+
+    :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
+    and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
+    factor ``shape`` :math:`\cdot\,\ell/(2t)` times the contrast :math:`1 - 1/\beta`, reduced by the spheres'
+    compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
+    \text{gradient}\cdot t'/t`.  Both integrals by one 6-point Gauss--Legendre rule in :math:`u = \ln(1 +
+    r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the bond is at least as stiff as
+    the particles (no confinement).
+    """
+    R = np.ones_like(t.lam)
+    f_mean = np.ones_like(t.lam)
+    k = np.flatnonzero(t.soft)
+    if not k.size:
+        return R, f_mean
+    lam, beta, gap = (a[k, None] for a in (t.lam, t.beta, t.gap))
+    m, sa = t.m_nub[k, None], t.sa[k, None]
+    eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape)[k, None]
+    inv_shape = 2.0 / (shape * t.soft[k, None])
+    e = np.log1p(t.lam2[k, None] / gap) * (0.5 * (_GAUSS_X + 1.0))
+    np.exp(e, out=e)                               # 1 + r^2/g at the nodes
+    r2 = e - 1.0
+    r2 *= gap
+    s = 1.0 - r2
+    np.sqrt(s, out=s)
+    th = 1.0 + s
+    np.divide(r2, th, out=th)
+    th *= 2.0
+    th += gap                                      # t(r) = g + 2 r^2/(1 + s)
+    # 1/S = 2 (t/lam + gradient t')/(shape contrast) + spheres M_b/beta, t' = 2 r/s
+    inv_S = np.sqrt(r2)
+    inv_S /= s
+    inv_S *= 2.0 * gradient
+    inv_S += th / lam
+    inv_S *= inv_shape
+    inv_S += spheres * m / beta
+    f = confined_fast(1.0 / inv_S, t.nub[k, None], m)
+    caps = s - sa
+    caps *= eta2
+    bt = beta * th
+    free = caps + bt
+    np.divide(e, free, out=free)
+    bt /= f
+    bt += caps
+    held = np.divide(e, bt, out=bt)
+    hw = held @ _GAUSS_W
+    R[k] = hw / (free @ _GAUSS_W)
+    held *= f
+    f_mean[k] = (held @ _GAUSS_W) / hw
+    return R, f_mean
+
+
 def _evaluate(p, lam, beta, gap, nu, nub):
     t = Terms(lam, beta, gap, nu, nub)
     return t.shaped(kn_block(p, t))
@@ -272,33 +417,50 @@ def kn_block(p, t: Terms) -> np.ndarray:
     lam, beta, gap, nu, one_lam = t.lam, t.beta, t.gap, t.nu, t.one_lam
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1
     psi = one_lam ** p[0] * (1.0 + p[1] * lam * one_lam)
-    # Phi: the punch under a stiff bond (towards the bonded rigid punch) -> 1 at beta = 1 -> under a soft one
-    x = np.tanh(np.log(beta) / p[4])
-    phi = 1.0 + np.where(x < 0, -x * (p[2] / bonded_punch_ratio(nu) - 1.0), x * (p[3] - 1.0))
-    # f: confinement of the lens (rigid-plate solution at the lens's shape factor), reduced by the spheres' own
-    # compliance to the layer's pressure (S M_b/(E_p beta) against 1); none for beta <= 1
-    S = t.shape_factor
-    f = confinement(p[13] * S * t.soft / (1.0 + p[5] * S * t.m_nub / beta), t.nub, t.m_nub)
+    # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
+    # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
+    # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
+    phi = np.ones_like(beta)
+    k = np.flatnonzero(t.stiff)
+    if k.size:
+        phi[k] += (1.0 - beta[k]) ** p[2] * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
+    k = np.flatnonzero(t.soft)
+    if k.size:
+        phi[k] += np.tanh(np.log(beta[k]) / p[4]) * (p[3] - 1.0)
+    # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
+    chi = beta / (beta + p[9])
+    eta = 1.0 - (1.0 - p[10]) * chi * t.soft
+    # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
+    # pressure (S M_b/(E_p beta) against 1); none for beta <= 1.  R: its effect on the core, f_mean: its mean
+    R, f_mean = local_confinement(p[13], p[14], p[5], t, eta)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
-    # with the gap widened by the spheres' compliance, g' = g + c f/beta
+    # with the gap widened by the spheres' deflection under that load, which sits within r ~ sqrt(g') of the
+    # axis: g' = g + c (1 - nu^2) (f/beta) sqrt(g'), solved for sqrt(g')
     lam2 = t.lam2
-    g_eff = gap + p[11] * f / beta
-    a_layer2 = np.clip(2.0 * (lam2 / np.log1p(lam2 / g_eff) - g_eff), 1e-12, lam2)
-    chi = beta / (beta + p[9])
+    A = p[11] * (1.0 - nu * nu) * f_mean / beta
+    g_eff = (0.5 * (A + np.sqrt(A * A + 4.0 * gap))) ** 2
+    a_layer2 = np.clip(2.0 * g_eff * _excess(lam2 / g_eff), 1e-12, lam2)
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
-    # the punch's (1 - nu^2) of a half-space fades towards the 1 of a short column as the disc covers the section
-    Cs = (1.0 - nu * nu * one_lam ** p[14]) / (2.0 * a_eff) * psi * phi
+    # the punch's (1 - nu^2) of a half-space fades towards the 1 of a cylinder in uniaxial stress as the disc covers
+    # the section; under a stiff bond the truncated sphere, a layer of height ~s_a bonded to the disc on one face,
+    # is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times the contrast 1 - beta
+    Cs = (1.0 - nu * nu * (1.0 - lam2) ** p[15]) / (2.0 * a_eff) * psi * phi
+    k = np.flatnonzero(t.stiff)
+    if k.size:
+        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * (1.0 - beta[k])
+        Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
-    # the bond is not stiffer (computed only where it is)
+    # the bond is not stiffer (computed only where it is).  Its reach is the annulus outside the bond over the
+    # bond's radius, (1 - lambda)/lambda, so that it vanishes for a small bond (exp(-sqrt(1/p7)) did not: it
+    # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %); its width p7 >= 0.05 (see _LO)
     rim = np.zeros_like(lam)
     k = np.flatnonzero(t.stiff)
     if k.size:
-        rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / p[7]))
-    # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
-    eta = 1.0 - (1.0 - p[10]) * chi * t.soft
-    core = _core_columns(t.sa, t.w, gap, beta / f, eta)
+        rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
+    core = _core_columns(t.sa, t.w, gap, beta, eta)
+    core *= R
     core += rim
     return 1.0 / (2.0 * Cs + 1.0 / core)
 
@@ -319,16 +481,21 @@ def constants() -> dict:
 
 def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
     """Normalised normal stiffness :math:`K_n/(E_p R_p)` of the closed form (broadcasts; no range check here)."""
-    p = np.asarray([constants()["closed_form"]["constants"][n] for n in PARAMETER_NAMES] if params is None else params, dtype=float)
+    if params is None:
+        params = [constants()["closed_form"]["constants"][n] for n in PARAMETER_NAMES]
+    p = np.asarray(params, dtype=float)
     return _evaluate(p, lam, beta, gap, nu, nu if nub is None else nub)
 
 
 # --- the fit -------------------------------------------------------------------------------------------
 
 #: starting values and bounds of the constants (physical: exponents and gains positive)
-_START = np.array([0.55, 0.0, 1.0, 1.08, 2.0, 1.0, 0.5, 0.01, 0.5, 10.0, 0.8, 0.1, 1.0, 1.0, 1.0])
-_LO = np.array([0.05, -2.0, 0.8, 0.8, 1.0, 0.0, 0.0, 1e-4, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0])
-_HI = np.array([3.0, 2.0, 1.3, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 10.0])
+#: the rim's width is bounded below by 0.05: the atlas has no node between Rb/Rp 0.92 and 1 and cannot resolve it
+#: (its objective 0.0252 at 1e-4, 0.0257 at 0.05), and a narrower rim is a cliff between those nodes (FE at Rb/Rp
+#: 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4, where the fit put it with the old bound; 10.1 % at 0.05)
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5])
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0])
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

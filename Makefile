@@ -31,7 +31,7 @@ reproduce: setup
 	$(SNAKEMAKE) --configfile config/config.yaml
 
 # The stiffness atlas and its tables (not part of reproduce). ATLAS_CONFIG overlays config/config.yaml:
-# config/atlas.yaml (default grid), config/atlas-moderate.yaml (the grid the packaged constants came from).
+# config/atlas.yaml (default grid), config/atlas-normal.yaml and config/atlas-lateral.yaml (the packaged atlases').
 ATLAS_CONFIG ?= config/atlas.yaml
 atlas: setup
 	$(SNAKEMAKE) atlas_all --configfile config/config.yaml $(ATLAS_CONFIG)

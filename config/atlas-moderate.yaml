@@ -1,5 +1,5 @@
-# The equal-pair normal atlas the committed closed-form constants and the packaged atlas were made from
-# (src/bondcontact/surrogate/data/): an overlay on config/config.yaml,
+# A smaller equal-pair normal atlas (the packaged one until 2026-12-17, when config/atlas-normal.yaml's
+# default-grid run replaced it): an overlay on config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-moderate.yaml
 # 7 x 5 x 3 x 3 = 315 cases and 40 check points, about an hour on a loaded 2-core machine.
 atlas:

@@ -34,7 +34,7 @@ __all__ = ["METHODS", "INPUTS", "stiffness", "normalised_inputs", "SURROGATES_FI
 
 
 #: the fits' records: closed-form constants, both surrogates' measured errors and the atlas they came from; the
-#: normal load's (config/atlas-moderate.yaml's run) and the lateral loads' (config/atlas-lateral.yaml's run)
+#: normal load's (config/atlas-normal.yaml's run) and the lateral loads' (config/atlas-lateral.yaml's run)
 SURROGATES_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 LATERAL_SURROGATES_FILE = Path(__file__).with_name("data") / "lateral_surrogates.json"
 

@@ -38,7 +38,7 @@ from .closed_form import skeleton
 __all__ = ["OutsideDomain", "Atlas", "load_atlas", "PACKAGED_ATLAS", "PACKAGED_LATERAL_ATLAS", "packaged_atlas"]
 
 #: the atlas shipped with the package (a copy of a ``make atlas`` run's dataset; its attributes say which):
-#: the normal load (``make atlas ATLAS_CONFIG=config/atlas-moderate.yaml``)
+#: the normal load (``make atlas ATLAS_CONFIG=config/atlas-normal.yaml``: the default grid's equal radii)
 PACKAGED_ATLAS = Path(__file__).with_name("data") / "stiffness_atlas.nc"
 #: torsion, bending, shear and the coupling, on their own grid (``config/atlas-lateral.yaml``)
 PACKAGED_LATERAL_ATLAS = Path(__file__).with_name("data") / "stiffness_atlas_lateral.nc"

@@ -101,8 +101,7 @@ def case_coefficients(case) -> dict:
 
 
 def order(coefficients: list[dict], seeds: int = 4) -> list[int]:
-    """An order in which to solve cases (their :meth:`~bondcontact.fem.axisymmetric.Stiffness.coefficients`) on a
-    level with a :class:`ReducedBasis`: first ``seeds`` cases spread over the parameters (farthest-point, from
+    """An order in which to solve cases (their :func:`case_coefficients`) on a level with a :class:`ReducedBasis`: first ``seeds`` cases spread over the parameters (farthest-point, from
     the case nearest the middle), whose solutions span the rest, then the others each after its nearest
     (so that the factors the bound refers to are a neighbour's).  Distances are between the logarithms of the
     coefficients: what the bound's ratio of coefficients measures."""

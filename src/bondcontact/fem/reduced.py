@@ -101,9 +101,10 @@ def case_coefficients(case) -> dict:
 
 
 def order(coefficients: list[dict], seeds: int = 4) -> list[int]:
-    """An order in which to solve cases (their :func:`case_coefficients`) on a level with a :class:`ReducedBasis`: first ``seeds`` cases spread over the parameters (farthest-point, from
-    the case nearest the middle), whose solutions span the rest, then the others each after its nearest
-    (so that the factors the bound refers to are a neighbour's).  Distances are between the logarithms of the
+    """An order in which to solve cases (their :func:`case_coefficients`) on a level with a :class:`ReducedBasis`:
+    first ``seeds`` cases spread over the parameters (farthest-point, from the case nearest the middle), whose
+    solutions span the rest, then the others each after its nearest (so that the factors the bound refers to
+    are a neighbour's).  Distances are between the logarithms of the
     coefficients: what the bound's ratio of coefficients measures."""
     keys = sorted({k for c in coefficients for k, v in c.items() if v > 0.0})
     X = np.log(np.array([[max(c.get(k, 0.0), 1e-300) for k in keys] for c in coefficients]))

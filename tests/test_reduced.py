@@ -143,3 +143,20 @@ def test_the_shear_memo_does_not_serve_one_switch_setting_to_the_other(monkeypat
         monkeypatch.setattr(reduced, "ENABLED", enabled)
         loads.fe_stiffness_cases(cases, "shear", 1e-2)
     assert len(calls) == 2
+
+
+@pytest.mark.parametrize("load", ["torsion", "bending"])
+def test_a_full_pair_sweep_on_reduced_levels_agrees_with_single_solves(monkeypatch, load):
+    # The full pair's lateral sweep (three materials, six Lame parts) with the basis on every level: within
+    # the larger estimate of each case's single solve, and some level reduced.
+    from bondcontact.fem import fourier_pair
+
+    monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
+    pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
+    cases = [replace(pair, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 7)]
+    swept = fourier_pair.solve_cases(cases, load, rtol=1e-2)
+    assert "reduced" in [lv["info"].get("solved_by") for r in swept for lv in r.levels]
+    for case, result in zip(cases, swept):
+        alone = fourier_pair.solve(case, load, rtol=1e-2)
+        tol = max(result.estimated_rel_error, alone.estimated_rel_error)
+        assert result.stiffness == pytest.approx(alone.stiffness, rel=tol)

@@ -53,7 +53,7 @@ def test_the_coercivity_ratio_bounds_the_generalised_eigenvalues_of_an_assembled
         (E1, E2), (n1, n2, n3, n4) = 10 ** rng.uniform(-2, 2, 2), rng.uniform(0.1, 0.45, 4)
         new = level.stiffness.coefficients({"sphere": 1.0, "bond": E1}, {"sphere": n1, "bond": n2})
         ref = level.stiffness.coefficients({"sphere": 1.0, "bond": E2}, {"sphere": n3, "bond": n4})
-        least = eigh(_free_block(level, new), _free_block(level, ref), eigvals_only=True)[0]
+        least = eigh(_free_block(level, new), _free_block(level, ref), eigvals_only=True, subset_by_index=[0, 0])[0]
         alpha = reduced.coercivity_ratio(new, ref, c)
         assert 0.0 < alpha <= least * (1 + 1e-8)
 

@@ -160,3 +160,26 @@ def test_a_full_pair_sweep_on_reduced_levels_agrees_with_single_solves(monkeypat
         alone = fourier_pair.solve(case, load, rtol=1e-2)
         tol = max(result.estimated_rel_error, alone.estimated_rel_error)
         assert result.stiffness == pytest.approx(alone.stiffness, rel=tol)
+
+
+def test_the_full_pairs_reduced_normal_force_is_within_its_certificate():
+    # Both sections of the full pair move, so one section's reaction is linear in the reduced solution's
+    # error; the reduced level reports the energy's force, (u_i F_i + u_j F_j)/(u_i + u_j), whose error the
+    # certificate bounds (Galerkin: quadratic).  Against exact solves on the same level, with a loose
+    # tolerance (1e-3) so that most cases are reduced.
+    from bondcontact.fem import axisymmetric_pair
+
+    pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
+    level = axisymmetric_pair.build_level(pair, 0.5)
+    exact = axisymmetric_pair.build_level(pair, 0.5)
+    level.reduced = reduced.ReducedBasis(level.constrained, level.stiffness.pattern, level.stiffness.parts,
+                                         reduced.trace_constant(*ax.LAME_MATRICES), 1e-3)
+    checked = 0
+    for case in _cases():
+        case = replace(case, partner_radius_ratio=2.0, partner_modulus_ratio=0.5, partner_poisson=case.poisson)
+        got, _, _, _ = axisymmetric_pair._forces(level, case, case.u, case.u)
+        want, _, _, _ = axisymmetric_pair._forces(exact, case, case.u, case.u)
+        if level.reduced.last == "reduced":
+            checked += 1
+            assert 0.0 <= got / want - 1 <= level.reduced.last_bound * (1 + 1e-6) + 1e-12
+    assert checked >= 5

@@ -75,18 +75,22 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int = 2, loa
 
 
 def _forces(level: AssembledLevel, case_or_moduli, u_i: float, u_j: float):
-    """``(force, check_force, x, t_solve)`` of the sections moved by ``u_i`` (up) and ``u_j`` (down)."""
+    """``(force, check_force, x, t_solve)`` of the sections moved by ``u_i`` (up) and ``u_j`` (down): the force
+    on ``loaded_j`` and, the check, on ``loaded_i``; on a reduced level the force is the energy's."""
     t0 = time.perf_counter()
     mats = materials(case_or_moduli) if isinstance(case_or_moduli, BondedPair) else case_or_moduli
     moduli, poissons = {name: E for name, (E, _) in mats.items()}, {name: nu for name, (_, nu) in mats.items()}
     x = np.zeros(level.stiffness.pattern.n)
     zj, zi = level.loaded_z, level.mid_z
     x[zi], x[zj] = u_i, -u_j
-    if level.reduced is not None:
-        x, reaction = level.reduced.solve_many(level.stiffness.coefficients(moduli, poissons), [x])[0]
-    else:
+    if level.reduced is None:
         x, reaction = level.constrained.solve(level.stiffness.data(moduli, poissons), x)
-    return -float(np.sum(reaction[zj])), float(np.sum(reaction[zi])), x, time.perf_counter() - t0
+        return -float(np.sum(reaction[zj])), float(np.sum(reaction[zi])), x, time.perf_counter() - t0
+    x, reaction = level.reduced.solve_many(level.stiffness.coefficients(moduli, poissons), [x])[0]
+    f_j, f_i = -float(np.sum(reaction[zj])), float(np.sum(reaction[zi]))
+    # a reduced solution is in equilibrium only to its certified residual: one section's reaction is linear
+    # in its error, the energy's force (x^T K x = u_i F_i + u_j F_j) quadratic (bondcontact.fem.reduced)
+    return (u_i * f_i + u_j * f_j) / (u_i + u_j), f_i, x, time.perf_counter() - t0
 
 
 def solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh_scale: float, element_order: int):

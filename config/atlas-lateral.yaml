@@ -2,8 +2,9 @@
 # (src/bondcontact/surrogate/data/stiffness_atlas_lateral.nc) and the lateral closed forms' fit: an overlay on
 # config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-lateral.yaml
-# 9 x 9 x 5 x 3 = 1215 cases per load and 24 check points: the default grid's nine Ep/Eb, every other
-# Rb/Rp of it, five log-spaced gaps 0.001-0.3 (its seven's ends and middle), nu = nu_b = 0.1, 0.25, 0.4. Smaller than
+# 9 x 9 x 5 x 7 = 2835 cases per load and 24 check points: the default grid's nine Ep/Eb, every other
+# Rb/Rp of it, five log-spaced gaps 0.001-0.3 (its seven's ends and middle), nu = nu_b = 0.1, 0.25, 0.4 and
+# the default grid's four pairs with nu_b != nu_p (the evaluator's nu_b - nu_p terms). Smaller than
 # the normal load's (config/atlas-normal.yaml) because bending costs ~5x the normal load (stiff bonds at
 # small Rb/Rp need 200k-dof levels).
 atlas:
@@ -14,7 +15,7 @@ atlas:
   modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 1.0, 3.16, 10.0, 31.6, 100.0]
   gap_ratios: [0.001, 0.00416, 0.0173, 0.0721, 0.3]
   poisson: [0.1, 0.25, 0.4]
-  poisson_pairs: []
+  poisson_pairs: [[0.2, 0.3], [0.3, 0.2], [0.25, 0.4], [0.25, 0.1]]
   radius_ratios: [1]
   check_points: 24
   check_seed: 14

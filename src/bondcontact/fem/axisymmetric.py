@@ -29,7 +29,7 @@ from ..case import BondedPair, check
 from .linalg import Constrained, Pattern
 from .mesh2d import MAX_MESH_SCALE, AxisymmetricMesh, MeshSizes, mesh_half_model
 from .mesher import check_jacobians, intorder
-from .reduced import case_coefficients, for_sweep, order, reduced_info
+from .reduced import for_sweep, reduced_info, sweep_order
 from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
@@ -482,8 +482,7 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
         level, _ = holder.get(cases[active[0]], s, element_order, loaded_section, sizes)
         level.reduced = for_sweep(level.constrained, level.stiffness.pattern, level.stiffness.parts, LAME_MATRICES,
                                   len(active), rtol)
-        if level.reduced is not None:
-            active = [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
+        active = sweep_order(level.reduced, cases, active)
         return {k: solve_on(level, n > 0, cases[k], s, element_order)[0] for n, k in enumerate(active)}
 
     refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))

@@ -27,7 +27,7 @@ from .fourier import (
 from .linalg import Constrained, Pattern
 from .mesh2d import MeshSizes, mesh_half_model
 from .mesher import check_jacobians
-from .reduced import REDUCED_KEYS, case_coefficients, for_sweep, order, reduced_info
+from .reduced import REDUCED_KEYS, for_sweep, reduced_info, sweep_order
 from .refinement import Budget
 from .result import Level, check_choice
 
@@ -157,8 +157,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
         level.sweep = (load, len(active), rtol)  # the class of each load is named after it
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}
-        if level.reduced(load) is not None:
-            active = [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
+        active = sweep_order(level.reduced(load), cases, active)
         for n, k in enumerate(active):
             t1 = time.perf_counter()
             solved = level.solve(cases[k], (load,))  # the class of each load is named after it

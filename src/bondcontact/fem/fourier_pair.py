@@ -71,7 +71,7 @@ from .fourier import FOURIER_LOADS, Constraints, assemble, lame_matrices, solve_
 from .lateral import record, rigid_body_residual
 from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
-from .reduced import case_coefficients, for_sweep, order, reduced_info
+from .reduced import for_sweep, reduced_info, sweep_order
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "section_forces", "relative_motion",
@@ -327,8 +327,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
         level = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
         level.reduced = for_sweep(level.solver, level.stiffness.pattern, level.stiffness.parts,
                                   lame_matrices("torsion" if load == "torsion" else "mode1"), len(active), rtol)
-        if level.reduced is not None:
-            active = [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
+        active = sweep_order(level.reduced, cases, active)
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}
         for n, k in enumerate(active):

@@ -49,7 +49,7 @@ import numpy as np
 from .linalg import Constrained, Pattern
 
 __all__ = ["ENABLED", "REDUCED_FRACTION", "REDUCED_KEYS", "REDUCED_MIN_NNZ", "ReducedBasis", "case_coefficients",
-           "coercivity_ratio", "for_sweep", "order", "reduced_info", "trace_constant"]
+           "coercivity_ratio", "for_sweep", "order", "reduced_info", "sweep_order", "trace_constant"]
 
 #: A reduced solution is accepted when the bound on each motion's energy error, relative to its stiffness,
 #: is at most this fraction of the sweep's rtol (1e-5 at the atlas's 1e-3): two decades below the
@@ -87,6 +87,14 @@ def for_sweep(constrained: Constrained, pattern: Pattern, parts: dict, lame_matr
     if not (ENABLED and cases > 1 and pattern.nnz >= REDUCED_MIN_NNZ):
         return None
     return ReducedBasis(constrained, pattern, parts, trace_constant(*lame_matrices), REDUCED_FRACTION * rtol)
+
+
+def sweep_order(reduced: ReducedBasis | None, cases, active: list) -> list:
+    """``active`` (indices into ``cases``) in the order a level's sweep solves them: :func:`order` of their
+    :func:`case_coefficients` if the level has a reduced basis, as given otherwise."""
+    if reduced is None:
+        return active
+    return [active[i] for i in order([case_coefficients(cases[k]) for k in active])]
 
 
 def case_coefficients(case) -> dict:

@@ -324,6 +324,13 @@ def test_check_points_are_off_the_grid_and_reproducible():
         assert p["bond_radius_ratio"] not in grid.bond_radius_ratios and 0.2 <= p["bond_radius_ratio"] <= 0.6
         assert p["gap_ratio"] not in grid.gap_ratios and 0.01 <= p["gap_ratio"] <= 0.1
     assert any(p["poisson"] != p["poisson_bond"] for p in a)
+    # two radius ratios: each drawn point (Rj/Ri off the nodes, inside them) is followed by its twin at Rj/Ri = 1
+    drawn, twins = a[0::2], a[1::2]
+    assert len(a) == 40 and all(1 < p["radius_ratio"] < 2 for p in drawn)
+    assert twins == [{**p, "radius_ratio": 1.0} for p in drawn]
+    one = atlas_study.grid_from_config({**GRID, "gap_ratios": [0.01, 0.1], "poisson": [0.1, 0.4], "radius_ratios": [1]})
+    b = atlas_study.check_points(one, 20, 3)  # one ratio: no ratio drawn, so the draws of earlier runs
+    assert len(b) == 20 and all(p["radius_ratio"] == 1.0 for p in b)
 
 
 @pytest.mark.parametrize("edit, message", [

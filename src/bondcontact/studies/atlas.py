@@ -311,21 +311,36 @@ def check_points(grid: AtlasGrid, n: int, seed: int) -> list[dict]:
     redrawn), for measuring the evaluator and the
     closed form on FE values neither has seen.  Poisson ratios are equal pairs (nu_b = nu_p) drawn in the
     range of the equal pairs, except every fourth point, which takes an independent nu_b.
+
+    A grid with several radius ratios Rj/Ri draws each point's ratio too (log-uniform, off its nodes) and adds
+    the same point at Rj/Ri = 1 after it (if the grid holds 1): the pair measures the evaluator's factor k(Rj/Ri)/k(1) on its own,
+    apart from the equal-pair atlas it multiplies (``2 n`` points).  A grid of one ratio draws no ratio, so
+    its points are those of earlier runs.
     """
     rng = np.random.default_rng(seed)
     equal = [p for p, b in grid.poisson_pairs if p == b]
     lo_nu, hi_nu = min(equal), max(equal)
     bounds = {"bond_radius_ratio": grid.bond_radius_ratios, "modulus_ratio": grid.modulus_ratios,
               "gap_ratio": grid.gap_ratios}
+    ratios = grid.computed_radius_ratios
     points: list[dict] = []
-    while len(points) < n:
+    drawn = 0
+    while drawn < n:
         p = {k: float(np.exp(rng.uniform(np.log(v[0]), np.log(v[-1])))) for k, v in bounds.items()}
         p = {k: float(f"{x:.4g}") for k, x in p.items()}
         if any(x in bounds[k] for k, x in p.items() if len(bounds[k]) > 1):  # on a grid line: draw again
             continue
         nu = round(float(rng.uniform(lo_nu, hi_nu)), 3)
-        nub = round(float(rng.uniform(lo_nu, hi_nu)), 3) if len(points) % 4 == 3 else nu
-        points.append({**p, "poisson": nu, "poisson_bond": nub, "radius_ratio": 1.0})
+        nub = round(float(rng.uniform(lo_nu, hi_nu)), 3) if drawn % 4 == 3 else nu
+        p.update(poisson=nu, poisson_bond=nub)
+        if len(ratios) == 1:
+            points.append({**p, "radius_ratio": ratios[0]})
+        else:
+            r = float(f"{np.exp(rng.uniform(np.log(ratios[0]), np.log(ratios[-1]))):.4g}")
+            if r in ratios:
+                continue
+            points += [{**p, "radius_ratio": r}] + ([{**p, "radius_ratio": 1.0}] if 1.0 in ratios else [])
+        drawn += 1
     return points
 
 

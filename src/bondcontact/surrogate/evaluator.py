@@ -118,6 +118,44 @@ def _fill_holes(y: np.ndarray) -> np.ndarray:
     return y
 
 
+def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3):
+    """``(spline, degrees)``: the tensor-product B-spline interpolating ``values`` (one axis per node array) at
+    ``nodes``, of degree ``min(max_degree, nodes - 1)`` per axis; an axis of one node is constant (degree 1
+    through two copies of it, a unit either side)."""
+    from scipy.interpolate import NdBSpline, make_interp_spline
+
+    c, knots, degrees = values, [], []
+    for axis, x in enumerate(nodes):
+        deg = min(max_degree, len(x) - 1)
+        if deg == 0:  # a single node: constant along this axis
+            x = np.array([x[0] - 1.0, x[0] + 1.0])
+            c = np.concatenate([c, c], axis=axis)
+            deg = 1
+        spl = make_interp_spline(x, c, k=deg, axis=axis)
+        c = np.moveaxis(spl.c, 0, axis)
+        knots.append(spl.t)
+        degrees.append(deg)
+    return NdBSpline(tuple(knots), c, tuple(degrees)), tuple(degrees)
+
+
+def clipped_points(coordinates, nodes) -> np.ndarray:
+    """``(n, d)`` points of the transformed ``coordinates`` (d arrays), each clipped to its axis's nodes' range
+    (round-off outside the box)."""
+    x = np.stack([np.ravel(a) for a in coordinates], axis=-1)
+    for axis, n in enumerate(nodes):
+        x[:, axis] = np.clip(x[:, axis], n[0], n[-1])
+    return x
+
+
+def in_bad_cell(x: np.ndarray, bad_cell: np.ndarray, nodes) -> np.ndarray:
+    """Per point of ``x`` (:func:`clipped_points`), whether its cell is one of ``bad_cell``'s (:func:`_bad_cells`)."""
+    if not bad_cell.any():
+        return np.zeros(len(x), dtype=bool)
+    idx = tuple(np.clip(np.searchsorted(n, x[:, a], side="right") - 1, 0, max(len(n) - 2, 0))
+                for a, n in enumerate(nodes))
+    return bad_cell[idx]
+
+
 def _bad_cells(valid: np.ndarray) -> np.ndarray:
     """A cell is bad if any of its 2^d corners is not valid."""
     bad = ~valid
@@ -136,7 +174,6 @@ class Atlas:
 
     def __init__(self, dataset, load: str = "normal", params=None):
         import xarray as xr
-        from scipy.interpolate import NdBSpline, make_interp_spline
 
         if isinstance(dataset, (str, Path)):
             source = str(dataset)
@@ -166,20 +203,9 @@ class Atlas:
         valid = np.isfinite(y)
         y = _fill_holes(np.where(valid, y, np.nan))
         nodes = _transform(*coords)
-        c, knots, degrees = y, [], []
-        for axis, x in enumerate(nodes):
-            deg = min(3, len(x) - 1)
-            if deg == 0:  # a single node: constant along this axis
-                x = np.array([x[0] - 1.0, x[0] + 1.0])
-                c = np.concatenate([c, c], axis=axis)
-                deg = 1
-            spl = make_interp_spline(x, c, k=deg, axis=axis)
-            c = np.moveaxis(spl.c, 0, axis)
-            knots.append(spl.t)
-            degrees.append(deg)
-        self._spline = _Spline(NdBSpline(tuple(knots), c, tuple(degrees)), nodes, _bad_cells(valid), source,
-                               dict(ds.attrs))
-        self._pairs = self._pair_correction(ds, symbol, coords, nodes, degrees)
+        spline, _ = tensor_spline(nodes, y)
+        self._spline = _Spline(spline, nodes, _bad_cells(valid), source, dict(ds.attrs))
+        self._pairs = self._pair_correction(ds, symbol, coords, nodes)
         self.rtol = float(ds.attrs.get("rtol", math.nan))
         node_errors = sub[f"{symbol}_estimated_rel_error"].values
         # NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
@@ -221,15 +247,13 @@ class Atlas:
             y = y + sum(spl(x[:, :3]) * t for spl, t in zip(self._pairs, terms))
         return np.exp(y.reshape(lam.shape)) * self.reference(lam, mr, gap, nu, nub)
 
-    def _pair_correction(self, ds, symbol: str, coords, nodes, degrees):
+    def _pair_correction(self, ds, symbol: str, coords, nodes):
         r"""Splines ``(A, B, C)`` over the first three axes of the residual's change with
         :math:`\Delta = \nu_b - \nu_p` at the mean :math:`\bar\nu`,
         :math:`y(\nu_p, \nu_b) = y(\bar\nu, \bar\nu) + A\,\Delta + B\,\Delta^2 + C\,\Delta(\bar\nu - 1/4)`,
         fitted at each node by least squares on the atlas's pairs with :math:`\nu_b \ne \nu_p` (None unless
         they determine the three terms).  A node whose unequal pairs did not converge takes its neighbours'
         values."""
-        from scipy.interpolate import NdBSpline, make_interp_spline
-
         unequal = np.flatnonzero(ds.poisson.values != ds.poisson_bond.values)
         delta = ds.poisson_bond.values[unequal] - ds.poisson.values[unequal]
         mean = 0.5 * (ds.poisson_bond.values[unequal] + ds.poisson.values[unequal])
@@ -255,19 +279,7 @@ class Atlas:
                 continue
             where = (ok == use).all(axis=-1)
             coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
-        out = []
-        for j in range(NPAIRTERMS):
-            c = _fill_holes(coef[..., j])
-            knots = []
-            for axis, x in enumerate(nodes[:3]):
-                if len(x) == 1:
-                    x = np.array([x[0] - 1.0, x[0] + 1.0])
-                    c = np.concatenate([c, c], axis=axis)
-                spl = make_interp_spline(x, c, k=min(degrees[axis], len(x) - 1), axis=axis)
-                c = np.moveaxis(spl.c, 0, axis)
-                knots.append(spl.t)
-            out.append(NdBSpline(tuple(knots), c, tuple(degrees[:3])))
-        return tuple(out)
+        return tuple(tensor_spline(nodes[:3], _fill_holes(coef[..., j]))[0] for j in range(NPAIRTERMS))
 
     def covers(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, poisson_bond=None) -> np.ndarray:
         """True where :meth:`__call__` answers: inside the box and in a cell with every corner converged."""
@@ -285,18 +297,10 @@ class Atlas:
         return ok & ~self._hole(x).reshape(lam.shape)
 
     def _points(self, lam, mr, gap, nu) -> np.ndarray:
-        x = np.stack([np.ravel(a) for a in _transform(lam, mr, gap, nu)], axis=-1)
-        for axis, nodes in enumerate(self._spline.nodes):  # clip round-off outside the box
-            x[:, axis] = np.clip(x[:, axis], nodes[0], nodes[-1])
-        return x
+        return clipped_points(_transform(lam, mr, gap, nu), self._spline.nodes)
 
     def _hole(self, x: np.ndarray) -> np.ndarray:
-        bad = self._spline.bad_cell
-        if not bad.any():
-            return np.zeros(len(x), dtype=bool)
-        idx = tuple(np.clip(np.searchsorted(n, x[:, a], side="right") - 1, 0, max(len(n) - 2, 0))
-                    for a, n in enumerate(self._spline.nodes))
-        return bad[idx]
+        return in_bad_cell(x, self._spline.bad_cell, self._spline.nodes)
 
     def _check_holes(self, x: np.ndarray) -> None:
         hit = self._hole(x)

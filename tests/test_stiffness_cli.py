@@ -95,7 +95,8 @@ def test_bad_poisson_exits_2(capsys, option, value):
 @pytest.mark.parametrize("args, message", [
     (["--bond-radius", "0.008"], "wider than the smaller sphere"),
     (["--bond-radius", "0.004", "--radius-j", "0.003"], "wider than the smaller sphere"),
-    (["--bond-radius-ratio", "0.3", "--radius-j", "0.015"], "unequal pairs"),
+    (["--bond-radius-ratio", "0.3", "--radius-j", "0.015"], "at Rj/Ri = 1 and another ratio"),
+    (["--bond-radius-ratio", "0.3", "--modulus-j", "1e9"], "unequal pairs"),
     (["--bond-radius-ratio", "0.3", "--bond-poisson", "0.45"], "outside the atlas domain"),
 ])
 def test_refusals_exit_2_with_the_reason(capsys, atlas_file, args, message):

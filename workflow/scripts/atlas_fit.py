@@ -8,7 +8,8 @@ import json
 import xarray as xr
 
 from bondcontact.output.dataset import write_csv, write_text
-from bondcontact.studies.atlas_fit import SYMBOLS, error_rows, evaluator_errors, fit_constants, fit_lateral
+from bondcontact.studies.atlas_fit import (SYMBOLS, error_rows, evaluator_errors, fit_constants, fit_lateral,
+                                           unequal_errors)
 from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate import closed_form_lateral as cl
 
@@ -27,11 +28,13 @@ if "shear" in params:
     params["coupling"] = params["shear"]  # the coupling's reference: the statics times the shear's closed form
 evaluator = {load: evaluator_errors(snakemake.input.atlas, points, atlas, params=p, load=load)
              for load, p in params.items() if SYMBOLS[load] in atlas}
+unequal = {load: e for load in SYMBOLS if (e := unequal_errors(snakemake.input.atlas, atlas, points, load))}
 provenance = {key: atlas.attrs.get(key, "") for key in ("git_commit", "git_dirty", "config_sha256", "date_created",
                                                        "rtol")}
 if fit is not None:
     fit.pop("atlas")
-record = {"closed_form": fit, "closed_form_lateral": lateral, "evaluator": evaluator, "atlas": provenance,
+record = {"closed_form": fit, "closed_form_lateral": lateral, "evaluator": evaluator, "unequal": unequal,
+          "atlas": provenance,
           "made_by": f"snakemake rule {snakemake.rule} (workflow/scripts/atlas_fit.py) from {snakemake.input.atlas} "
                      f"and {snakemake.input.points}"}
 print(json.dumps(record, indent=1), file=sys.stderr)
@@ -40,5 +43,6 @@ rows = error_rows(fit["errors"], "closed form") if fit is not None else []
 for load, rec in lateral.items():
     rows += error_rows(rec["errors"], f"closed form ({load})")
 write_csv(rows, snakemake.output.closed_form)
-write_csv([row for load, e in evaluator.items() for row in error_rows(e, f"atlas evaluator ({load})")],
-          snakemake.output.evaluator)
+rows = [row for load, e in evaluator.items() for row in error_rows(e, f"atlas evaluator ({load})")]
+rows += [row for load, e in unequal.items() for row in error_rows(e, f"unequal-radius factor ({load})")]
+write_csv(rows, snakemake.output.evaluator)

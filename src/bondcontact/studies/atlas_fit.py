@@ -18,7 +18,7 @@ import xarray as xr
 from ..surrogate import closed_form as cf
 
 __all__ = ["node_points", "split", "fit_constants", "fit_lateral", "evaluator_errors", "surrogate_errors",
-           "error_rows", "POINT_KEYS", "SYMBOLS"]
+           "unequal_errors", "error_rows", "POINT_KEYS", "SYMBOLS"]
 
 #: the atlas variable of each load
 SYMBOLS = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
@@ -242,4 +242,48 @@ def surrogate_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, pa
             p_in = {key: np.asarray(x)[inside] for key, x in p.items()}
             k = ev(*[p_in[key] for key in POINT_KEYS])
             out[f"ev, {name}"] = (p_in, k / v[inside] - 1.0)
+    return out
+
+
+def unequal_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, load: str) -> dict | None:
+    """The unequal-radius factor's error for ``load`` (None unless the atlas holds several Rj/Ri and the check
+    points their twins; :func:`bondcontact.studies.atlas.check_points`).
+
+    ``factor``: the interpolated :math:`F = k(r)/k(1)` against the FE ratio of each check point at Rj/Ri = r > 1
+    and its twin at 1 (the factor alone, apart from any equal-pair atlas); ``packaged_atlas_times_factor``: the
+    shipped evaluator's value, the packaged equal-pair atlas times this factor, against the FE value at r
+    (what a user of ``method='atlas'`` gets, if this run's factor is the one packaged)."""
+    from ..surrogate.evaluator import OutsideDomain, load_atlas
+    from ..surrogate.unequal import RadiusFactor
+
+    symbol = SYMBOLS[load]
+    if check is None or symbol not in check or symbol not in atlas or atlas.sizes["radius_ratio"] < 2:
+        return None
+    r = check.radius_ratio.values
+    drawn = np.flatnonzero(r[:-1] > 1.0)
+    keys = (*POINT_KEYS, "radius_ratio")
+    twins = drawn + 1
+    same = np.all([check[k].values[drawn] == check[k].values[twins] for k in POINT_KEYS], axis=0)
+    drawn, twins = drawn[same & (r[twins] == 1.0)], twins[same & (r[twins] == 1.0)]
+    f = RadiusFactor(atlas_path, load)
+    p = {k: check[k].values[drawn] for k in keys}
+    args = (p["bond_radius_ratio"], p["modulus_ratio"], p["gap_ratio"], 0.5 * (p["poisson"] + p["poisson_bond"]),
+            p["radius_ratio"])
+    kr, k1 = check[symbol].values[drawn], check[symbol].values[twins]
+    ok = np.isfinite(kr) & np.isfinite(k1) & f.covers(*args)
+    if not ok.any():
+        return None
+    pin = {k: v[ok] for k, v in p.items()}
+    factor = f(*(a[ok] for a in args))
+    out = {"factor": {**cf.error_summary(factor / (kr[ok] / k1[ok]) - 1.0, pin), "refused": int((~ok).sum())}}
+    try:
+        ev = load_atlas(None, load)
+    except OutsideDomain:
+        return out
+    inside = ev.covers(*(pin[k] for k in POINT_KEYS))
+    if inside.any():
+        base = ev(*(pin[k][inside] for k in POINT_KEYS))
+        out["packaged_atlas_times_factor"] = {
+            **cf.error_summary(base * factor[inside] / kr[ok][inside] - 1.0, {k: v[inside] for k, v in pin.items()}),
+            "refused": int((~inside).sum())}
     return out

@@ -10,9 +10,10 @@ parameter, its value and the domain (``method="fe"`` solves there, within the FE
 Each load's entry says its value, unit and estimated relative error: the FE ladder's (``fe``), or the
 largest relative error measured on FE points the surrogate never saw (``formula``, ``atlas``; from the fit's
 record in ``data/kn_surrogates.json``, which holds every load's).  A load the method cannot give has
-``value: None`` and a ``reason`` (``formula`` and ``atlas`` cover the four loads of equal pairs, and the
-coupling inside ``lateral_matrix``; ``fe`` every load, the full lateral matrix of one pair, and the normal
-load of an unequal pair); nothing is invented.
+``value: None`` and a ``reason`` (``formula`` covers the four loads of equal pairs, and the coupling inside
+``lateral_matrix``; ``atlas`` the same for spheres of one material and any Rj/Ri in its unequal-radius
+atlas's domain, through the factor of :mod:`bondcontact.surrogate.unequal`, its measured error added to the
+equal pair's; ``fe`` every load and pair, and the full lateral matrix of one pair); nothing is invented.
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ __all__ = ["METHODS", "INPUTS", "stiffness", "normalised_inputs", "SURROGATES_FI
 #: normal load's (config/atlas-normal.yaml's run) and the lateral loads' (config/atlas-lateral.yaml's run)
 SURROGATES_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 LATERAL_SURROGATES_FILE = Path(__file__).with_name("data") / "lateral_surrogates.json"
+UNEQUAL_SURROGATES_FILE = Path(__file__).with_name("data") / "unequal_surrogates.json"
 
 #: the stiffness set's loads as the JSON names them (the registry's "coupling" is the lateral matrix's)
 JSON_LOADS = ("normal", "torsion", "bending", "shear")
@@ -130,16 +132,21 @@ def _same_elements(a: np.ndarray, b: np.ndarray) -> bool:
 
 
 def _equal_pairs_only(x: dict, method: str) -> None:
-    for a, b, what in (("radius_j", "radius_i", "Rj/Ri"), ("modulus_j", "modulus_i", "Ej/Ei"),
-                       ("poisson_j", "poisson_i", "nu_j - nu_i")):
+    """Refuse what ``method`` does not cover: spheres of other materials (both surrogates) or sizes (the closed
+    form; the atlas takes Rj/Ri through its unequal-radius factor, :mod:`bondcontact.surrogate.unequal`)."""
+    checks = (("radius_j", "radius_i", "Rj/Ri"), ("modulus_j", "modulus_i", "Ej/Ei"),
+              ("poisson_j", "poisson_i", "nu_j - nu_i"))
+    for a, b, what in checks[1:] if method == "atlas" else checks:
         if _same_elements(x[a], x[b]):  # sphere j's input defaulted to sphere i's
             continue
         differ = ~np.isclose(x[a], x[b], rtol=1e-9, atol=1e-12)
         if np.any(differ):
             i = np.flatnonzero(np.ravel(differ))[0]
+            covered = ("the atlas takes spheres of one material (any Rj/Ri in its domain)" if method == "atlas" else
+                       "the closed form is of equal spheres (method='atlas' takes unequal radii)")
             raise ParameterError(f"unequal pairs ({what} = {float(np.ravel(x[a])[i]):g} vs "
-                                 f"{float(np.ravel(x[b])[i]):g}) are not covered by method {method!r}: the packaged "
-                                 "atlas and the closed form are of equal spheres; method='fe' solves unequal pairs")
+                                 f"{float(np.ravel(x[b])[i]):g}) are not covered by method {method!r}: {covered}; "
+                                 "method='fe' solves every pair")
 
 
 _DOMAIN_KEYS = (("bond_radius_ratio", "bond_radius_ratio"), ("modulus_ratio", "modulus_i/bond_modulus"),
@@ -226,31 +233,63 @@ def stiffness(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_ratio=None,
                                                                     x["gap_ratio"]) * x["radius_i"] ** 2)
             out["lateral_matrix"]["coupling_unit"] = "N"
     elif method == "atlas":
-        from .evaluator import load_atlas
-
-        for load in JSON_LOADS:
-            try:
-                ev = load_atlas(atlas, load)
-                value = ev(*args)
-            except OutsideDomain as exc:
-                if load == "normal":
-                    raise
-                out[load] = _missing(load, str(exc))
-                continue
-            err = _atlas_error(atlas, ev, load)
-            out[load] = _entry(load, value * _scale(load, x), err[0], err[1])
-        reason = "the atlas holds ks, kb and the coupling, not the pair's full 4 x 4 matrix; use method='fe' (one pair)"
-        out["lateral_matrix"] = _missing_matrix(reason)
-        try:
-            coupling = load_atlas(atlas, "coupling")(*args)
-        except OutsideDomain:
-            pass
-        else:
-            out["lateral_matrix"]["coupling"] = _scalar(coupling * _scale("coupling", x))
-            out["lateral_matrix"]["coupling_unit"] = "N"
+        out.update(_atlas(x, atlas))
     else:
         out.update(_fe(x, rtol))
     return result
+
+
+def _atlas(x: dict, atlas) -> dict:
+    """Every load by the atlas evaluator: the equal-pair atlas, times the unequal-radius factor where Rj != Ri.
+
+    Normalised by the smaller sphere (the atlas's sphere i, Rj/Ri >= 1).  The coupling is the moment about the
+    user's sphere i: where that is the larger, it is the moment about the other centre, -d ks - c_small
+    (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc)."""
+    from .evaluator import load_atlas
+    from .unequal import PACKAGED_UNEQUAL_ATLAS, load_factor
+
+    small = np.minimum(x["radius_i"], x["radius_j"])
+    ratio = np.maximum(x["radius_i"], x["radius_j"]) / small
+    unequal = bool(np.any(ratio > 1.0 + 1e-12))
+    y = {**x, "radius_i": small, "gap_ratio": x["gap"] / small}  # the smaller sphere's normalisation
+    args = (y["bond_radius_ratio"], y["modulus_ratio"], y["gap_ratio"], y["poisson_i"], y["bond_poisson"])
+    factor_path = PACKAGED_UNEQUAL_ATLAS if atlas is None else atlas
+
+    def value(load):
+        ev = load_atlas(atlas, load)
+        k = ev(*args)
+        if unequal:
+            f = load_factor(factor_path, load)
+            k = k * np.where(ratio > 1.0 + 1e-12, f(*args[:3], 0.5 * (args[3] + args[4]), np.maximum(ratio, 1.0)),
+                             1.0)
+        return ev, k
+
+    out = {}
+    for load in JSON_LOADS:
+        try:
+            ev, k = value(load)
+        except OutsideDomain as exc:
+            if load == "normal":
+                raise
+            out[load] = _missing(load, str(exc))
+            continue
+        err = _atlas_error(atlas, ev, load, unequal)
+        out[load] = _entry(load, k * _scale(load, y), err[0], err[1])
+    out["lateral_matrix"] = _missing_matrix(
+        "the atlas holds ks, kb and the coupling, not the pair's full 4 x 4 matrix; use method='fe' (one pair)")
+    try:
+        _, coupling = value("coupling")
+    except OutsideDomain:
+        return out
+    coupling = coupling * _scale("coupling", y)  # N: the moment about the smaller sphere's centre
+    if unequal and np.any(x["radius_i"] > x["radius_j"]):
+        if out["shear"]["value"] is None:
+            return out
+        d = x["radius_i"] + x["radius_j"] + x["gap"]
+        coupling = np.where(x["radius_i"] > x["radius_j"], -d * np.asarray(out["shear"]["value"]) - coupling, coupling)
+    out["lateral_matrix"]["coupling"] = _scalar(coupling)
+    out["lateral_matrix"]["coupling_unit"] = "N"
+    return out
 
 
 #: pairs per block of :func:`formula_values`: its temporaries (256 KB each) stay near the cache, and few blocks keep the
@@ -302,19 +341,37 @@ def _parameter_names():
     return PARAMETER_NAMES
 
 
-def _atlas_error(path, ev, load: str = "normal") -> tuple[float | None, str]:
+def _atlas_error(path, ev, load: str = "normal", unequal: bool = False) -> tuple[float | None, str]:
     """The evaluator's measured error for ``load``: from the fit's record for the packaged atlas (the larger of
-    its largest error on FE check points off the grid and the nodes' FE estimate); unknown for another atlas."""
+    its largest error on FE check points off the grid and the nodes' FE estimate), plus, for unequal radii, the
+    factor's largest error on its check points (``unequal_surrogates.json``); unknown for another atlas."""
     from .evaluator import packaged_atlas
 
     if path is None or Path(path).resolve() == packaged_atlas(load).resolve():
         e = surrogates()["evaluator"].get(load, {}).get("check_points")
         if e is None:
             return None, f"not measured: the fit's record has no check points of the {load} load"
-        return max(e["max_abs_rel_error"], ev.max_node_error), (
-            "largest |evaluator/FE - 1| measured on FE points off the grid (or the nodes' FE estimate if larger)")
+        err = max(e["max_abs_rel_error"], ev.max_node_error)
+        basis = "largest |evaluator/FE - 1| measured on FE points off the grid (or the nodes' FE estimate if larger)"
+        if not unequal:
+            return err, basis
+        f = unequal_surrogates().get(load, {}).get("factor")
+        if f is None:
+            return None, f"not measured: no record of the unequal-radius factor's error for the {load} load"
+        return err + f["max_abs_rel_error"], (
+            f"{basis}, plus the largest |factor/FE factor - 1| of the unequal-radius factor on its check points "
+            f"(Rj/Ri drawn in (1, 4), each against FE at Rj/Ri = 1)")
     return None, (f"not known here: the interpolation error of {path} is measured by its run's rule atlas_fit "
                   f"(results/tables/atlas_evaluator.csv); its nodes' FE estimates reach {ev.max_node_error:.2g}")
+
+
+@lru_cache(maxsize=1)
+def unequal_surrogates() -> dict:
+    """The unequal-radius factor's measured errors per load (the fit record of config/atlas-unequal.yaml's run:
+    ``unequal`` in its surrogates.json); empty if none is packaged."""
+    if not UNEQUAL_SURROGATES_FILE.exists():
+        return {}
+    return json.loads(UNEQUAL_SURROGATES_FILE.read_text()).get("unequal", {})
 
 
 def _entry(load, value, err, basis) -> dict:

@@ -1,0 +1,150 @@
+"""The unequal-radius factor of the atlas evaluator (bondcontact.surrogate.unequal) and its use by stiffness()."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from bondcontact import stiffness
+from bondcontact.case import ParameterError
+from bondcontact.studies.atlas_fit import unequal_errors
+from bondcontact.surrogate.evaluator import OutsideDomain, _transform
+from bondcontact.surrogate.unequal import RadiusFactor
+
+SYMBOLS = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
+LAM = np.array([0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0])
+MR = np.array([0.01, 0.1, 1.0, 10.0, 100.0])
+GAP = np.array([0.001, 0.01, 0.1, 0.3])
+NU = np.array([0.1, 0.25, 0.4])
+RR = np.array([1.0, 2.0, 4.0])
+
+
+def log_factor(lam, mr, gap, nu, r, load="normal"):
+    # ln F: linear in ln r and in the other transformed coordinates, so the factor's spline (degree 2 on the three
+    # ratios, 3 elsewhere) reproduces it exactly: a B-spline interpolant reproduces the polynomials of its space
+    a = {"normal": 0.10, "torsion": 0.20, "bending": 0.15, "shear": 0.05, "coupling": 0.07}[load]
+    xi, lmr, lg, _ = _transform(lam, mr, gap, nu)
+    return a * np.log(r) * (1 + 0.05 * lmr + 0.02 * xi - 0.01 * lg + 0.3 * (nu - 0.25))
+
+
+def base(lam, mr, gap, nu, load):
+    scale = {"normal": 1.0, "torsion": 0.3, "bending": 0.2, "shear": 0.5, "coupling": -0.6}[load]
+    return scale * lam / (1 + mr * gap)
+
+
+def unequal_atlas():
+    g = np.meshgrid(RR, LAM, MR, GAP, NU, indexing="ij")
+    dims = ("radius_ratio", "bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair")
+    data = {}
+    for load, s in SYMBOLS.items():
+        data[s] = (dims, base(g[1], g[2], g[3], g[4], load) * np.exp(log_factor(g[1], g[2], g[3], g[4], g[0], load)))
+        data[f"{s}_estimated_rel_error"] = (dims, np.full(g[0].shape, np.nan if load == "coupling" else 1e-4))
+    return xr.Dataset(data, coords={"radius_ratio": RR, "bond_radius_ratio": LAM, "modulus_ratio": MR, "gap_ratio": GAP,
+                                    "poisson_pair": np.arange(3), "poisson": ("poisson_pair", NU),
+                                    "poisson_bond": ("poisson_pair", NU)},
+                      attrs={"rtol": 1e-3, "loads_computed": ", ".join(SYMBOLS)})
+
+
+@pytest.fixture(scope="module")
+def atlas_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("unequal") / "atlas.nc"
+    unequal_atlas().to_netcdf(path)
+    return path
+
+
+def random_points(n, seed=2):
+    rng = np.random.default_rng(seed)
+    lam, mr, gap = (np.exp(rng.uniform(np.log(a), np.log(b), n)) for a, b in ((0.02, 1), (0.01, 100), (0.001, 0.3)))
+    return lam, mr, gap, rng.uniform(0.1, 0.4, n), np.exp(rng.uniform(0, np.log(4), n))
+
+
+@pytest.mark.parametrize("load", list(SYMBOLS))
+def test_factor_reproduces_its_space_and_is_one_at_equal_radii(load):
+    f = RadiusFactor(unequal_atlas(), load)
+    lam, mr, gap, nu, r = random_points(300)
+    # exact reproduction (above), to round-off of the spline's solves
+    np.testing.assert_allclose(f(lam, mr, gap, nu, r), np.exp(log_factor(lam, mr, gap, nu, r, load)), rtol=1e-11)
+    np.testing.assert_allclose(f(lam, mr, gap, nu, 1.0), 1.0, rtol=1e-12)  # F(1) = 1: the nodes' ratio at r = 1
+
+
+def test_factor_refuses_outside_its_box_naming_the_parameter():
+    f = RadiusFactor(unequal_atlas())
+    with pytest.raises(OutsideDomain, match=r"radius_ratio = 5 .*\[1, 4\]"):
+        f(0.3, 1.0, 0.01, 0.25, 5.0)
+    with pytest.raises(OutsideDomain, match=r"gap_ratio = 0.5"):
+        f(0.3, 1.0, 0.5, 0.25, 2.0)
+    with pytest.raises(OutsideDomain, match="at Rj/Ri = 1 and another ratio"):
+        RadiusFactor(unequal_atlas().isel(radius_ratio=[0]))
+
+
+def test_factor_refuses_cells_without_converged_values():
+    ds = unequal_atlas()
+    ds["kn"][2, 3, 2, 1, 1] = np.nan  # Rj/Ri 4, Rb/Ri 0.2, Ep/Eb 1, Lc/Ri 0.01, nu 0.25
+    f = RadiusFactor(ds)
+    with pytest.raises(OutsideDomain, match="no converged FE value"):
+        f(0.3, 2.0, 0.02, 0.3, 3.0)
+    assert f.covers(0.3, 2.0, 0.02, 0.3, 1.5)  # the cell between Rj/Ri 1 and 2 has all its corners
+
+
+R, E, EB = 7.5e-3, 60e9, 30e9
+
+
+def pair(radius_i, radius_j, **kw):
+    return dict(radius_i=radius_i, radius_j=radius_j, modulus_i=E, bond_modulus=EB, gap=7.5e-5,
+                bond_radius=0.3 * np.minimum(radius_i, radius_j), **kw)
+
+
+def test_stiffness_of_an_unequal_pair_is_the_equal_pair_times_the_factor(atlas_path):
+    one = stiffness(**pair(R, R), atlas=atlas_path)["stiffness"]
+    two = stiffness(**pair(R, 2.5 * R), atlas=atlas_path)["stiffness"]
+    for load in ("normal", "torsion", "bending", "shear"):
+        # the synthetic factor at Rb/Ri 0.3, Ep/Eb 2, Lc/Ri 0.01, nu 0.25, Rj/Ri 2.5 (the spline reproduces it)
+        expect = np.exp(log_factor(0.3, 2.0, 0.01, 0.25, 2.5, load))
+        assert two[load]["value"] == pytest.approx(one[load]["value"] * expect, rel=1e-10)
+        # the error of a user-supplied atlas is not known here; the basis says so
+        assert two[load]["estimated_rel_error"] is None and "not known here" in two[load]["estimated_rel_error_basis"]
+
+
+def test_the_larger_sphere_first_gives_the_same_set_and_the_moment_about_its_own_centre(atlas_path):
+    small_first = stiffness(**pair(R, 2.5 * R), atlas=atlas_path)["stiffness"]
+    large_first = stiffness(**pair(2.5 * R, R), atlas=atlas_path)["stiffness"]
+    for load in ("normal", "torsion", "bending", "shear"):  # invariant under the swap (a 180-degree turn)
+        assert large_first[load]["value"] == pytest.approx(small_first[load]["value"], rel=1e-13)
+    # the moments about the two centres sum to -d ks (the statics of the shear solve), d = Ri + Rj + Lc
+    d = R + 2.5 * R + 7.5e-5
+    total = small_first["lateral_matrix"]["coupling"] + large_first["lateral_matrix"]["coupling"]
+    assert total == pytest.approx(-d * small_first["shear"]["value"], rel=1e-12)
+
+
+def test_vectorised_mixed_equal_and_unequal(atlas_path):
+    radius_j = np.array([R, 2 * R, 3 * R])
+    res = stiffness(**pair(R, radius_j), atlas=atlas_path)["stiffness"]["normal"]["value"]
+    single = [stiffness(**pair(R, float(rj)), atlas=atlas_path)["stiffness"]["normal"]["value"] for rj in radius_j]
+    np.testing.assert_allclose(res, single, rtol=1e-13)
+
+
+def test_other_materials_and_the_formula_still_refuse_unequal_pairs(atlas_path):
+    with pytest.raises(ParameterError, match="unequal pairs .*Ej/Ei.*method='fe'"):
+        stiffness(**pair(R, 2 * R, modulus_j=2 * E), atlas=atlas_path)
+    with pytest.raises(ParameterError, match="unequal pairs .*Rj/Ri.*method='atlas' takes unequal radii"):
+        stiffness(**pair(R, 2 * R), method="formula")
+    with pytest.raises(OutsideDomain, match="radius_ratio = 6"):
+        stiffness(**pair(R, 6 * R), atlas=atlas_path)
+
+
+def test_unequal_errors_measure_the_factor_on_twin_check_points(atlas_path):
+    # check points as atlas.check_points lays them out (each drawn ratio followed by its twin at 1), with FE
+    # values of the synthetic atlas's own form: the factor's measured error is its round-off, and a twin whose
+    # other coordinates differ is not used
+    lam, mr, gap, nu, r = random_points(6, seed=5)
+    rows = []
+    for i in range(6):
+        rows += [(lam[i], mr[i], gap[i], nu[i], r[i]), (lam[i], mr[i], gap[i], nu[i], 1.0)]
+    rows[-1] = (lam[5], mr[5], 0.2, nu[5], 1.0)  # a twin that is not one
+    cols = np.array(rows).T
+    kn = base(*cols[:4], "normal") * np.exp(log_factor(*cols, "normal"))
+    check = xr.Dataset({"kn": ("point", kn)}, coords={
+        "bond_radius_ratio": ("point", cols[0]), "modulus_ratio": ("point", cols[1]), "gap_ratio": ("point", cols[2]),
+        "poisson": ("point", cols[3]), "poisson_bond": ("point", cols[3]), "radius_ratio": ("point", cols[4])})
+    e = unequal_errors(atlas_path, unequal_atlas(), check, "normal")
+    assert e["factor"]["n"] == 5 and e["factor"]["max_abs_rel_error"] < 1e-11
+    assert unequal_errors(atlas_path, unequal_atlas().isel(radius_ratio=[0]), check, "normal") is None

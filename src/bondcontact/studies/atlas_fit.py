@@ -219,6 +219,7 @@ def error_rows(errors: Mapping[str, Mapping], method: str) -> list[dict]:
                "median_abs_rel_error_pct": 100 * e["median_abs_rel_error"],
                "worst_signed_pct": 100 * e["worst_signed"]}
         row.update({f"worst_{k}": v for k, v in e["worst_at"].items()})
+        row.setdefault("worst_radius_ratio", 1.0)  # a point set without the axis is of equal pairs
         rows.append(row)
     return rows
 

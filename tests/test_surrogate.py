@@ -168,9 +168,10 @@ def test_bonded_punch_ratio():
 
 # --- the evaluator on a synthetic atlas ----------------------------------------------------------------------
 
-def synthetic_atlas(residual=lambda lam, mr, g, nu: 0.1 * np.sin(np.log(lam)) * np.cos(np.log(mr) / 3) + g + nu):
+def synthetic_atlas(residual=lambda lam, mr, g, nu: 0.1 * np.sin(np.log(lam)) * np.cos(np.log(mr) / 3) + g + nu,
+                    mr=(0.01, 0.1, 1.0, 10.0, 100.0)):
     lam = np.array([0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0])
-    mr = np.array([0.01, 0.1, 1.0, 10.0, 100.0])
+    mr = np.array(mr)
     gap = np.array([0.001, 0.01, 0.1, 0.3])
     nus = np.array([0.1, 0.25, 0.4])
     grids = np.meshgrid(lam, mr, gap, nus, indexing="ij")
@@ -204,6 +205,20 @@ def test_evaluator_interpolates_a_smooth_residual_between_nodes():
     nu = rng.uniform(0.1, 0.4, 200)
     exact = cf.kn(lam, mr, g, nu, params=PARAMS) * np.exp(res(lam, mr, g, nu))
     assert np.max(np.abs(ev(lam, mr, g, nu) / exact - 1)) < 0.01
+
+
+def test_evaluator_follows_a_slope_change_at_equal_moduli():
+    # the normal load's reference changes slope at Ep = Eb (closed_form.Terms.soft/.stiff), so its residual may
+    # too; on the default grid's nine moduli the spline is only continuous at that node, each side a cubic
+    # spline of its own, so a residual piecewise linear in ln(Ep/Eb) with its kink at 1 (and linear in ln Lc)
+    # is reproduced to round-off. A spline smooth across the node misses it by up to 0.97 % (measured)
+    res = lambda lam, mr, g, nu: 0.05 * np.abs(np.log(mr)) + 0.01 * np.log(g)
+    ev = Atlas(synthetic_atlas(res, mr=np.logspace(-2, 2, 9)), params=PARAMS)
+    rng = np.random.default_rng(4)
+    lam, mr, g = (np.exp(rng.uniform(np.log(a), np.log(b), 200)) for a, b in ((0.02, 1), (0.01, 100), (0.001, 0.3)))
+    nu = rng.uniform(0.1, 0.4, 200)
+    exact = cf.kn(lam, mr, g, nu, params=PARAMS) * np.exp(res(lam, mr, g, nu))
+    np.testing.assert_allclose(ev(lam, mr, g, nu), exact, rtol=1e-10)
 
 
 def test_evaluator_follows_unequal_poisson_ratios_from_the_atlas_pairs():

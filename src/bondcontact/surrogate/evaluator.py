@@ -14,7 +14,8 @@ bending and shear, and the statics' -(1 + g/2) times the shear's for the couplin
 which carries the rigid-punch, layer and cylinder asymptotes, so the spline only has to follow a smooth
 residual of a few per cent (the stiffness itself spans six decades over the atlas).  Degree 3 on axes with
 at least four nodes, less on shorter ones; the spline interpolates, so it returns the FE values at the nodes
-(to round-off).  For :math:`\nu_b \ne \nu_p` the reference is evaluated with both and the residual is the
+(to round-off).  The normal load's reference changes slope at Ep = Eb (its soft- and stiff-bond terms), so its
+residual does too: there the spline is only continuous, the two sides of the node cubic splines of their own.  For :math:`\nu_b \ne \nu_p` the reference is evaluated with both and the residual is the
 equal-pair spline's at the pair's mean Poisson ratio plus a change with :math:`\Delta = \nu_b - \nu_p`
 (:meth:`Atlas._pair_correction`: three terms per node, fitted on the atlas's unequal pairs and interpolated
 like the residual); its error is measured on the check points and, each unequal pair left out in turn, on
@@ -118,10 +119,17 @@ def _fill_holes(y: np.ndarray) -> np.ndarray:
     return y
 
 
-def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3):
+def _knots_with_break(x: np.ndarray, b: int) -> np.ndarray:
+    """Cubic knots through nodes ``x`` that join two not-a-knot splines, ``x[:b+1]`` and ``x[b:]``, at node ``b``
+    with a triple knot: continuous there, its derivatives free to jump (``len(x) + 4`` knots)."""
+    return np.concatenate([[x[0]] * 4, x[2:b - 1], [x[b]] * 3, x[b + 2:len(x) - 2], [x[-1]] * 4])
+
+
+def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3, breaks: dict | None = None):
     """``(spline, degrees)``: the tensor-product B-spline interpolating ``values`` (one axis per node array) at
     ``nodes``, of degree ``min(max_degree, nodes - 1)`` per axis; an axis of one node is constant (degree 1
-    through two copies of it, a unit either side)."""
+    through two copies of it, a unit either side).  ``breaks`` ({axis: node index}): a cubic axis is only
+    continuous at that node, the two sides splines of their own (if each has at least four nodes)."""
     from scipy.interpolate import NdBSpline, make_interp_spline
 
     c, knots, degrees = values, [], []
@@ -131,7 +139,9 @@ def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3):
             x = np.array([x[0] - 1.0, x[0] + 1.0])
             c = np.concatenate([c, c], axis=axis)
             deg = 1
-        spl = make_interp_spline(x, c, k=deg, axis=axis)
+        b = (breaks or {}).get(axis)
+        t = _knots_with_break(x, b) if b is not None and deg == 3 and b >= 3 and len(x) - b >= 4 else None
+        spl = make_interp_spline(x, c, k=deg, t=t, axis=axis)
         c = np.moveaxis(spl.c, 0, axis)
         knots.append(spl.t)
         degrees.append(deg)
@@ -203,7 +213,12 @@ class Atlas:
         valid = np.isfinite(y)
         y = _fill_holes(np.where(valid, y, np.nan))
         nodes = _transform(*coords)
-        spline, _ = tensor_spline(nodes, y)
+        # the normal load's reference switches between its soft- and stiff-bond terms at Ep = Eb (its slope in
+        # Ep/Eb jumps there: closed_form.Terms.soft, .stiff), and so does the residual: the spline is only
+        # continuous at that node
+        self._breaks = ({1: int(np.flatnonzero(coords[1] == 1.0)[0])} if load == "normal" and 1.0 in coords[1]
+                        else {})
+        spline, _ = tensor_spline(nodes, y, breaks=self._breaks)
         self._spline = _Spline(spline, nodes, _bad_cells(valid), source, dict(ds.attrs))
         self._pairs = self._pair_correction(ds, symbol, coords, nodes)
         self.rtol = float(ds.attrs.get("rtol", math.nan))
@@ -279,7 +294,8 @@ class Atlas:
                 continue
             where = (ok == use).all(axis=-1)
             coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
-        return tuple(tensor_spline(nodes[:3], _fill_holes(coef[..., j]))[0] for j in range(NPAIRTERMS))
+        return tuple(tensor_spline(nodes[:3], _fill_holes(coef[..., j]), breaks=self._breaks)[0]
+                     for j in range(NPAIRTERMS))
 
     def covers(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, poisson_bond=None) -> np.ndarray:
         """True where :meth:`__call__` answers: inside the box and in a cell with every corner converged."""

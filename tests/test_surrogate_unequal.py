@@ -68,7 +68,7 @@ def test_factor_reproduces_its_space_and_is_one_at_equal_radii(load):
 
 def test_factor_refuses_outside_its_box_naming_the_parameter():
     f = RadiusFactor(unequal_atlas())
-    with pytest.raises(OutsideDomain, match=r"radius_ratio = 5 .*\[1, 4\]"):
+    with pytest.raises(OutsideDomain, match=r"Rj/Ri = 5 .*radius_i and radius_j.*\[1, 4\]"):
         f(0.3, 1.0, 0.01, 0.25, 5.0)
     with pytest.raises(OutsideDomain, match=r"gap_ratio = 0.5"):
         f(0.3, 1.0, 0.5, 0.25, 2.0)
@@ -127,7 +127,7 @@ def test_other_materials_and_the_formula_still_refuse_unequal_pairs(atlas_path):
         stiffness(**pair(R, 2 * R, modulus_j=2 * E), atlas=atlas_path)
     with pytest.raises(ParameterError, match="unequal pairs .*Rj/Ri.*method='atlas' takes unequal radii"):
         stiffness(**pair(R, 2 * R), method="formula")
-    with pytest.raises(OutsideDomain, match="radius_ratio = 6"):
+    with pytest.raises(OutsideDomain, match="Rj/Ri = 6"):
         stiffness(**pair(R, 6 * R), atlas=atlas_path)
 
 

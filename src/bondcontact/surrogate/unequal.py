@@ -79,7 +79,7 @@ class RadiusFactor:
 
     def check_domain(self, **values) -> None:
         """Raise :class:`OutsideDomain` for the first value outside its axis's [min, max]."""
-        names = {"radius_ratio": ("radius_ratio", "Rj/Ri, the larger sphere over the smaller")}
+        names = {"radius_ratio": ("Rj/Ri", "the larger sphere's radius over the smaller's, from radius_i and radius_j")}
         names.update({a: (option, long) for a, option, long in _AXES})
         for name, (option, long_name) in names.items():
             x = np.asarray(values[name], dtype=float)

@@ -148,3 +148,26 @@ def test_unequal_errors_measure_the_factor_on_twin_check_points(atlas_path):
     e = unequal_errors(atlas_path, unequal_atlas(), check, "normal")
     assert e["factor"]["n"] == 5 and e["factor"]["max_abs_rel_error"] < 1e-11
     assert unequal_errors(atlas_path, unequal_atlas().isel(radius_ratio=[0]), check, "normal") is None
+
+
+def test_packaged_unequal_atlas_reproduces_its_nodes_and_its_error_is_added():
+    from bondcontact.surrogate.api import unequal_surrogates
+    from bondcontact.surrogate.unequal import PACKAGED_UNEQUAL_ATLAS, load_factor
+
+    ds = xr.open_dataset(PACKAGED_UNEQUAL_ATLAS)
+    f = load_factor(None, "normal")
+    assert f.bounds["radius_ratio"] == (1.0, 4.0)
+    # at a converged node (Rb/Ri 0.27, Ep/Eb 1, Lc/Ri 0.0173, nu 0.25, Rj/Ri 2) the factor is the FE ratio (an
+    # interpolant: round-off), and 1 at Rj/Ri = 1
+    node = ds.kn.sel(bond_radius_ratio=0.27, modulus_ratio=1.0, gap_ratio=0.0173).isel(poisson_pair=1)
+    assert float(f(0.27, 1.0, 0.0173, 0.25, 2.0)) == pytest.approx(float(node.sel(radius_ratio=2.0) /
+                                                                          node.sel(radius_ratio=1.0)), rel=1e-12)
+    assert float(f(0.27, 1.0, 0.0173, 0.25, 1.0)) == pytest.approx(1.0, rel=1e-13)
+    record = unequal_surrogates()
+    assert set(record) == set(SYMBOLS) and all(r["factor"]["n"] >= 12 for r in record.values())
+    # method='atlas' on an unequal pair: the equal pair's measured error plus the factor's
+    equal = stiffness(**pair(R, R))["stiffness"]
+    unequal = stiffness(**pair(R, 2 * R))["stiffness"]
+    for load in ("normal", "torsion", "bending", "shear"):
+        assert unequal[load]["estimated_rel_error"] == pytest.approx(
+            equal[load]["estimated_rel_error"] + record[load]["factor"]["max_abs_rel_error"], rel=1e-12)

@@ -19,7 +19,6 @@ equal pair's; ``fe`` every load and pair, and the full lateral matrix of one pai
 from __future__ import annotations
 
 import json
-import math
 from functools import lru_cache
 from pathlib import Path
 

@@ -29,8 +29,18 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluator import (_AXES, _SYMBOL, OutsideDomain, _bad_cells, _fill_holes, _inverse_lam, _transform,
-                        clipped_points, in_bad_cell, tensor_spline)
+from .evaluator import (
+    _AXES,
+    _SYMBOL,
+    OutsideDomain,
+    _bad_cells,
+    _fill_holes,
+    _inverse_lam,
+    _transform,
+    clipped_points,
+    in_bad_cell,
+    tensor_spline,
+)
 
 __all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor"]
 

@@ -1,7 +1,7 @@
 """Throughput of ``bondcontact.stiffness`` (vectorised): the closed form and the atlas evaluator, pairs per second.
 
 Targets (issue 14): formula >= 1e6 pairs/s, atlas >= 1e5 pairs/s.  Random equal pairs inside the packaged
-atlas's domain; the median of ``--repeat`` calls after one warm-up (which loads the atlas and builds its
+atlas's domain, and for the atlas unequal radii too (Rj/Ri 1-4, half of them the larger sphere first); the median of ``--repeat`` calls after one warm-up (which loads the atlas and builds its
 spline).  The rate of one call (every load it gives, the coupling included; the loads are named) is the one set against the target, on
 CPU time (the machines this runs on are shared: wall time is printed too); for the formula each load's normalised
 closed form alone follows.  ``compare_formula.py`` sets a change of the closed forms against the code before it.
@@ -23,20 +23,33 @@ TARGETS = {"formula": 1e6, "atlas": 1e5}
 LOADS = ("normal", "torsion", "bending", "shear")
 
 
-def pairs(n: int, ev, seed: int = 0) -> dict:
-    """``n`` random equal pairs where the atlas answers (inside its box, outside the cells it refuses)."""
+def pairs(n: int, ev, seed: int = 0, unequal: bool = False) -> dict:
+    """``n`` random equal pairs where the atlas answers (inside its box, outside the cells it refuses); with
+    ``unequal``, Rj/Ri drawn log-uniformly in [1, 4] where every load's unequal-radius factor answers too, the
+    larger sphere given first for half of them."""
     rng = np.random.default_rng(seed)
     b = ev.bounds
-    m = 2 * n
+    m = 4 * n
     lam, mr, gap = (np.exp(rng.uniform(np.log(b[k][0]), np.log(b[k][1]), m))
                     for k in ("bond_radius_ratio", "modulus_ratio", "gap_ratio"))
     nu = rng.uniform(*b["poisson"], m)
-    keep = np.flatnonzero(ev.covers(lam, mr, gap, nu))[:n]
-    lam, mr, gap, nu = lam[keep], mr[keep], gap[keep], nu[keep]
+    ok = ev.covers(lam, mr, gap, nu)
+    r = np.exp(rng.uniform(0.0, np.log(4.0), m)) if unequal else np.ones(m)
+    if unequal:
+        from bondcontact.surrogate.unequal import load_factor
+
+        for load in (*LOADS, "coupling"):
+            ok &= load_factor(None, load).covers(lam, mr, gap, nu, r)
+            if load != "normal":
+                ok &= load_atlas(None, load).covers(lam, mr, gap, nu)
+    keep = np.flatnonzero(ok)[:n]
+    lam, mr, gap, nu, r = lam[keep], mr[keep], gap[keep], nu[keep], r[keep]
     n = len(keep)
     R, E = rng.uniform(1e-4, 1e-2, n), rng.uniform(1e9, 1e11, n)
-    return {"radius_i": R, "modulus_i": E, "bond_modulus": E / mr, "gap": gap * R, "bond_radius_ratio": lam,
-            "poisson_i": nu}
+    swap = np.arange(n) % 2 == 1 if unequal else np.zeros(n, dtype=bool)
+    ri, rj = np.where(swap, R * r, R), np.where(swap, R, R * r)
+    return {"radius_i": ri, "radius_j": rj, "modulus_i": E, "bond_modulus": E / mr, "gap": gap * R,
+            "bond_radius_ratio": lam, "poisson_i": nu}
 
 
 def main() -> None:
@@ -48,8 +61,10 @@ def main() -> None:
     args = ap.parse_args()
     ev = load_atlas(args.atlas)
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
-    for method, n in (("formula", args.pairs_formula), ("atlas", args.pairs_atlas)):
-        x = pairs(n, ev)
+    for method, n, unequal in (("formula", args.pairs_formula, False), ("atlas", args.pairs_atlas, False),
+                               ("atlas", args.pairs_atlas, True)):
+        x = pairs(n, ev, unequal=unequal)
+        n = len(x["radius_i"])
         bondcontact.stiffness(**x, method=method, atlas=args.atlas)  # warm-up
         wall, cpu = [], []
         for _ in range(args.repeat):
@@ -60,7 +75,8 @@ def main() -> None:
         given = [load for load in LOADS if out["stiffness"][load]["value"] is not None]
         assert given and all(np.all(np.isfinite(out["stiffness"][load]["value"])) for load in given)
         rate_wall, rate_cpu = n / statistics.median(wall), n / statistics.median(cpu)
-        print(f"{method:8s} {n:>9d} pairs ({', '.join(given)}): {rate_cpu:.3g} pairs/s CPU against the target "
+        label = f"{method}{', Rj/Ri 1-4' if unequal else ''}"
+        print(f"{label:8s} {n:>9d} pairs ({', '.join(given)}): {rate_cpu:.3g} pairs/s CPU against the target "
               f"{TARGETS[method]:.0e} ({'met' if rate_cpu >= TARGETS[method] else 'NOT met'}), {rate_wall:.3g} pairs/s "
               "wall")
         if method == "formula":

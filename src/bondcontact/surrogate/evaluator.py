@@ -255,11 +255,12 @@ class Atlas:
         x = self._points(lam, mr, gap, 0.5 * (nu + nub))
         self._check_holes(x)
         y = self._spline.spline(x)
-        if self._pairs is not None:
-            d = np.ravel(nub - nu)
-            m = np.ravel(0.5 * (nu + nub)) - 0.25
-            terms = (d, d**2, d * m)
-            y = y + sum(spl(x[:, :3]) * t for spl, t in zip(self._pairs, terms))
+        d = np.ravel(nub - nu)
+        k = np.flatnonzero(d)  # the nu_b - nu_p terms vanish where the pair is equal: only the others pay for them
+        if self._pairs is not None and k.size:
+            d = d[k]
+            m = np.ravel(0.5 * (nu + nub))[k] - 0.25
+            y[k] = y[k] + sum(spl(x[k, :3]) * t for spl, t in zip(self._pairs, (d, d**2, d * m)))
         return np.exp(y.reshape(lam.shape)) * self.reference(lam, mr, gap, nu, nub)
 
     def _pair_correction(self, ds, symbol: str, coords, nodes):

@@ -148,6 +148,16 @@ def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3, breaks: dict |
     return NdBSpline(tuple(knots), c, tuple(degrees)), tuple(degrees)
 
 
+def open_dataset(dataset) -> tuple:
+    """``(dataset, source)``: an atlas given as a path (loaded into memory) or as an in-memory dataset."""
+    import xarray as xr
+
+    if not isinstance(dataset, (str, Path)):
+        return dataset, "in-memory dataset"
+    with xr.open_dataset(dataset) as ds:
+        return ds.load(), str(dataset)
+
+
 def clipped_points(coordinates, nodes) -> np.ndarray:
     """``(n, d)`` points of the transformed ``coordinates`` (d arrays), each clipped to its axis's nodes' range
     (round-off outside the box)."""
@@ -183,14 +193,7 @@ class Atlas:
     """Evaluate one load of an atlas dataset (``results/datasets/stiffness_atlas.nc`` or the packaged copy)."""
 
     def __init__(self, dataset, load: str = "normal", params=None):
-        import xarray as xr
-
-        if isinstance(dataset, (str, Path)):
-            source = str(dataset)
-            with xr.open_dataset(dataset) as ds:
-                ds = ds.load()
-        else:
-            ds, source = dataset, "in-memory dataset"
+        ds, source = open_dataset(dataset)
         symbol = _SYMBOL[load]
         if symbol not in ds:
             raise OutsideDomain(f"the atlas ({source}) has no {load} stiffness ({symbol}); it holds "

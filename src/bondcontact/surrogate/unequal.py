@@ -39,6 +39,7 @@ from .evaluator import (
     _transform,
     clipped_points,
     in_bad_cell,
+    open_dataset,
     tensor_spline,
 )
 
@@ -52,14 +53,7 @@ class RadiusFactor:
     """:math:`F = k(R_j/R_i)/k(1)` of one load, interpolated from an atlas dataset with several radius ratios."""
 
     def __init__(self, dataset, load: str = "normal"):
-        import xarray as xr
-
-        if isinstance(dataset, (str, Path)):
-            source = str(dataset)
-            with xr.open_dataset(dataset) as ds:
-                ds = ds.load()
-        else:
-            ds, source = dataset, "in-memory dataset"
+        ds, source = open_dataset(dataset)
         symbol = _SYMBOL[load]
         ratios = np.sort(ds.radius_ratio.values)
         if symbol not in ds or 1.0 not in ratios or len(ratios) < 2:

@@ -7,7 +7,7 @@ import xarray as xr
 from bondcontact import stiffness
 from bondcontact.case import ParameterError
 from bondcontact.studies.atlas_fit import unequal_errors
-from bondcontact.surrogate.evaluator import OutsideDomain, _transform
+from bondcontact.surrogate.evaluator import OutsideDomain, transform
 from bondcontact.surrogate.unequal import RadiusFactor
 
 SYMBOLS = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
@@ -22,7 +22,7 @@ def log_factor(lam, mr, gap, nu, r, load="normal"):
     # ln F: linear in ln r and in the other transformed coordinates, so the factor's spline (degree 2 on the three
     # ratios, 3 elsewhere) reproduces it exactly: a B-spline interpolant reproduces the polynomials of its space
     a = {"normal": 0.10, "torsion": 0.20, "bending": 0.15, "shear": 0.05, "coupling": 0.07}[load]
-    xi, lmr, lg, _ = _transform(lam, mr, gap, nu)
+    xi, lmr, lg, _ = transform(lam, mr, gap, nu)
     return a * np.log(r) * (1 + 0.05 * lmr + 0.02 * xi - 0.01 * lg + 0.3 * (nu - 0.25))
 
 

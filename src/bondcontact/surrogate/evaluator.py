@@ -50,10 +50,10 @@ def packaged_atlas(load: str) -> Path:
     return PACKAGED_ATLAS if load == "normal" else PACKAGED_LATERAL_ATLAS
 
 #: variable of each load in the atlas
-_SYMBOL = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
+SYMBOL = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
 
 #: evaluator axis -> (atlas coordinate, option name, long name)
-_AXES = (
+AXES = (
     ("bond_radius_ratio", "bond_radius_ratio", "Rb/min(Ri, Rj)"),
     ("modulus_ratio", "modulus_ratio", "Ei/Eb"),
     ("gap_ratio", "gap_ratio", "Lc/Ri"),
@@ -80,18 +80,18 @@ class _Spline:
     info: dict
 
 
-def _transform(lam, mr, gap, nu):
+def transform(lam, mr, gap, nu):
     lam = np.asarray(lam, dtype=float)
     return np.log(lam) - np.maximum(1.0 - lam, 0.0) ** 0.25, np.log(mr), np.log(gap), np.asarray(nu, dtype=float)
 
 
-def _inverse_lam(xi: float) -> float:
+def inverse_lam(xi: float) -> float:
     from scipy.optimize import brentq
 
-    return float(brentq(lambda lam: float(_transform(lam, 1, 1, 0)[0]) - xi, 1e-12, 1.0))
+    return float(brentq(lambda lam: float(transform(lam, 1, 1, 0)[0]) - xi, 1e-12, 1.0))
 
 
-def _fill_holes(y: np.ndarray) -> np.ndarray:
+def fill_holes(y: np.ndarray) -> np.ndarray:
     """NaN nodes replaced by the mean of their valid neighbours (repeated until none is left).
 
     Only so that the spline can be built: the cells around a hole refuse queries.
@@ -168,7 +168,7 @@ def clipped_points(coordinates, nodes) -> np.ndarray:
 
 
 def in_bad_cell(x: np.ndarray, bad_cell: np.ndarray, nodes) -> np.ndarray:
-    """Per point of ``x`` (:func:`clipped_points`), whether its cell is one of ``bad_cell``'s (:func:`_bad_cells`)."""
+    """Per point of ``x`` (:func:`clipped_points`), whether its cell is one of ``bad_cell``'s (:func:`bad_cells`)."""
     if not bad_cell.any():
         return np.zeros(len(x), dtype=bool)
     idx = tuple(np.clip(np.searchsorted(n, x[:, a], side="right") - 1, 0, max(len(n) - 2, 0))
@@ -176,7 +176,7 @@ def in_bad_cell(x: np.ndarray, bad_cell: np.ndarray, nodes) -> np.ndarray:
     return bad_cell[idx]
 
 
-def _bad_cells(valid: np.ndarray) -> np.ndarray:
+def bad_cells(valid: np.ndarray) -> np.ndarray:
     """A cell is bad if any of its 2^d corners is not valid."""
     bad = ~valid
     for axis in range(valid.ndim):
@@ -194,7 +194,7 @@ class Atlas:
 
     def __init__(self, dataset, load: str = "normal", params=None):
         ds, source = open_dataset(dataset)
-        symbol = _SYMBOL[load]
+        symbol = SYMBOL[load]
         if symbol not in ds:
             raise OutsideDomain(f"the atlas ({source}) has no {load} stiffness ({symbol}); it holds "
                                 f"{ds.attrs.get('loads_computed', '?')}; use method='fe'")
@@ -209,20 +209,20 @@ class Atlas:
         k = sub[symbol].isel(radius_ratio=0).transpose("bond_radius_ratio", "modulus_ratio", "gap_ratio",
                                                        "poisson_pair").values
         coords = [sub.bond_radius_ratio.values, sub.modulus_ratio.values, sub.gap_ratio.values, sub.poisson.values]
-        self.bounds = {name: (float(c.min()), float(c.max())) for (name, _, _), c in zip(_AXES, coords)}
+        self.bounds = {name: (float(c.min()), float(c.max())) for (name, _, _), c in zip(AXES, coords)}
         self.reference, self.reference_name = _reference(params, load)
         grids = np.meshgrid(*coords, indexing="ij")
         y = np.log(k / self.reference(grids[0], grids[1], grids[2], grids[3], grids[3]))
         valid = np.isfinite(y)
-        y = _fill_holes(np.where(valid, y, np.nan))
-        nodes = _transform(*coords)
+        y = fill_holes(np.where(valid, y, np.nan))
+        nodes = transform(*coords)
         # the normal load's reference switches between its soft- and stiff-bond terms at Ep = Eb (its slope in
         # Ep/Eb jumps there: closed_form.Terms.soft, .stiff), and so does the residual: the spline is only
         # continuous at that node
         self._breaks = ({1: int(np.flatnonzero(coords[1] == 1.0)[0])} if load == "normal" and 1.0 in coords[1]
                         else {})
         spline, _ = tensor_spline(nodes, y, breaks=self._breaks)
-        self._spline = _Spline(spline, nodes, _bad_cells(valid), source, dict(ds.attrs))
+        self._spline = _Spline(spline, nodes, bad_cells(valid), source, dict(ds.attrs))
         self._pairs = self._pair_correction(ds, symbol, coords, nodes)
         self.rtol = float(ds.attrs.get("rtol", math.nan))
         node_errors = sub[f"{symbol}_estimated_rel_error"].values
@@ -232,7 +232,7 @@ class Atlas:
     # ------------------------------------------------------------------
     def check_domain(self, **values) -> None:
         """Raise :class:`OutsideDomain` for the first value outside its axis's [min, max]."""
-        for (name, option, long_name) in _AXES:
+        for (name, option, long_name) in AXES:
             x = np.asarray(values[name], dtype=float)
             lo, hi = self.bounds[name]
             out = ~((x >= lo * (1 - 1e-12)) & (x <= hi * (1 + 1e-12)))
@@ -298,7 +298,7 @@ class Atlas:
                 continue
             where = (ok == use).all(axis=-1)
             coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
-        return tuple(tensor_spline(nodes[:3], _fill_holes(coef[..., j]), breaks=self._breaks)[0]
+        return tuple(tensor_spline(nodes[:3], fill_holes(coef[..., j]), breaks=self._breaks)[0]
                      for j in range(NPAIRTERMS))
 
     def covers(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, poisson_bond=None) -> np.ndarray:
@@ -308,7 +308,7 @@ class Atlas:
                                                       (bond_radius_ratio, modulus_ratio, gap_ratio, poisson,
                                                        poisson_bond)))
         ok = np.ones(lam.shape, dtype=bool)
-        for (name, _, _), v in zip(_AXES, (lam, mr, gap, nu)):
+        for (name, _, _), v in zip(AXES, (lam, mr, gap, nu)):
             lo, hi = self.bounds[name]
             ok &= (v >= lo * (1 - 1e-12)) & (v <= hi * (1 + 1e-12))
         lo, hi = self.bounds["poisson"]
@@ -317,7 +317,7 @@ class Atlas:
         return ok & ~self._hole(x).reshape(lam.shape)
 
     def _points(self, lam, mr, gap, nu) -> np.ndarray:
-        return clipped_points(_transform(lam, mr, gap, nu), self._spline.nodes)
+        return clipped_points(transform(lam, mr, gap, nu), self._spline.nodes)
 
     def _hole(self, x: np.ndarray) -> np.ndarray:
         return in_bad_cell(x, self._spline.bad_cell, self._spline.nodes)
@@ -326,8 +326,8 @@ class Atlas:
         hit = self._hole(x)
         if np.any(hit):
             i = int(np.flatnonzero(hit)[0])
-            values = [_inverse_lam(x[i, 0]), math.exp(x[i, 1]), math.exp(x[i, 2]), x[i, 3]]
-            point = ", ".join(f"{name} = {v:g}" for v, (name, _, _) in zip(values, _AXES))
+            values = [inverse_lam(x[i, 0]), math.exp(x[i, 1]), math.exp(x[i, 2]), x[i, 3]]
+            point = ", ".join(f"{name} = {v:g}" for v, (name, _, _) in zip(values, AXES))
             raise OutsideDomain(f"the atlas has no converged FE value at a corner of the cell holding ({point}) "
                                 f"({self.source}); use method='fe'")
 

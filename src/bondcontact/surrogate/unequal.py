@@ -30,17 +30,17 @@ from pathlib import Path
 import numpy as np
 
 from .evaluator import (
-    _AXES,
-    _SYMBOL,
+    AXES,
+    SYMBOL,
     OutsideDomain,
-    _bad_cells,
-    _fill_holes,
-    _inverse_lam,
-    _transform,
+    bad_cells,
     clipped_points,
+    fill_holes,
     in_bad_cell,
+    inverse_lam,
     open_dataset,
     tensor_spline,
+    transform,
 )
 
 __all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor"]
@@ -54,7 +54,7 @@ class RadiusFactor:
 
     def __init__(self, dataset, load: str = "normal"):
         ds, source = open_dataset(dataset)
-        symbol = _SYMBOL[load]
+        symbol = SYMBOL[load]
         ratios = np.sort(ds.radius_ratio.values)
         if symbol not in ds or 1.0 not in ratios or len(ratios) < 2:
             raise OutsideDomain(f"the atlas ({source}) holds no {load} stiffness ({symbol}) at Rj/Ri = 1 and another "
@@ -73,10 +73,10 @@ class RadiusFactor:
                   sub.radius_ratio.values]
         self.load, self.source, self.dataset = load, source, ds
         self.bounds = {name: (float(c.min()), float(c.max())) for name, c in
-                       zip([a for a, _, _ in _AXES] + ["radius_ratio"], coords)}
-        self.nodes = (*_transform(*coords[:4]), np.log(coords[4]))
-        self.spline, _ = tensor_spline(self.nodes, _fill_holes(np.where(valid, y, np.nan)))
-        self.bad_cell = _bad_cells(valid)
+                       zip([a for a, _, _ in AXES] + ["radius_ratio"], coords)}
+        self.nodes = (*transform(*coords[:4]), np.log(coords[4]))
+        self.spline, _ = tensor_spline(self.nodes, fill_holes(np.where(valid, y, np.nan)))
+        self.bad_cell = bad_cells(valid)
         errors = sub[f"{symbol}_estimated_rel_error"].values
         # NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
         self.max_node_error = float(np.nanmax(errors)) if np.isfinite(errors).any() else math.nan
@@ -84,7 +84,7 @@ class RadiusFactor:
     def check_domain(self, **values) -> None:
         """Raise :class:`OutsideDomain` for the first value outside its axis's [min, max]."""
         names = {"radius_ratio": ("Rj/Ri", "the larger sphere's radius over the smaller's, from radius_i and radius_j")}
-        names.update({a: (option, long) for a, option, long in _AXES})
+        names.update({a: (option, long) for a, option, long in AXES})
         for name, (option, long_name) in names.items():
             x = np.asarray(values[name], dtype=float)
             lo, hi = self.bounds[name]
@@ -95,7 +95,7 @@ class RadiusFactor:
                                     f"[{lo:g}, {hi:g}] ({self.source}); use method='fe'")
 
     def _points(self, lam, mr, gap, nu, r) -> np.ndarray:
-        return clipped_points((*_transform(lam, mr, gap, nu), np.log(r)), self.nodes)
+        return clipped_points((*transform(lam, mr, gap, nu), np.log(r)), self.nodes)
 
     def _hole(self, x: np.ndarray) -> np.ndarray:
         return in_bad_cell(x, self.bad_cell, self.nodes)
@@ -105,7 +105,7 @@ class RadiusFactor:
         arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
                                        (bond_radius_ratio, modulus_ratio, gap_ratio, poisson, radius_ratio)))
         ok = np.ones(arrays[0].shape, dtype=bool)
-        for name, v in zip([a for a, _, _ in _AXES] + ["radius_ratio"], arrays):
+        for name, v in zip([a for a, _, _ in AXES] + ["radius_ratio"], arrays):
             lo, hi = self.bounds[name]
             ok &= (v >= lo * (1 - 1e-12)) & (v <= hi * (1 + 1e-12))
         return ok & ~self._hole(self._points(*arrays)).reshape(ok.shape)
@@ -120,9 +120,9 @@ class RadiusFactor:
         hit = self._hole(x)
         if np.any(hit):
             i = int(np.flatnonzero(hit)[0])
-            values = [_inverse_lam(x[i, 0]), math.exp(x[i, 1]), math.exp(x[i, 2]), x[i, 3], math.exp(x[i, 4])]
+            values = [inverse_lam(x[i, 0]), math.exp(x[i, 1]), math.exp(x[i, 2]), x[i, 3], math.exp(x[i, 4])]
             point = ", ".join(f"{name} = {v:g}" for v, name in
-                              zip(values, [a for a, _, _ in _AXES] + ["radius_ratio"]))
+                              zip(values, [a for a, _, _ in AXES] + ["radius_ratio"]))
             raise OutsideDomain(f"the unequal-radius atlas has no converged FE value at a corner of the cell holding "
                                 f"({point}) ({self.source}); use method='fe'")
         return np.exp(self.spline(x)).reshape(lam.shape)

@@ -38,6 +38,8 @@ REPO = Path(__file__).resolve().parents[1]
 SCHEMA_PATH = REPO / "workflow" / "schemas" / "config.schema.yaml"
 SCHEMA = yaml.safe_load(SCHEMA_PATH.read_text())
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+#: Snakemake parses the schema file once per module here, not once per case (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("schema_parsed_once")
 
 
 # The config ----------------------------------------------------------------------------------------------

@@ -21,6 +21,8 @@ REPO = Path(__file__).resolve().parents[1]
 SCHEMA_PATH = REPO / "workflow" / "schemas" / "config.schema.yaml"
 SCHEMA = yaml.safe_load(SCHEMA_PATH.read_text())
 CONFIGS = {name: yaml.safe_load((REPO / "config" / f"{name}.yaml").read_text()) for name in ("config", "smoke")}
+#: Snakemake parses the schema file once per module here, not once per test (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("schema_parsed_once")
 
 #: schema fields that are not in PARAMETERS: counts and figure settings.
 NOT_PARAMETERS = {"analytical/bond_radius_ratio_grid/num", "plot/dpi", "nonlinear/max_cuts", "atlas/check_points",

@@ -4,6 +4,10 @@
 * Under pytest-xdist (``make test`` runs ``-n $(CORES) --dist loadgroup``) every test marked ``workflow`` goes
   to one worker: they share one clean smoke run per process (``tests/workflow_runs.clean_run``), which
   would otherwise be repeated on each worker.
+* Likewise the tests of a module that share one of its module-scoped fixtures (defined under tests/) go to one
+  worker, unless they name their own ``xdist_group``: a module fixture is built once per worker that runs one
+  of its tests, and split across two workers the 3D P2 ladder of tests/test_solid3d.py was solved twice
+  (14.7 s and 12.4 s set-up, ``--durations``).
 * ``schema_parsed_once``: Snakemake's ``validate`` parses the schema file anew on every call (pure-Python YAML,
   0.11 s of its 0.12 s); the config tests call it ~800 times on one unchanged file.
 """
@@ -14,10 +18,28 @@ import os
 import pytest
 
 
+TESTS = os.path.dirname(os.path.abspath(__file__))
+
+
+def _shares_a_module_fixture(item) -> bool:
+    """Whether ``item`` uses a module-scoped fixture defined in the test suite (not pytest's or a plugin's)."""
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None:
+        return False
+    for name in info.names_closure:
+        for fixturedef in info.name2fixturedefs.get(name, ()):
+            source = getattr(fixturedef.func, "__code__", None)
+            if fixturedef.scope == "module" and source and os.path.abspath(source.co_filename).startswith(TESTS):
+                return True
+    return False
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.get_closest_marker("workflow"):
             item.add_marker(pytest.mark.xdist_group("workflow"))
+        elif not item.get_closest_marker("xdist_group") and _shares_a_module_fixture(item):
+            item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
     if "slow" in (config.getoption("markexpr") or "") or os.environ.get("BONDCONTACT_SLOW_TESTS") == "1":
         return
     skip = pytest.mark.skip(reason="slow: run with -m slow or BONDCONTACT_SLOW_TESTS=1")
@@ -52,3 +74,16 @@ def schema_parsed_once():
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(snakemake.utils, "_load_configfile", load)
         yield
+
+
+@pytest.fixture(scope="session")
+def solid3d_p2_ladder():
+    """The 3D one-eighth model's P2 ladder of lambda = 0.6, Ep/Eb = 2 (the issue's convergence case) at mesh
+    scales 2.25, 1.5, 1.0 (6k to 29k dofs): tests/test_solid3d.py checks it against the axisymmetric reference
+    and pins its finest force, tests/test_crosscheck.py against a fresh axisymmetric extrapolation. Tests that
+    use it are marked ``xdist_group("solid3d_p2_ladder")`` so that one worker solves it once."""
+    from bondcontact.case import BondedPair
+    from bondcontact.fem import solid3d
+
+    return solid3d.solve(BondedPair(bond_radius_ratio=0.6, modulus_ratio=2.0), rtol=1e-6, mesh_scale=1.0,
+                         levels=3, max_levels=3, allow_unconverged=True)

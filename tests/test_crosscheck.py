@@ -7,6 +7,9 @@ from bondcontact.fem.axisymmetric import solve_level as solve_2d
 from bondcontact.case import BondedPair
 from bondcontact.fem.solid3d import solve_level as solve_3d
 
+#: with tests/test_solid3d.py's P2 tests on one worker: they share the 3D P2 ladder (tests/conftest.py).
+pytestmark = pytest.mark.xdist_group("solid3d_p2_ladder")
+
 
 @pytest.fixture(scope="module")
 def reference():
@@ -17,12 +20,17 @@ def reference():
     return case, value
 
 
-def test_3d_force_converges_to_the_axisymmetric_force(reference):
-    # 10-node tetrahedra on three CI-affordable levels (7k-28k dofs): the error against the axisymmetric
-    # value must shrink at every refinement, and the finest is within 1e-3 (measured 3.5e-4; the 3D
-    # model's own Richardson estimate at this level is of the same size).
+def test_3d_force_converges_to_the_axisymmetric_force(reference, solid3d_p2_ladder):
+    # 10-node tetrahedra on three CI-affordable levels: the error against the axisymmetric value must shrink
+    # at every refinement, and the finest is within 1e-3 (measured 3.4e-4; the 3D model's own Richardson
+    # estimate at this level is of the same size). The levels are the shared ladder's, mesh scales 2.25, 1.5,
+    # 1.0 (6k-29k dofs; the same solve_level calls this test made at 2.0, 1.5, 1.0 before they were shared),
+    # so a 3D model that stops converging to the axisymmetric one still fails here (measured errors 2.0e-3,
+    # 7.9e-4, 3.4e-4: tests/test_solid3d.py).
     case, value = reference
-    errors = [abs(solve_3d(case, s, 2).value / value - 1) for s in (2.0, 1.5, 1.0)]
+    assert solid3d_p2_ladder.case == case.as_dict() and solid3d_p2_ladder.model == "3d"
+    assert [lev["mesh_scale"] for lev in solid3d_p2_ladder.levels] == pytest.approx([2.25, 1.5, 1.0])
+    errors = [abs(lev["value"] / value - 1) for lev in solid3d_p2_ladder.levels]
     assert errors[0] > errors[1] > errors[2]
     assert errors[2] < 1e-3
 

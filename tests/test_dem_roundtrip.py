@@ -39,6 +39,26 @@ NOT_REPRESENTABLE_EQUAL = {"yade": set(), "lammps": set(), "kratos": {"torsion"}
 _RUNS: dict = {}
 
 
+@pytest.fixture(scope="module", autouse=True)
+def fe_targets_solved_once():
+    """check.target (the FE stiffness set of a pair, 3 s and 8 s for the two smoke pairs) once per pair in this
+    module: check.run calls it for each code, the CLI and the filler test again, on the same two pairs. The FE
+    solve is deterministic (tests/test_determinism.py), so every caller gets what it would have solved; each
+    code still runs, and the first call of each pair still goes through the FE ladder."""
+    import copy
+
+    original, solved = check.target, {}
+
+    def target(pair, rtol=1e-3):
+        if (pair, rtol) not in solved:
+            solved[(pair, rtol)] = original(pair, rtol)
+        return copy.deepcopy(solved[(pair, rtol)])
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(check, "target", target)
+        yield
+
+
 def _smoke_run(code):
     """check.run(code, "smoke"), once per code for this module (each run starts the code 2-4 times)."""
     _require(code)

@@ -59,13 +59,37 @@ def test_report_caption_gives_no_docutils_message(caption):
 # --- CF: the IOOS compliance checker ---------------------------------------------------------------------
 
 
+@contextlib.contextmanager
+def geophysical_variables_found_once():
+    """compliance-checker 6.1.0's ``_find_geophysical_vars`` means to cache its answer per dataset but looks it up
+    under another key (``.get(ds)``, stored under ``str(ds)``), so it never hits: nine checks recompute it, 11.7 s
+    of 18.9 s on the smoke run's 18 files (cProfile). Within this block it is computed once per checker and
+    dataset (the dataset is opened read-only, so the answer cannot change) and the checks run as before: with
+    and without it the smoke run's files gave the same results (no failure, no crash) when it was written."""
+    from compliance_checker.cf.cf_base import CFBaseCheck
+
+    original = CFBaseCheck._find_geophysical_vars
+
+    def find(self, ds, refresh=False):
+        found = self.__dict__.setdefault("_bondcontact_geophysical", {})
+        if refresh or id(ds) not in found:
+            found[id(ds)] = (ds, original(self, ds, refresh=refresh))  # ds kept: its id cannot be reused
+        return found[id(ds)][1]
+
+    CFBaseCheck._find_geophysical_vars = find
+    try:
+        yield
+    finally:
+        CFBaseCheck._find_geophysical_vars = original
+
+
 def cf_failures(path: Path, test: str) -> tuple[list[str], dict]:
     """High- and medium-priority failures of ``test`` (e.g. "cf:1.10") on ``path``, and the checks that crashed."""
     from compliance_checker.suite import CheckSuite
 
     suite = CheckSuite()
     suite.load_all_available_checkers()
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), geophysical_variables_found_once():
         warnings.simplefilter("ignore")
         dataset = suite.load_dataset(str(path))
         groups, errors = suite.run_all(dataset, [test], skip_checks=[])[test]

@@ -30,10 +30,12 @@ def cylinder_force(case: BondedPair) -> float:
     return case.Ep * math.pi * case.Rp**2 * case.u / (case.Rp + 0.5 * case.Lc)
 
 
-@pytest.fixture(scope="module")
-def p2_levels():
-    """P2 solves of CASE at mesh scales 2.25, 1.5, 1.0 (6k to 29k dofs)."""
-    return solid3d.solve(CASE, rtol=1e-6, mesh_scale=1.0, levels=3, max_levels=3, allow_unconverged=True)
+@pytest.fixture
+def p2_levels(solid3d_p2_ladder):
+    """P2 solves of CASE at mesh scales 2.25, 1.5, 1.0 (6k to 29k dofs): tests/conftest.py, shared with
+    tests/test_crosscheck.py."""
+    assert solid3d_p2_ladder.case == CASE.as_dict()
+    return solid3d_p2_ladder
 
 
 # (a) closed forms at Rb = Rp, Ep = Eb ---------------------------------------
@@ -103,6 +105,7 @@ def test_clamped_loaded_section_is_stiffer():
 # (c) convergence ---------------------------------------------------------------
 
 
+@pytest.mark.xdist_group("solid3d_p2_ladder")  # one worker solves the shared ladder
 def test_p2_forces_converge_to_the_reference(p2_levels):
     """The P2 ladder (mesh scales 2.25, 1.5, 1.0) against the axisymmetric reference, level by level.
 
@@ -141,6 +144,7 @@ def test_p1_forces_fall_toward_the_reference_within_their_estimate():
     assert errors[-1] <= res.estimated_rel_error < 1e-2
 
 
+@pytest.mark.xdist_group("solid3d_p2_ladder")  # one worker solves the shared ladder
 def test_regression_coarse_p2_force(p2_levels):
     """Pinned, not verified: the force of the mesh-scale-1.0 level (29,301 dofs) as computed at commit 7d3d41e.
 

@@ -195,14 +195,15 @@ LADDERS = {"torsion": (2.5, 2.5 / 1.5, 2.5 / 1.5**2), "bending": (2.0, 2.0 / 1.5
 
 
 @pytest.mark.parametrize("load", LATERAL)
-def test_3d_quarter_model_of_an_unequal_pair_agrees_within_its_estimate(load):
+def test_3d_quarter_model_of_an_unequal_pair_agrees_within_its_estimate(unequal_results, load):
     # Symmetry planes x = 0, y = 0 only, both sections moved (solid3d.load_constraints_pair). The axisymmetric
     # full pair (converged to 1e-3; its estimate added) must lie within the 3D Richardson estimate of the
     # finest level. Measured (free sections): torsion (scales 2.5-1.11, 6k-31k dofs) 3D off by 2.9e-3,
     # estimate 7.3e-3, order 2.0; bending (2-0.89, 9k-52k) 4.9e-3, 1.2e-2, order 2.0; shear (3-1.33, 9k-37k,
     # rim-graded) 3.8e-3, 5.2e-3, order 2.5. One solve per level (the load's relative motion).
     # The estimate must itself be below 2e-2 (a check that cannot fail otherwise).
-    ref = solve_case(UNEQUAL, rtol=1e-3, load=load)
+    ref = unequal_results[(load, False)]  # solve_case(UNEQUAL, rtol=1e-3, load=load), the module's
+    assert ref.model == "axisymmetric_pair"
     scales = LADDERS[load]
     levels = [solid3d.solve_level_pair(UNEQUAL, s, load=load) for s in scales]
     est = estimate(scales, [lv.value for lv in levels])

@@ -3,7 +3,9 @@
 * Tests marked ``slow`` are skipped unless asked for (``pytest -m slow`` or ``BONDCONTACT_SLOW_TESTS=1``).
 * Under pytest-xdist (``make test`` runs ``-n $(CORES) --dist loadgroup``) every test marked ``workflow`` goes
   to one worker: they share one clean smoke run per process (``tests/workflow_runs.clean_run``), which
-  would otherwise be repeated on each worker.
+  would otherwise be repeated on each worker. A workflow test that makes its own run from scratch and uses no
+  shared one says so, ``@pytest.mark.workflow(own_run=True)``, and may go to either worker (36 s of the
+  group's ~420 s under load), so the shared run's worker is not the suite's tail.
 * Likewise the tests of a module that share one of its module-scoped fixtures (defined under tests/) go to one
   worker, unless they name their own ``xdist_group``: a module fixture is built once per worker that runs one
   of its tests, and split across two workers the 3D P2 ladder of tests/test_solid3d.py was solved twice
@@ -36,8 +38,11 @@ def _shares_a_module_fixture(item) -> bool:
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        if item.get_closest_marker("workflow"):
+        workflow = item.get_closest_marker("workflow")
+        if workflow and not workflow.kwargs.get("own_run", False):
             item.add_marker(pytest.mark.xdist_group("workflow"))
+        elif workflow:
+            continue
         elif not item.get_closest_marker("xdist_group") and _shares_a_module_fixture(item):
             item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
     if "slow" in (config.getoption("markexpr") or "") or os.environ.get("BONDCONTACT_SLOW_TESTS") == "1":

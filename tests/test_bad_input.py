@@ -172,7 +172,7 @@ def test_every_number_is_checked_for_nan():
     assert numbers == set(CONFIG_PARAMETERS), "a number field without a NaN check (or a stale CONFIG_PARAMETERS)"
 
 
-@pytest.mark.workflow
+@pytest.mark.workflow(own_run=True)  # its own run: not the shared one, any worker
 @pytest.mark.parametrize("keys, value, texts", [
     (["case", "poisson"], ..., ["'poisson' is a required property"]),
     (["fe", "rtol"], "1e-3", ["'1e-3' is not of type 'number'", "'minimum': 1e-06", "'maximum': 0.1"]),
@@ -297,7 +297,7 @@ def test_mesher_refusal_names_the_case_and_the_limit():
         sweep.fe_batch(2.0, [5e-4], CASE)
 
 
-@pytest.mark.workflow
+@pytest.mark.workflow(own_run=True)  # its own run: not the shared one, any worker
 def test_failing_fe_job_names_the_case_and_leaves_no_output(tmp_path):
     # A mesher failure inside a real fe_batch job (injected through sitecustomize, so no code under test
     # changes; values the FE meshes refuse are now stopped by the config checks before any job): the job

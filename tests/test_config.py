@@ -161,7 +161,7 @@ def test_lookup_expands_lists():
     assert list(lookup({"a": {}}, "a/b/*")) == []
 
 
-@pytest.mark.workflow
+@pytest.mark.workflow(own_run=True)  # its own run: not the shared one, any worker
 @pytest.mark.parametrize("path, value, expected", [
     ("case/gap_ratio", 1.5, ["gap_ratio", "greater than the maximum of 1.0", "'minimum': 0.0"]),
     ("fe/rtol", math.nan, ["config field fe/rtol", "rtol must be finite and in [1e-06, 0.1]"]),

@@ -200,7 +200,7 @@ def test_tables(tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))  # written through atomic_path
 
 
-@pytest.mark.workflow
+@pytest.mark.workflow(own_run=True)  # its own run: not the shared one, any worker
 def test_workflow_writes_the_table(tmp_path):
     config = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
     config["extremes"]["groups"] = ["closed_form", "refused"]

@@ -148,6 +148,16 @@ def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3, breaks: dict |
     return NdBSpline(tuple(knots), c, tuple(degrees)), tuple(degrees)
 
 
+def open_dataset(dataset) -> tuple:
+    """``(dataset, source)``: an atlas given as a path (loaded into memory) or as an in-memory dataset."""
+    import xarray as xr
+
+    if not isinstance(dataset, (str, Path)):
+        return dataset, "in-memory dataset"
+    with xr.open_dataset(dataset) as ds:
+        return ds.load(), str(dataset)
+
+
 def clipped_points(coordinates, nodes) -> np.ndarray:
     """``(n, d)`` points of the transformed ``coordinates`` (d arrays), each clipped to its axis's nodes' range
     (round-off outside the box)."""
@@ -183,14 +193,7 @@ class Atlas:
     """Evaluate one load of an atlas dataset (``results/datasets/stiffness_atlas.nc`` or the packaged copy)."""
 
     def __init__(self, dataset, load: str = "normal", params=None):
-        import xarray as xr
-
-        if isinstance(dataset, (str, Path)):
-            source = str(dataset)
-            with xr.open_dataset(dataset) as ds:
-                ds = ds.load()
-        else:
-            ds, source = dataset, "in-memory dataset"
+        ds, source = open_dataset(dataset)
         symbol = _SYMBOL[load]
         if symbol not in ds:
             raise OutsideDomain(f"the atlas ({source}) has no {load} stiffness ({symbol}); it holds "
@@ -255,11 +258,12 @@ class Atlas:
         x = self._points(lam, mr, gap, 0.5 * (nu + nub))
         self._check_holes(x)
         y = self._spline.spline(x)
-        if self._pairs is not None:
-            d = np.ravel(nub - nu)
-            m = np.ravel(0.5 * (nu + nub)) - 0.25
-            terms = (d, d**2, d * m)
-            y = y + sum(spl(x[:, :3]) * t for spl, t in zip(self._pairs, terms))
+        d = np.ravel(nub - nu)
+        k = np.flatnonzero(d)  # the nu_b - nu_p terms vanish where the pair is equal: only the others pay for them
+        if self._pairs is not None and k.size:
+            d = d[k]
+            m = np.ravel(0.5 * (nu + nub))[k] - 0.25
+            y[k] = y[k] + sum(spl(x[k, :3]) * t for spl, t in zip(self._pairs, (d, d**2, d * m)))
         return np.exp(y.reshape(lam.shape)) * self.reference(lam, mr, gap, nu, nub)
 
     def _pair_correction(self, ds, symbol: str, coords, nodes):

@@ -171,3 +171,22 @@ def test_packaged_unequal_atlas_reproduces_its_nodes_and_its_error_is_added():
     for load in ("normal", "torsion", "bending", "shear"):
         assert unequal[load]["estimated_rel_error"] == pytest.approx(
             equal[load]["estimated_rel_error"] + record[load]["factor"]["max_abs_rel_error"], rel=1e-12)
+
+
+def test_an_equal_pair_in_a_vector_never_meets_the_factors_holes(tmp_path):
+    # a NaN node of the unequal atlas at Rj/Ri 2 makes the factor refuse the cells around it, down to Rj/Ri = 1;
+    # an equal pair there, in the same call as an unequal pair elsewhere, is the equal atlas's value (before the
+    # factor was evaluated on the equal pair too, and the call refused)
+    ds = unequal_atlas()
+    ds["kn"][1, 3, 3, 1, 1] = np.nan  # Rj/Ri 2, Rb/Ri 0.2, Ep/Eb 10, Lc/Ri 0.01, nu 0.25
+    path = tmp_path / "holes.nc"
+    ds.to_netcdf(path)
+
+    def call(radius_j, lam, mr, gap):
+        return stiffness(radius_i=R, radius_j=radius_j, modulus_i=E, bond_modulus=E / mr, gap=gap * R,
+                         bond_radius_ratio=lam, atlas=path)["stiffness"]["normal"]["value"]
+
+    both = call(np.array([R, 3 * R]), np.array([0.3, 0.5]), np.array([10.0, 1.0]), np.array([0.01, 0.02]))
+    assert both[0] == pytest.approx(call(R, 0.3, 10.0, 0.01), rel=1e-13)
+    with pytest.raises(OutsideDomain, match="no converged FE value"):
+        call(2.5 * R, 0.3, 10.0, 0.01)  # the unequal pair in that cell is refused

@@ -257,10 +257,12 @@ def _atlas(x: dict, atlas) -> dict:
     def value(load):
         ev = load_atlas(atlas, load)
         k = ev(*args)
-        if unequal:
-            f = load_factor(factor_path, load)
-            k = k * np.where(ratio > 1.0 + 1e-12, f(*args[:3], 0.5 * (args[3] + args[4]), np.maximum(ratio, 1.0)),
-                             1.0)
+        if unequal:  # the factor only where the radii differ: an equal pair never meets its domain or holes
+            a = np.broadcast_arrays(*args, ratio)
+            m = a[5] > 1.0 + 1e-12
+            f = np.ones(a[5].shape)
+            f[m] = load_factor(factor_path, load)(a[0][m], a[1][m], a[2][m], 0.5 * (a[3][m] + a[4][m]), a[5][m])
+            k = k * f
         return ev, k
 
     out = {}

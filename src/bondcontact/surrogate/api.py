@@ -243,46 +243,38 @@ def _atlas(x: dict, atlas) -> dict:
 
     Normalised by the smaller sphere (the atlas's sphere i, Rj/Ri >= 1).  The coupling is the moment about the
     user's sphere i: where that is the larger, it is the moment about the other centre, -d ks - c_small
-    (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc)."""
-    from .evaluator import load_atlas
-    from .unequal import PACKAGED_UNEQUAL_ATLAS, load_factor
+    (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc).  The loads on one grid (the
+    lateral atlas's four, the factor's five) are evaluated together (:func:`~.evaluator.evaluate_many`: each
+    load's own checks and values, the points and the splines' basis computed once)."""
+    from .unequal import PACKAGED_UNEQUAL_ATLAS
 
     small = np.minimum(x["radius_i"], x["radius_j"])
     ratio = np.maximum(x["radius_i"], x["radius_j"]) / small
     unequal = bool(np.any(ratio > 1.0 + 1e-12))
     y = {**x, "radius_i": small, "gap_ratio": x["gap"] / small}  # the smaller sphere's normalisation
-    args = (y["bond_radius_ratio"], y["modulus_ratio"], y["gap_ratio"], y["poisson_i"], y["bond_poisson"])
-    factor_path = PACKAGED_UNEQUAL_ATLAS if atlas is None else atlas
-
-    def value(load):
-        ev = load_atlas(atlas, load)
-        k = ev(*args)
-        if unequal:  # the factor only where the radii differ: an equal pair never meets its domain or holes
-            a = np.broadcast_arrays(*args, ratio)
-            m = a[5] > 1.0 + 1e-12
-            f = np.ones(a[5].shape)
-            f[m] = load_factor(factor_path, load)(a[0][m], a[1][m], a[2][m], 0.5 * (a[3][m] + a[4][m]), a[5][m])
-            k = k * f
-        return ev, k
-
-    out = {}
+    a = np.broadcast_arrays(y["bond_radius_ratio"], y["modulus_ratio"], y["gap_ratio"], y["poisson_i"],
+                            y["bond_poisson"], ratio)
+    evs = {}
+    values = _equal_pair_values(("normal",), a[:5], atlas, evs)  # first: its refusal is the call's
+    if isinstance(values["normal"], OutsideDomain):
+        raise values["normal"]
+    values.update(_equal_pair_values((*JSON_LOADS[1:], "coupling"), a[:5], atlas, evs))
+    if unequal:  # the factor only where the radii differ: an equal pair never meets its domain or holes
+        _times_factor(values, a, PACKAGED_UNEQUAL_ATLAS if atlas is None else atlas)
+        if isinstance(values["normal"], OutsideDomain):
+            raise values["normal"]
+    out, scales = {}, {}
     for load in JSON_LOADS:
-        try:
-            ev, k = value(load)
-        except OutsideDomain as exc:
-            if load == "normal":
-                raise
-            out[load] = _missing(load, str(exc))
+        if isinstance(values[load], OutsideDomain):
+            out[load] = _missing(load, str(values[load]))
             continue
-        err = _atlas_error(atlas, ev, load, unequal)
-        out[load] = _entry(load, k * _scale(load, y), err[0], err[1])
+        err = _atlas_error(atlas, evs[load], load, unequal)
+        out[load] = _entry(load, values[load] * _scale(load, y, scales), err[0], err[1])
     out["lateral_matrix"] = _missing_matrix(
         "the atlas holds ks, kb and the coupling, not the pair's full 4 x 4 matrix; use method='fe' (one pair)")
-    try:
-        _, coupling = value("coupling")
-    except OutsideDomain:
+    if isinstance(values["coupling"], OutsideDomain):
         return out
-    coupling = coupling * _scale("coupling", y)  # N: the moment about the smaller sphere's centre
+    coupling = values["coupling"] * _scale("coupling", y, scales)  # N: the moment about the smaller sphere's centre
     if unequal and np.any(x["radius_i"] > x["radius_j"]):
         if out["shear"]["value"] is None:
             return out
@@ -291,6 +283,45 @@ def _atlas(x: dict, atlas) -> dict:
     out["lateral_matrix"]["coupling"] = _scalar(coupling)
     out["lateral_matrix"]["coupling_unit"] = "N"
     return out
+
+
+def _equal_pair_values(loads, a, atlas, evs: dict) -> dict:
+    """{load: the equal-pair atlas's normalised stiffness at ``a`` (lam, beta, g, nu_p, nu_b), or the OutsideDomain
+    refusing it}, the atlases filling ``evs``."""
+    from .evaluator import evaluate_many, load_atlas
+
+    out = {}
+    for load in loads:
+        try:
+            evs[load] = load_atlas(atlas, load)
+        except OutsideDomain as exc:
+            out[load] = exc
+    out.update(evaluate_many({load: evs[load] for load in loads if load in evs}, a))
+    return {load: out[load] for load in loads}
+
+
+def _times_factor(values: dict, a, path) -> None:
+    """Multiply ``values`` ({load: equal-pair value or refusal}) by the unequal-radius factor where Rj/Ri
+    (``a[5]``) > 1, at the pair's mean Poisson ratio; a load the factor refuses gets its OutsideDomain."""
+    from .evaluator import evaluate_many
+    from .unequal import load_factor
+
+    factors = {}
+    for load, v in values.items():
+        if not isinstance(v, OutsideDomain):
+            try:
+                factors[load] = load_factor(path, load)
+            except OutsideDomain as exc:
+                values[load] = exc
+    m = a[5] > 1.0 + 1e-12
+    f = evaluate_many(factors, (a[0][m], a[1][m], a[2][m], 0.5 * (a[3][m] + a[4][m]), a[5][m]))
+    for load, v in f.items():
+        if isinstance(v, OutsideDomain):
+            values[load] = v
+            continue
+        full = np.ones(a[5].shape)
+        full[m] = v
+        values[load] = values[load] * full
 
 
 #: pairs per block of :func:`formula_values`: its temporaries (256 KB each) stay near the cache, and few blocks keep the

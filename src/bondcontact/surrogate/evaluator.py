@@ -36,7 +36,8 @@ import numpy as np
 from ..case import ParameterError
 from .closed_form import skeleton
 
-__all__ = ["OutsideDomain", "Atlas", "load_atlas", "PACKAGED_ATLAS", "PACKAGED_LATERAL_ATLAS", "packaged_atlas"]
+__all__ = ["OutsideDomain", "Atlas", "load_atlas", "evaluate_many", "PACKAGED_ATLAS", "PACKAGED_LATERAL_ATLAS",
+           "packaged_atlas"]
 
 #: the atlas shipped with the package (a copy of a ``make atlas`` run's dataset; its attributes say which):
 #: the normal load (``make atlas ATLAS_CONFIG=config/atlas-normal.yaml``: the default grid's equal radii)
@@ -167,13 +168,18 @@ def clipped_points(coordinates, nodes) -> np.ndarray:
     return x
 
 
-def in_bad_cell(x: np.ndarray, bad_cell: np.ndarray, nodes) -> np.ndarray:
-    """Per point of ``x`` (:func:`clipped_points`), whether its cell is one of ``bad_cell``'s (:func:`bad_cells`)."""
+def cell_index(x: np.ndarray, nodes) -> tuple:
+    """Per axis, the index of the cell of ``nodes`` holding each point of ``x`` (:func:`clipped_points`)."""
+    return tuple(np.clip(np.searchsorted(n, x[:, a], side="right") - 1, 0, max(len(n) - 2, 0))
+                 for a, n in enumerate(nodes))
+
+
+def in_bad_cell(x: np.ndarray, bad_cell: np.ndarray, nodes, cells: tuple | None = None) -> np.ndarray:
+    """Per point of ``x`` (:func:`clipped_points`), whether its cell is one of ``bad_cell``'s (:func:`bad_cells`);
+    ``cells``: :func:`cell_index` of ``x`` if known."""
     if not bad_cell.any():
         return np.zeros(len(x), dtype=bool)
-    idx = tuple(np.clip(np.searchsorted(n, x[:, a], side="right") - 1, 0, max(len(n) - 2, 0))
-                for a, n in enumerate(nodes))
-    return bad_cell[idx]
+    return bad_cell[cell_index(x, nodes) if cells is None else cells]
 
 
 def bad_cells(valid: np.ndarray) -> np.ndarray:
@@ -254,16 +260,30 @@ class Atlas:
         lam, mr, gap, nu, nub = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
                                                       (bond_radius_ratio, modulus_ratio, gap_ratio, poisson,
                                                        poisson_bond)))
-        self.check_domain(bond_radius_ratio=lam, modulus_ratio=mr, gap_ratio=gap, poisson=nu, poisson_bond=nub)
-        x = self._points(lam, mr, gap, 0.5 * (nu + nub))
+        a = (lam, mr, gap, nu, nub)
+        self._check_domain(a)
+        x = self._at(a)
         self._check_holes(x)
-        y = self._spline.spline(x)
+        return self._finish(self._spline.spline(x), x, a)
+
+    # the steps of __call__, shared with evaluate_many: a = the broadcast (lam, mr, gap, nu, nub)
+    def _check_domain(self, a) -> None:
+        self.check_domain(bond_radius_ratio=a[0], modulus_ratio=a[1], gap_ratio=a[2], poisson=a[3], poisson_bond=a[4])
+
+    def _at(self, a) -> np.ndarray:
+        return self._points(a[0], a[1], a[2], 0.5 * (a[3] + a[4]))
+
+    def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None) -> np.ndarray:
+        """The stiffness from the residual spline's values ``y`` at ``x`` (changed in place); ``pair_values(xk)``:
+        the three pair-correction splines' values at ``xk`` (default: evaluated here)."""
+        lam, mr, gap, nu, nub = a
         d = np.ravel(nub - nu)
         k = np.flatnonzero(d)  # the nu_b - nu_p terms vanish where the pair is equal: only the others pay for them
         if self._pairs is not None and k.size:
             d = d[k]
             m = np.ravel(0.5 * (nu + nub))[k] - 0.25
-            y[k] = y[k] + sum(spl(x[k, :3]) * t for spl, t in zip(self._pairs, (d, d**2, d * m)))
+            p = (spl(x[k, :3]) for spl in self._pairs) if pair_values is None else pair_values(x[k, :3])
+            y[k] = y[k] + sum(v * t for v, t in zip(p, (d, d**2, d * m)))
         return np.exp(y.reshape(lam.shape)) * self.reference(lam, mr, gap, nu, nub)
 
     def _pair_correction(self, ds, symbol: str, coords, nodes):
@@ -319,17 +339,117 @@ class Atlas:
     def _points(self, lam, mr, gap, nu) -> np.ndarray:
         return clipped_points(transform(lam, mr, gap, nu), self._spline.nodes)
 
-    def _hole(self, x: np.ndarray) -> np.ndarray:
-        return in_bad_cell(x, self._spline.bad_cell, self._spline.nodes)
+    @property
+    def _nodes(self):
+        return self._spline.nodes
 
-    def _check_holes(self, x: np.ndarray) -> None:
-        hit = self._hole(x)
+    @property
+    def _main_spline(self):
+        return self._spline.spline
+
+    @property
+    def _bad_cell(self):
+        return self._spline.bad_cell
+
+    def _hole(self, x: np.ndarray, cells: tuple | None = None) -> np.ndarray:
+        return in_bad_cell(x, self._spline.bad_cell, self._spline.nodes, cells)
+
+    def _check_holes(self, x: np.ndarray, cells: tuple | None = None) -> None:
+        hit = self._hole(x, cells)
         if np.any(hit):
             i = int(np.flatnonzero(hit)[0])
             values = [inverse_lam(x[i, 0]), math.exp(x[i, 1]), math.exp(x[i, 2]), x[i, 3]]
             point = ", ".join(f"{name} = {v:g}" for v, (name, _, _) in zip(values, AXES))
             raise OutsideDomain(f"the atlas has no converged FE value at a corner of the cell holding ({point}) "
                                 f"({self.source}); use method='fe'")
+
+
+def _same_spline(a, b) -> bool:
+    """Whether two NdBSplines have the same knots and degrees (so their coefficients stack)."""
+    return (a.k == b.k and len(a.t) == len(b.t) and all(np.array_equal(p, q) for p, q in zip(a.t, b.t))
+            and a.extrapolate == b.extrapolate)
+
+
+def _same_grid(a, b) -> bool:
+    """Whether two evaluators (:class:`Atlas`, :class:`~.unequal.RadiusFactor`) clip to the same nodes and
+    interpolate with the same knots and degrees."""
+    return (type(a) is type(b) and len(a._nodes) == len(b._nodes)
+            and all(np.array_equal(p, q) for p, q in zip(a._nodes, b._nodes))
+            and _same_spline(a._main_spline, b._main_spline))
+
+
+#: stacked splines of evaluators on one grid, keyed by (the evaluators, which splines): at most _STACKS_MAX
+_STACKS: dict[tuple, object] = {}
+_STACKS_MAX = 64
+
+
+def _stacked(evaluators: tuple, which: str):
+    """One NdBSpline of the evaluators' ``which`` splines (``"main"``, or ``"pairs"``: each one's three pair
+    corrections), their coefficients along a trailing axis (column j: the j-th spline), or None if their knots or
+    degrees differ.  scipy evaluates the B-spline basis of a point once for all columns."""
+    from scipy.interpolate import NdBSpline
+
+    key = (evaluators, which)
+    if key not in _STACKS:
+        splines = [e._main_spline for e in evaluators] if which == "main" else [s for e in evaluators for s in e._pairs]
+        first = splines[0]
+        same = all(_same_spline(first, s) and s.c.ndim == len(s.t) for s in splines)
+        if len(_STACKS) >= _STACKS_MAX:
+            _STACKS.clear()
+        _STACKS[key] = (NdBSpline(first.t, np.stack([s.c for s in splines], axis=-1), first.k,
+                                  extrapolate=first.extrapolate) if same else None)
+    return _STACKS[key]
+
+
+def evaluate_many(evaluators: dict, arrays) -> dict:
+    """Every evaluator's ``__call__`` at the same points: ``{key: values, or the OutsideDomain it raised}``.
+
+    ``evaluators``: {key: :class:`Atlas` or :class:`~.unequal.RadiusFactor`}; ``arrays``: the broadcast arrays
+    their ``__call__`` takes (an Atlas's ``(lam, mr, gap, nu, nub)``, a factor's ``(lam, mr, gap, nu, r)``).
+    Each evaluator checks its domain and holes as its ``__call__`` does (the same messages); those on one grid
+    (the same nodes, knots and degrees: the lateral atlas's four loads, the unequal-radius factor's five) share
+    the transformed, clipped points and one evaluation of their splines stacked (:func:`_stacked`), which gives
+    each column the value of the evaluator's own spline (and the cells of the hole checks).  Otherwise (their knots differ) each evaluates its own."""
+    groups: list[list] = []
+    for key, ev in evaluators.items():
+        group = next((g for g in groups if _same_grid(g[0][1], ev)), None)
+        if group is None:
+            groups.append([(key, ev)])
+        else:
+            group.append((key, ev))
+    out = {}
+    for group in groups:
+        x, cells, ok = None, None, []
+        for key, ev in group:  # in the order __call__ checks: domain, then the holes at the clipped points
+            try:
+                ev._check_domain(arrays)
+                if x is None:
+                    x = ev._at(arrays)
+                    if any(e._bad_cell.any() for _, e in group):
+                        cells = cell_index(x, ev._nodes)
+                ev._check_holes(x, cells)
+            except OutsideDomain as exc:
+                out[key] = exc
+                continue
+            ok.append((key, ev))
+        if not ok:
+            continue
+        evs = tuple(ev for _, ev in ok)
+        spline = _stacked(evs, "main") if len(evs) > 1 else None
+        y = spline(x) if spline is not None else None
+        pairs = (_stacked(evs, "pairs") if len(evs) > 1 and all(getattr(e, "_pairs", None) is not None for e in evs)
+                 else None)
+        shared = {}
+
+        def pair_values(xk, j):
+            if "v" not in shared:
+                shared["v"] = pairs(xk)
+            return (shared["v"][:, 3 * j + i] for i in range(NPAIRTERMS))
+
+        for j, (key, ev) in enumerate(ok):
+            yj = ev._main_spline(x) if y is None else y[:, j]
+            out[key] = ev._finish(yj, x, arrays, None if pairs is None else (lambda xk, j=j: pair_values(xk, j)))
+    return out
 
 
 def _reference(params, load: str = "normal"):

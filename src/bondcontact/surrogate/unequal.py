@@ -97,8 +97,8 @@ class RadiusFactor:
     def _points(self, lam, mr, gap, nu, r) -> np.ndarray:
         return clipped_points((*transform(lam, mr, gap, nu), np.log(r)), self.nodes)
 
-    def _hole(self, x: np.ndarray) -> np.ndarray:
-        return in_bad_cell(x, self.bad_cell, self.nodes)
+    def _hole(self, x: np.ndarray, cells: tuple | None = None) -> np.ndarray:
+        return in_bad_cell(x, self.bad_cell, self.nodes, cells)
 
     def covers(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, radius_ratio) -> np.ndarray:
         """True where :meth:`__call__` answers: inside the box and in a cell with every corner converged."""
@@ -115,9 +115,21 @@ class RadiusFactor:
         lam, mr, gap, nu, r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
                                                     (bond_radius_ratio, modulus_ratio, gap_ratio, poisson,
                                                      radius_ratio)))
-        self.check_domain(bond_radius_ratio=lam, modulus_ratio=mr, gap_ratio=gap, poisson=nu, radius_ratio=r)
-        x = self._points(lam, mr, gap, nu, r)
-        hit = self._hole(x)
+        a = (lam, mr, gap, nu, r)
+        self._check_domain(a)
+        x = self._at(a)
+        self._check_holes(x)
+        return self._finish(self.spline(x), x, a)
+
+    # the steps of __call__, shared with evaluator.evaluate_many: a = the broadcast (lam, mr, gap, nu, r)
+    def _check_domain(self, a) -> None:
+        self.check_domain(bond_radius_ratio=a[0], modulus_ratio=a[1], gap_ratio=a[2], poisson=a[3], radius_ratio=a[4])
+
+    def _at(self, a) -> np.ndarray:
+        return self._points(*a)
+
+    def _check_holes(self, x: np.ndarray, cells: tuple | None = None) -> None:
+        hit = self._hole(x, cells)
         if np.any(hit):
             i = int(np.flatnonzero(hit)[0])
             values = [inverse_lam(x[i, 0]), math.exp(x[i, 1]), math.exp(x[i, 2]), x[i, 3], math.exp(x[i, 4])]
@@ -125,7 +137,21 @@ class RadiusFactor:
                               zip(values, [a for a, _, _ in AXES] + ["radius_ratio"]))
             raise OutsideDomain(f"the unequal-radius atlas has no converged FE value at a corner of the cell holding "
                                 f"({point}) ({self.source}); use method='fe'")
-        return np.exp(self.spline(x)).reshape(lam.shape)
+
+    def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None) -> np.ndarray:
+        return np.exp(y).reshape(a[0].shape)
+
+    @property
+    def _nodes(self):
+        return self.nodes
+
+    @property
+    def _main_spline(self):
+        return self.spline
+
+    @property
+    def _bad_cell(self):
+        return self.bad_cell
 
 
 _CACHE: dict[tuple[str, str], RadiusFactor] = {}

@@ -246,6 +246,7 @@ def _atlas(x: dict, atlas) -> dict:
     (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc).  The loads on one grid (the
     lateral atlas's four, the factor's five) are evaluated together (:func:`~.evaluator.evaluate_many`: each
     load's own checks and values, the points and the splines' basis computed once)."""
+    from .closed_form import Terms
     from .unequal import PACKAGED_UNEQUAL_ATLAS
 
     small = np.minimum(x["radius_i"], x["radius_j"])
@@ -254,11 +255,11 @@ def _atlas(x: dict, atlas) -> dict:
     y = {**x, "radius_i": small, "gap_ratio": x["gap"] / small}  # the smaller sphere's normalisation
     a = np.broadcast_arrays(y["bond_radius_ratio"], y["modulus_ratio"], y["gap_ratio"], y["poisson_i"],
                             y["bond_poisson"], ratio)
-    evs = {}
-    values = _equal_pair_values(("normal",), a[:5], atlas, evs)  # first: its refusal is the call's
+    evs, shared = {}, (Terms(*a[:5]), {})  # the closed-form references' shared terms (evaluate_many)
+    values = _equal_pair_values(("normal",), a[:5], atlas, evs, shared)  # first: its refusal is the call's
     if isinstance(values["normal"], OutsideDomain):
         raise values["normal"]
-    values.update(_equal_pair_values((*JSON_LOADS[1:], "coupling"), a[:5], atlas, evs))
+    values.update(_equal_pair_values((*JSON_LOADS[1:], "coupling"), a[:5], atlas, evs, shared))
     if unequal:  # the factor only where the radii differ: an equal pair never meets its domain or holes
         _times_factor(values, a, PACKAGED_UNEQUAL_ATLAS if atlas is None else atlas)
         if isinstance(values["normal"], OutsideDomain):
@@ -285,9 +286,9 @@ def _atlas(x: dict, atlas) -> dict:
     return out
 
 
-def _equal_pair_values(loads, a, atlas, evs: dict) -> dict:
+def _equal_pair_values(loads, a, atlas, evs: dict, shared: tuple) -> dict:
     """{load: the equal-pair atlas's normalised stiffness at ``a`` (lam, beta, g, nu_p, nu_b), or the OutsideDomain
-    refusing it}, the atlases filling ``evs``."""
+    refusing it}, the atlases filling ``evs``; ``shared``: :func:`~.evaluator.evaluate_many`'s."""
     from .evaluator import evaluate_many, load_atlas
 
     out = {}
@@ -296,7 +297,7 @@ def _equal_pair_values(loads, a, atlas, evs: dict) -> dict:
             evs[load] = load_atlas(atlas, load)
         except OutsideDomain as exc:
             out[load] = exc
-    out.update(evaluate_many({load: evs[load] for load in loads if load in evs}, a))
+    out.update(evaluate_many({load: evs[load] for load in loads if load in evs}, a, shared))
     return {load: out[load] for load in loads}
 
 

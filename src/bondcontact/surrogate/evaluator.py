@@ -273,9 +273,10 @@ class Atlas:
     def _at(self, a) -> np.ndarray:
         return self._points(a[0], a[1], a[2], 0.5 * (a[3] + a[4]))
 
-    def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None) -> np.ndarray:
+    def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None, shared=None) -> np.ndarray:
         """The stiffness from the residual spline's values ``y`` at ``x`` (changed in place); ``pair_values(xk)``:
-        the three pair-correction splines' values at ``xk`` (default: evaluated here)."""
+        the three pair-correction splines' values at ``xk`` (default: evaluated here); ``shared``: ``(t, memo)``,
+        a :class:`~.closed_form.Terms` of ``a`` for the reference (:meth:`_ClosedForm.on`)."""
         lam, mr, gap, nu, nub = a
         d = np.ravel(nub - nu)
         k = np.flatnonzero(d)  # the nu_b - nu_p terms vanish where the pair is equal: only the others pay for them
@@ -284,7 +285,9 @@ class Atlas:
             m = np.ravel(0.5 * (nu + nub))[k] - 0.25
             p = (spl(x[k, :3]) for spl in self._pairs) if pair_values is None else pair_values(x[k, :3])
             y[k] = y[k] + sum(v * t for v, t in zip(p, (d, d**2, d * m)))
-        return np.exp(y.reshape(lam.shape)) * self.reference(lam, mr, gap, nu, nub)
+        on = getattr(self.reference, "on", None)
+        ref = self.reference(lam, mr, gap, nu, nub) if shared is None or on is None else on(*shared)
+        return np.exp(y.reshape(lam.shape)) * ref
 
     def _pair_correction(self, ds, symbol: str, coords, nodes):
         r"""Splines ``(A, B, C)`` over the first three axes of the residual's change with
@@ -378,30 +381,25 @@ def _same_grid(a, b) -> bool:
             and _same_spline(a._main_spline, b._main_spline))
 
 
-#: stacked splines of evaluators on one grid, keyed by (the evaluators, which splines): at most _STACKS_MAX
-_STACKS: dict[tuple, object] = {}
-_STACKS_MAX = 64
-
-
 def _stacked(evaluators: tuple, which: str):
     """One NdBSpline of the evaluators' ``which`` splines (``"main"``, or ``"pairs"``: each one's three pair
     corrections), their coefficients along a trailing axis (column j: the j-th spline), or None if their knots or
-    degrees differ.  scipy evaluates the B-spline basis of a point once for all columns."""
+    degrees differ; kept by the first evaluator.  scipy evaluates the B-spline basis of a point once for all
+    columns."""
     from scipy.interpolate import NdBSpline
 
-    key = (evaluators, which)
-    if key not in _STACKS:
+    cache = evaluators[0].__dict__.setdefault("_stacks", {})
+    key = (evaluators[1:], which)
+    if key not in cache:
         splines = [e._main_spline for e in evaluators] if which == "main" else [s for e in evaluators for s in e._pairs]
         first = splines[0]
         same = all(_same_spline(first, s) and s.c.ndim == len(s.t) for s in splines)
-        if len(_STACKS) >= _STACKS_MAX:
-            _STACKS.clear()
-        _STACKS[key] = (NdBSpline(first.t, np.stack([s.c for s in splines], axis=-1), first.k,
-                                  extrapolate=first.extrapolate) if same else None)
-    return _STACKS[key]
+        cache[key] = (NdBSpline(first.t, np.stack([s.c for s in splines], axis=-1), first.k,
+                                extrapolate=first.extrapolate) if same else None)
+    return cache[key]
 
 
-def evaluate_many(evaluators: dict, arrays) -> dict:
+def evaluate_many(evaluators: dict, arrays, shared: tuple | None = None) -> dict:
     """Every evaluator's ``__call__`` at the same points: ``{key: values, or the OutsideDomain it raised}``.
 
     ``evaluators``: {key: :class:`Atlas` or :class:`~.unequal.RadiusFactor`}; ``arrays``: the broadcast arrays
@@ -409,7 +407,10 @@ def evaluate_many(evaluators: dict, arrays) -> dict:
     Each evaluator checks its domain and holes as its ``__call__`` does (the same messages); those on one grid
     (the same nodes, knots and degrees: the lateral atlas's four loads, the unequal-radius factor's five) share
     the transformed, clipped points and one evaluation of their splines stacked (:func:`_stacked`), which gives
-    each column the value of the evaluator's own spline (and the cells of the hole checks).  Otherwise (their knots differ) each evaluates its own."""
+    each column the value of the evaluator's own spline (and the cells of the hole checks).  Otherwise
+    (their knots differ) each evaluates its own.  The Atlases' closed-form references share one
+    :class:`~.closed_form.Terms` of ``arrays`` and their common closed forms (``shared``: ``(terms, memo)`` to
+    share them with another call on the same arrays; made here if None)."""
     groups: list[list] = []
     for key, ev in evaluators.items():
         group = next((g for g in groups if _same_grid(g[0][1], ev)), None)
@@ -417,6 +418,10 @@ def evaluate_many(evaluators: dict, arrays) -> dict:
             groups.append([(key, ev)])
         else:
             group.append((key, ev))
+    if shared is None and any(isinstance(ev, Atlas) for ev in evaluators.values()):
+        from .closed_form import Terms
+
+        shared = (Terms(*arrays), {})
     out = {}
     for group in groups:
         x, cells, ok = None, None, []
@@ -439,17 +444,48 @@ def evaluate_many(evaluators: dict, arrays) -> dict:
         y = spline(x) if spline is not None else None
         pairs = (_stacked(evs, "pairs") if len(evs) > 1 and all(getattr(e, "_pairs", None) is not None for e in evs)
                  else None)
-        shared = {}
+        stacked_pairs = {}
 
-        def pair_values(xk, j):
-            if "v" not in shared:
-                shared["v"] = pairs(xk)
-            return (shared["v"][:, 3 * j + i] for i in range(NPAIRTERMS))
+        def pair_values(xk, j):  # the group's rows xk are the same for every atlas: evaluated once
+            if "v" not in stacked_pairs:
+                stacked_pairs["v"] = pairs(xk)
+            return (stacked_pairs["v"][:, NPAIRTERMS * j + i] for i in range(NPAIRTERMS))
 
         for j, (key, ev) in enumerate(ok):
             yj = ev._main_spline(x) if y is None else y[:, j]
-            out[key] = ev._finish(yj, x, arrays, None if pairs is None else (lambda xk, j=j: pair_values(xk, j)))
+            out[key] = ev._finish(yj, x, arrays, None if pairs is None else (lambda xk, j=j: pair_values(xk, j)),
+                                  shared)
     return out
+
+
+class _ClosedForm:
+    """A load's fitted closed form with constants ``p`` as the evaluator's reference, called like it; the
+    coupling's is the shear's times -(1 + g/2).  :meth:`on` evaluates it on a :class:`~.closed_form.Terms` the
+    loads share (:func:`evaluate_many`: the same values)."""
+
+    def __init__(self, which: str, p: np.ndarray, coupling: bool = False):
+        self.which, self.p, self.coupling = which, p, coupling
+
+    def __call__(self, lam, mr, gap, nu, nub):
+        from . import closed_form as cf
+        from . import closed_form_lateral as cl
+
+        if self.which == "normal":
+            return cf.kn(lam, mr, gap, nu, nub, params=self.p)
+        k = cl.evaluate(self.which, self.p, lam, mr, gap, nu, nub)
+        return cl.coupling(k, gap) if self.coupling else k
+
+    def on(self, t, memo: dict) -> np.ndarray:
+        """The values on the flat block ``t``, in its shape; ``memo``: {closed form: values} of ``t``, filled (the
+        coupling's shear is the shear load's)."""
+        from . import closed_form as cf
+        from . import closed_form_lateral as cl
+
+        key = (self.which, self.p.tobytes())
+        if key not in memo:
+            memo[key] = cf.kn_block(self.p, t) if self.which == "normal" else cl.evaluate_block(self.which, self.p, t)
+        k = memo[key]
+        return t.shaped(cl.coupling(k, t.gap) if self.coupling else k)
 
 
 def _reference(params, load: str = "normal"):
@@ -471,16 +507,14 @@ def _reference(params, load: str = "normal"):
             name = f"closed form ({which})"
         p = np.asarray(params, dtype=float)
         if load == "coupling":
-            return (lambda lam, mr, gap, nu, nub: cl.coupling(cl.evaluate("shear", p, lam, mr, gap, nu, nub), gap)), \
-                f"{name}, times -(1 + g/2)"
-        return (lambda lam, mr, gap, nu, nub: cl.evaluate(which, p, lam, mr, gap, nu, nub)), name
+            return _ClosedForm("shear", p, coupling=True), f"{name}, times -(1 + g/2)"
+        return _ClosedForm(which, p), name
     if params is None:
         try:
             params = [cf.constants()["closed_form"]["constants"][n] for n in cf.PARAMETER_NAMES]
         except (OSError, KeyError):
             return skeleton, "skeleton (no fitted constants)"
-    p = np.asarray(params, dtype=float)
-    return (lambda lam, mr, gap, nu, nub: cf.kn(lam, mr, gap, nu, nub, params=p)), "closed form"
+    return _ClosedForm("normal", np.asarray(params, dtype=float)), "closed form"
 
 
 _CACHE: dict[tuple[str, str], Atlas] = {}

@@ -138,7 +138,7 @@ class RadiusFactor:
             raise OutsideDomain(f"the unequal-radius atlas has no converged FE value at a corner of the cell holding "
                                 f"({point}) ({self.source}); use method='fe'")
 
-    def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None) -> np.ndarray:
+    def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None, shared=None) -> np.ndarray:
         return np.exp(y).reshape(a[0].shape)
 
     @property

@@ -59,6 +59,7 @@ def test_the_lateral_loads_and_the_factors_are_stacked():
     factors = tuple(load_factor(None, load) for load in LOADS)
     assert _stacked(lateral, "main").c.shape[-1] == 4 and _stacked(lateral, "pairs").c.shape[-1] == 12
     assert _stacked(factors, "main").c.shape[-1] == 5
+    assert _stacked((load_atlas(None, "normal"),), "pairs").c.shape[-1] == 3  # one atlas's three pair corrections
     # the normal atlas has its own grid (and knots: the break at Ep = Eb): not stacked with the lateral loads
     assert _stacked((load_atlas(None, "normal"), lateral[0]), "main") is None
 

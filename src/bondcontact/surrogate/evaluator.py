@@ -442,8 +442,8 @@ def evaluate_many(evaluators: dict, arrays, shared: tuple | None = None) -> dict
         evs = tuple(ev for _, ev in ok)
         spline = _stacked(evs, "main") if len(evs) > 1 else None
         y = spline(x) if spline is not None else None
-        pairs = (_stacked(evs, "pairs") if len(evs) > 1 and all(getattr(e, "_pairs", None) is not None for e in evs)
-                 else None)
+        # the pair corrections (three per atlas) stack even for one atlas
+        pairs = _stacked(evs, "pairs") if all(getattr(e, "_pairs", None) is not None for e in evs) else None
         stacked_pairs = {}
 
         def pair_values(xk, j):  # the group's rows xk are the same for every atlas: evaluated once

@@ -23,6 +23,9 @@ the atlas's unequal pairs (``atlas_evaluator`` table).
 
 Outside the grid's box the evaluator refuses (:class:`OutsideDomain`, naming the parameter, its value and
 the domain); a node whose FE ladder did not converge leaves a hole: queries in a cell touching it refuse too.
+
+:func:`evaluate_many` gives several loads at the same points as their own calls do, the loads on one grid
+sharing the work (:func:`bondcontact.stiffness` uses it for every load at once).
 """
 
 from __future__ import annotations

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import ast
 import functools
-from importlib.util import find_spec
 from pathlib import Path
 
 __all__ = ["PACKAGE", "module_path", "imported_modules", "closure", "module_files"]
@@ -19,13 +18,25 @@ __all__ = ["PACKAGE", "module_path", "imported_modules", "closure", "module_file
 PACKAGE = "bondcontact"
 
 
+#: the package's source folder (found without importing the package's modules)
+ROOT = Path(__file__).parent
+
+
+@functools.cache
 def module_path(name: str) -> Path:
-    """The source file of ``bondcontact.<name>`` (``name`` may itself start with ``bondcontact.``)."""
+    """The source file of ``bondcontact.<name>`` (``name`` may itself start with ``bondcontact.``).
+
+    Found in the package's folder, not by :func:`importlib.util.find_spec`, which imports the parents of a
+    dotted name: asked about ``bondcontact.fem.solid3d.solve`` (a function imported from a module), it
+    imported the module and scikit-fem with it, at every workflow start.
+    """
     full = name if name.startswith(PACKAGE + ".") or name == PACKAGE else f"{PACKAGE}.{name}"
-    spec = find_spec(full)
-    if spec is None or spec.origin is None:
-        raise ModuleNotFoundError(f"no module {full}")
-    return Path(spec.origin)
+    parts = full.split(".")[1:]
+    base = ROOT.joinpath(*parts)
+    for path in (base / "__init__.py", base.with_suffix(".py")):
+        if path.is_file():  # subpackages may be namespace packages (no __init__.py)
+            return path
+    raise ModuleNotFoundError(f"no module {full}")
 
 
 def _resolve(module: str, node: ast.ImportFrom) -> str:

@@ -8,6 +8,13 @@ run's own (Python and the libraries account for about 150 MB of it).
     .venv/bin/python benchmarks/bench_solid3d.py              # the two cases, both orders
     .venv/bin/python benchmarks/bench_solid3d.py --quick      # coarse ladder, one run each
     .venv/bin/python benchmarks/bench_solid3d.py --paper      # + the paper's own mesh recipe
+    .venv/bin/python benchmarks/bench_solid3d.py --solvers    # assembly and solver against the old ones
+
+``--solvers`` sets, in one process and alternately, the assembly (batched element matrices against
+scikit-fem's ``linear_elasticity`` form, which it replaced) and the solve of the shear's two motions
+(one Cholesky factorisation against AMG-preconditioned CG per motion, which it replaced below
+``linalg.DIRECT_MAX_DOFS``) on the P2 levels of lambda = 0.6, Ep/Eb = 2: CPU seconds, medians of
+``--repeats``, with the difference of the matrices and of the solutions.
 
 Timings are wall-clock on whatever else the machine is running: the load
 average is printed with them.
@@ -126,15 +133,72 @@ def ladder(name, case, scales_by_order, repeats) -> dict:
     return results
 
 
+def solvers(scales, repeats: int) -> None:
+    """The assembly and the solver, each against the one it replaced, in this process (CPU seconds)."""
+    import time
+
+    import numpy as np
+    from skfem import asm
+    from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+    from bondcontact.fem.linalg import single_threaded_blas, solve_constrained_many
+    from bondcontact.fem.mesh3d import build_mesh
+
+    case = CASES["lambda=0.6, Ep/Eb=2"]
+
+    def cpu(f, *args):
+        t = time.process_time()
+        out = f(*args)
+        return time.process_time() - t, out
+
+    def skfem_form(mesh, materials):
+        return sum(asm(linear_elasticity(*lame_parameters(E, nu)),
+                       solid3d.vector_basis(mesh, 2, elements=mesh.subdomains[name]))
+                   for name, (E, nu) in materials.items()).tocsr()
+
+    print(f"\nassembly and solver, P2, {case.label()}, shear (two motions); CPU s, median of {repeats}")
+    print(f"{'scale':>6} {'dofs':>8} {'asm skfem':>10} {'asm now':>8} {'x':>5} {'|dK|/|K|':>9} "
+          f"{'AMG-CG':>8} {'Cholesky':>9} {'x':>5} {'|dx|/|x|':>9}")
+    for scale in scales:
+        mesh = build_mesh(case, scale, 2)
+        materials = solid3d.subdomain_materials(case, False)
+        with single_threaded_blas():
+            old, new, amg, direct = [], [], [], []
+            for _ in range(repeats):
+                t, K0 = cpu(skfem_form, mesh, materials)
+                old.append(t)
+                t, K = cpu(solid3d.assemble_stiffness, mesh, materials, 2)
+                new.append(t)
+            basis = solid3d.vector_basis(mesh, 2)
+            c = solid3d.load_constraints(basis, "shear", "free")
+            xs = list(c.motions.values())
+            for _ in range(repeats):
+                t, xa = cpu(solve_constrained_many, K, [x.copy() for x in xs], c.D, basis, case.Rp, 1e-8, 0)
+                amg.append(t)
+                t, xd = cpu(solve_constrained_many, K, [x.copy() for x in xs], c.D, basis, case.Rp, 1e-8, 10**9)
+                direct.append(t)
+        dk = abs(K - K0).max() / abs(K0).max()
+        dx = max(np.abs(a[0] - b[0]).max() / np.abs(b[0]).max() for a, b in zip(xa, xd))
+        m = [statistics.median(v) for v in (old, new, amg, direct)]
+        print(f"{scale:>6.3g} {K.shape[0]:>8d} {m[0]:>10.2f} {m[1]:>8.2f} {m[0] / m[1]:>5.1f} {dk:>9.1e} "
+              f"{m[2]:>8.2f} {m[3]:>9.2f} {m[2] / m[3]:>5.1f} {dx:>9.1e}  (peak RSS "
+              f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB)", flush=True)
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="coarse ladder, one run each")
     ap.add_argument("--paper", action="store_true", help="also the paper's mesh recipe (P2, one run)")
+    ap.add_argument("--solvers", action="store_true", help="only the assembly and solver against the old ones")
     args = ap.parse_args(argv)
     repeats = 1 if args.quick else args.repeats
     print(f"bench_solid3d: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}, "
           f"median of {repeats} run(s); times in seconds")
+    if args.solvers:
+        solvers([2.0, 1.0, 0.6] if not args.quick else [2.0], repeats)
+        print(f"\nload average at the end {os.getloadavg()[0]:.1f}")
+        return
     for name, case in CASES.items():
         ladder(name, case, QUICK_LADDER if args.quick else LADDER, repeats)
     if args.paper:

@@ -156,6 +156,23 @@ def test_regression_coarse_p2_force(p2_levels):
     assert p2_levels.levels[-1]["value"] / (CASE.Ep * CASE.Rp**2) == pytest.approx(0.025608907354, rel=1e-7)
 
 
+@pytest.mark.parametrize("pair", [False, True], ids=["eighth", "pair quarter"])
+@pytest.mark.parametrize("order", [1, 2])
+def test_assembly_equals_scikit_fems_linear_elasticity_form(order, pair):
+    """The batched element matrices (solid3d.element_stiffness) are scikit-fem's ``linear_elasticity`` form on
+    the same basis: the same sums of the same products in another order, so equal to round-off (1e-13 of the
+    largest entry: ~1e-16 is measured, a wrong index or coefficient is O(1))."""
+    case = BondedPair(bond_radius_ratio=0.6, modulus_ratio=2.0, poisson=0.2, poisson_bond=0.35)
+    mesh = (mesh3d.build_pair_mesh(case, 3.0, order) if pair else mesh3d.build_mesh(case, 3.0, order))
+    materials = solid3d.subdomain_materials(case, pair)
+    K = solid3d.assemble_stiffness(mesh, materials, order)
+    reference = sum(asm(linear_elasticity(*lame_parameters(E, nu)),
+                        solid3d.vector_basis(mesh, order, elements=mesh.subdomains[name]))
+                    for name, (E, nu) in materials.items())
+    assert len(materials) >= 2 and K.shape == reference.shape
+    assert abs(K - reference).max() <= 1e-13 * abs(reference).max()
+
+
 # (d) determinism -----------------------------------------------------------------
 
 

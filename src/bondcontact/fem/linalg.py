@@ -7,10 +7,11 @@ a weighted sum of them is a sum of data arrays.  :class:`Constrained` solves
 ``K x = 0`` on the free dofs of a pattern with the prescribed ones given (the
 reduction to the free dofs is an index array made once per pattern and set of
 prescribed dofs), by a sparse Cholesky factorisation whose symbolic part is reused (:data:`FACTORISATION`:
-CHOLMOD's supernodal one where cvxopt is installed, QDLDL's otherwise).  :func:`solve_constrained`
-is the 3D model's: directly when small and otherwise by conjugate gradients
-preconditioned with smoothed-aggregation AMG whose near-nullspace is the six
-rigid-body modes (:func:`rigid_body_modes`), and checks the residual.
+CHOLMOD's supernodal one where cvxopt is installed, QDLDL's otherwise).  :func:`solve_constrained_many`
+is the 3D model's: up to :data:`DIRECT_MAX_DOFS` free dofs by one :class:`Constrained` factorisation for every
+prescribed motion, and otherwise by conjugate gradients preconditioned with smoothed-aggregation AMG whose
+near-nullspace is the six rigid-body modes (:func:`rigid_body_modes`), one solve per motion; it checks the
+residual.
 :func:`peak_rss_mb` reads the process's memory high-water mark.
 """
 
@@ -22,13 +23,16 @@ from contextlib import contextmanager
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 __all__ = ["Pattern", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes",
-           "solve_constrained", "single_threaded_blas", "peak_rss_mb"]
+           "solve_constrained", "solve_constrained_many", "single_threaded_blas", "peak_rss_mb"]
 
-#: Systems with fewer unknowns than this are solved directly (SuperLU).
-DIRECT_MAX_DOFS = 5_000
+#: 3D systems with fewer free unknowns than this are solved by a sparse Cholesky factorisation
+#: (:class:`Constrained`), larger ones by AMG-preconditioned CG. Measured on the one-eighth P2 model's shear
+#: (two motions, benchmarks/bench_solid3d.py --solvers): the factorisation (CHOLMOD) took 1/9, 1/4.7 and
+#: 1/1.9 of CG's CPU time at 7.1k, 29k and 104k dofs, the last with a 2.1 GB peak; the limit keeps the
+#: factor's memory at about that.
+DIRECT_MAX_DOFS = 110_000
 
 
 def _factorisation() -> str:
@@ -355,51 +359,68 @@ def rigid_body_modes(basis, length: float) -> np.ndarray:
 
 
 def solve_constrained(K, x, D, basis, length, tol: float, direct_max_dofs: int) -> tuple[np.ndarray, dict]:
-    """Solve ``K x = 0`` on the free dofs with ``x[D]`` prescribed; return ``x`` and solver info.
+    """Solve ``K x = 0`` on the free dofs with ``x[D]`` prescribed; return ``x`` and solver info
+    (:func:`solve_constrained_many` of one motion)."""
+    return solve_constrained_many(K, [x], D, basis, length, tol, direct_max_dofs)[0]
 
-    Raises :class:`SolverError` unless ``||b - A x|| <= tol ||b||`` on the free dofs.
+
+def solve_constrained_many(K, xs, D, basis, length, tol: float, direct_max_dofs: int) -> list[tuple[np.ndarray, dict]]:
+    """:func:`solve_constrained` for each of ``xs`` (values on the same prescribed dofs ``D``): ``[(x, info)]``.
+
+    Below ``direct_max_dofs`` free dofs one Cholesky factorisation of the free block (:class:`Constrained`)
+    serves every motion; above, each is solved by CG with smoothed-aggregation AMG.  Raises
+    :class:`SolverError` unless ``||b - A x|| <= tol ||b||`` on the free dofs.
     """
     N = K.shape[0]
     free = np.ones(N, dtype=bool)
     free[D] = False
-    b = -(K @ np.where(free, 0.0, x))
-    b[~free] = 0.0
-    info = {"method": "", "iterations": 0}
     if free.sum() < direct_max_dofs:
-        A = K[free][:, free].tocsc()
-        xf = spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(b[free])
-        r = b[free] - A @ xf
-        info["method"] = "direct (SuperLU)"
-    else:
-        import pyamg
+        constrained = Constrained(Pattern.from_matrix(K), np.flatnonzero(~free), tol)
+        solved = [x for x, _ in constrained.solve_many(K.data, xs)]
+        method = f"direct ({constrained.factorisation})"
+        return [(x, _residual(K, x0, x, free, {"method": method, "iterations": 0}, tol)) for x0, x in zip(xs, solved)]
+    return [_solve_amg(K, x, free, basis, length, tol) for x in xs]
 
-        # Keep the full size, so that aggregation sees 3x3 nodal blocks: the
-        # prescribed dofs become scaled identity rows decoupled from the rest.
-        P = sp.diags(free.astype(float))
-        d = float(K.diagonal()[free].mean())
-        A = (P @ K @ P + sp.diags(d * (~free).astype(float))).tocsr()
-        if all(np.array_equal(ix, np.arange(c, N, 3)) for c, ix in enumerate(basis.split_indices())):
-            A = A.tobsr(blocksize=(3, 3))
-        B = rigid_body_modes(basis, length)
-        B[~free] = 0.0
-        # 'splu' on the coarsest level: the default dense 'pinv' is slow with
-        # threaded BLAS on a busy machine.
-        ml = pyamg.smoothed_aggregation_solver(
-            A, B=B, symmetry="hermitian", strength="symmetric", max_coarse=500, coarse_solver="splu"
-        )
-        res: list = []
-        xa = ml.solve(b, tol=0.5 * tol, maxiter=2000, accel="cg", residuals=res)
-        xf = xa[free]
-        r = (b - A @ xa)[free]  # rows of free dofs of A are those of K
-        info.update(method="CG + smoothed-aggregation AMG", iterations=len(res) - 1, levels=len(ml.levels))
-    nb = np.linalg.norm(b[free])
+
+def _residual(K, x0, x, free, info: dict, tol: float) -> dict:
+    """``info`` with the relative residual on the free dofs of ``x`` (right-hand side from ``x0``'s prescribed
+    values); raises :class:`SolverError` above ``tol``."""
+    b = -(K @ np.where(free, 0.0, x0))[free]
+    r = (K @ x)[free]
+    nb = np.linalg.norm(b)
     rel = float(np.linalg.norm(r) / nb) if nb > 0 else float(np.linalg.norm(r))
     info["relative_residual"] = rel
     if not rel <= tol:
         raise SolverError(f"relative residual {rel:.2e} > {tol:.0e} after {info['method']}")
+    return info
+
+
+def _solve_amg(K, x, free, basis, length, tol: float) -> tuple[np.ndarray, dict]:
+    import pyamg
+
+    N = K.shape[0]
+    b = -(K @ np.where(free, 0.0, x))
+    b[~free] = 0.0
+    # Keep the full size, so that aggregation sees 3x3 nodal blocks: the
+    # prescribed dofs become scaled identity rows decoupled from the rest.
+    P = sp.diags(free.astype(float))
+    d = float(K.diagonal()[free].mean())
+    A = (P @ K @ P + sp.diags(d * (~free).astype(float))).tocsr()
+    if all(np.array_equal(ix, np.arange(c, N, 3)) for c, ix in enumerate(basis.split_indices())):
+        A = A.tobsr(blocksize=(3, 3))
+    B = rigid_body_modes(basis, length)
+    B[~free] = 0.0
+    # 'splu' on the coarsest level: the default dense 'pinv' is slow with
+    # threaded BLAS on a busy machine.
+    ml = pyamg.smoothed_aggregation_solver(
+        A, B=B, symmetry="hermitian", strength="symmetric", max_coarse=500, coarse_solver="splu"
+    )
+    res: list = []
+    xa = ml.solve(b, tol=0.5 * tol, maxiter=2000, accel="cg", residuals=res)
     out = x.copy()
-    out[free] = xf
-    return out, info
+    out[free] = xa[free]
+    info = {"method": "CG + smoothed-aggregation AMG", "iterations": len(res) - 1, "levels": len(ml.levels)}
+    return out, _residual(K, x, out, free, info, tol)
 
 
 @contextmanager

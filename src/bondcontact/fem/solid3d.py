@@ -40,7 +40,7 @@ and y = 0 only, no mid-plane) has the same plane conditions, and both sections
 (:func:`load_constraints_pair`); its stiffnesses, lateral matrix and checks
 are read as that module's.  Elements are 10-node (isoparametric, curved) tetrahedra as in
 the paper, or 4-node ones; the linear system is solved by
-:func:`bondcontact.fem.linalg.solve_constrained`.  :func:`solve` refines with
+:func:`bondcontact.fem.linalg.solve_constrained_many` (one factorisation for every motion of a level).  :func:`solve` refines with
 the one loop of :mod:`bondcontact.fem.refinement`.
 """
 
@@ -49,11 +49,12 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from skfem import Basis, ElementTetP1, ElementTetP2, ElementVector, asm
-from skfem.models.elasticity import lame_parameters, linear_elasticity
+import scipy.sparse as sp
+from skfem import Basis, ElementTetP1, ElementTetP2, ElementVector
+from skfem.models.elasticity import lame_parameters
 
 from ..case import BondedPair, ParameterError, check
-from .linalg import DIRECT_MAX_DOFS, peak_rss_mb, single_threaded_blas, solve_constrained
+from .linalg import DIRECT_MAX_DOFS, peak_rss_mb, single_threaded_blas, solve_constrained, solve_constrained_many
 from .mesh3d import (DEFAULT_SIZES, INTORDER, MAX_MESH_SCALE, build_mesh, build_pair_mesh, check_mesh_options,
                      rim_graded)
 from .sizing import PAPER_SIZES, SizeLaw  # noqa: F401  (PAPER_SIZES: the paper's recipe, for callers)
@@ -61,7 +62,8 @@ from .mesher import check_jacobians
 from .refinement import Budget, conclude, refine
 from .result import LOADED_SECTIONS, LOADS, FEResult, Level, check_choice
 
-__all__ = ["REFINEMENT_RATIO", "MAX_DOFS", "MAX_LEVELS", "vector_basis", "load_sizes", "load_constraints",
+__all__ = ["REFINEMENT_RATIO", "MAX_DOFS", "MAX_LEVELS", "vector_basis", "subdomain_materials", "element_stiffness",
+           "assemble_stiffness", "load_sizes", "load_constraints",
            "load_constraints_pair",
            "solve_level", "solve", "solve_level_pair",
            "solve_pair"]
@@ -83,13 +85,13 @@ def vector_basis(mesh, element_order: int, elements=None):
     return Basis(mesh, ElementVector(elem), elements=elements, intorder=INTORDER[element_order])
 
 
-#: Elements assembled at a time: scikit-fem holds (local dofs)^2 COO triplets
-#: per element (900 for P2), so chunks bound the assembly's peak memory
-#: (about 1 GB per chunk for P2) at any mesh size.
-ASSEMBLY_CHUNK = 40_000
+#: Elements assembled at a time: a chunk holds (local dofs)^2 element-matrix entries and COO triplets per
+#: element (900 for P2, about 0.4 GB for 20k elements with their temporaries), so chunks bound the
+#: assembly's peak memory at any mesh size.
+ASSEMBLY_CHUNK = 20_000
 
 
-def _materials(case: BondedPair, pair: bool) -> dict[str, tuple[float, float]]:
+def subdomain_materials(case: BondedPair, pair: bool) -> dict[str, tuple[float, float]]:
     """``(E, nu)`` per subdomain: of the one-eighth model, or of the full pair's quarter (``pair``)."""
     if pair:
         from .axisymmetric_pair import materials
@@ -98,15 +100,45 @@ def _materials(case: BondedPair, pair: bool) -> dict[str, tuple[float, float]]:
     return {"sphere": (case.Ep, case.poisson), "bond": (case.Eb, case.poisson_bond)}
 
 
-def _stiffness(mesh, materials: dict[str, tuple[float, float]], element_order: int, nthreads: int = 2):
-    """Global stiffness matrix, one ``linear_elasticity`` form per material subdomain."""
+def element_stiffness(basis, lam: float, mu: float) -> np.ndarray:
+    """Element matrices (nel, 3m, 3m) of isotropic elasticity with Lame constants ``lam``, ``mu`` on a scalar
+    ``basis`` of m functions per element, local dof ``3 k + a`` the component a of function k (as scikit-fem's
+    ``ElementVector`` numbers them).
+
+    The form of scikit-fem's ``linear_elasticity``, lambda div u div v + 2 mu eps(u) : eps(v), for u = phi_k e_a,
+    v = phi_l e_b is lambda M[k a, l b] + mu M[k b, l a] + mu delta_ab sum_c M[k c, l c] with M the quadrature
+    of d_a phi_k d_b phi_l: one batched matrix product per element instead of scikit-fem's loop over pairs of
+    vector basis functions (900 for P2).
+    """
+    g = np.stack([phi.grad for (phi,) in basis.basis])  # (m, 3, nel, nqp)
+    m, _, nel, _ = g.shape
+    gq = np.ascontiguousarray(g.reshape(3 * m, nel, -1).transpose(1, 2, 0))  # (nel, nqp, 3m): d_a phi_k at 3 k + a
+    M = np.matmul((gq * basis.dx[:, :, None]).transpose(0, 2, 1), gq).reshape(nel, m, 3, m, 3)
+    K = lam * M + mu * M.transpose(0, 1, 4, 3, 2)
+    K += mu * np.einsum("ekclc->ekl", M)[:, :, None, :, None] * np.eye(3)[None, None, :, None, :]
+    return K.reshape(nel, 3 * m, 3 * m)
+
+
+def assemble_stiffness(mesh, materials: dict[str, tuple[float, float]], element_order: int, basis=None):
+    """Global stiffness matrix (CSR): :func:`element_stiffness` per material subdomain on the scalar basis of
+    ``mesh`` (scikit-fem's shape functions, isoparametric mapping and quadrature), summed in chunks of
+    :data:`ASSEMBLY_CHUNK` elements as scikit-fem's ``asm`` sums them; the dofs are those of the vector
+    ``basis`` (:func:`vector_basis`).  The same matrix as ``asm(linear_elasticity(...), basis)`` to round-off
+    (``tests/test_solid3d.py``), 2-4 times faster.
+    """
+    basis = vector_basis(mesh, element_order) if basis is None else basis
+    scalar = ElementTetP2() if element_order == 2 else ElementTetP1()
     parts = []
     for name, (E, nu) in materials.items():
-        form = linear_elasticity(*lame_parameters(E, nu))
+        lam, mu = lame_parameters(E, nu)
         elements = mesh.subdomains[name]
         for start in range(0, elements.size, ASSEMBLY_CHUNK):
-            basis = vector_basis(mesh, element_order, elements=elements[start : start + ASSEMBLY_CHUNK])
-            parts.append(asm(form, basis, nthreads=nthreads).tocsr())
+            chunk = elements[start : start + ASSEMBLY_CHUNK]
+            Ke = element_stiffness(Basis(mesh, scalar, elements=chunk, intorder=INTORDER[element_order]), lam, mu)
+            dofs = basis.element_dofs[:, chunk].T.astype(np.int32)
+            rows = np.broadcast_to(dofs[:, :, None], Ke.shape).ravel()
+            cols = np.broadcast_to(dofs[:, None, :], Ke.shape).ravel()
+            parts.append(sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(basis.N, basis.N)).tocsr())
     while len(parts) > 1:  # pairwise sums keep every addition balanced
         parts = [parts[i] + parts[i + 1] if i + 1 < len(parts) else parts[i] for i in range(0, len(parts), 2)]
     return parts[0]
@@ -115,7 +147,8 @@ def _stiffness(mesh, materials: dict[str, tuple[float, float]], element_order: i
 def _assembled(mesh, case: BondedPair, element_order: int, pair: bool = False):
     """``(K, basis, least Jacobian determinant)`` of ``mesh`` (refused if an element is inverted)."""
     min_jacobian = check_jacobians(mesh, INTORDER[element_order], label="3D mesh")
-    return _stiffness(mesh, _materials(case, pair), element_order), vector_basis(mesh, element_order), min_jacobian
+    basis = vector_basis(mesh, element_order)
+    return assemble_stiffness(mesh, subdomain_materials(case, pair), element_order, basis), basis, min_jacobian
 
 
 def _dirichlet(basis, loaded_section: str, pair: bool = False) -> tuple[np.ndarray, dict]:
@@ -298,8 +331,9 @@ def _solve_load_mesh(mesh, case: BondedPair, element_order: int, problem: str, l
         solved = c.motions
         if combination is not None:
             solved = {"relative": sum(w * m for w, m in zip(combination, c.motions.values()))}
-        for j, motion in solved.items():
-            x, solver[j] = solve_constrained(K, motion.copy(), c.D, basis, case.Rp, solver_tol, direct_max_dofs)
+        xs = solve_constrained_many(K, [m.copy() for m in solved.values()], c.D, basis, case.Rp, solver_tol,
+                                    direct_max_dofs)
+        for j, (x, solver[j]) in zip(solved, xs):
             reaction = K @ x
             forces.update({(i, j): 4.0 * float(m @ reaction) for i, m in c.motions.items()})
             midplane.update({(i, j): 4.0 * float(m @ reaction) for i, m in c.midplane.items()})

@@ -27,11 +27,14 @@ ODD = {"normal": list(cf._START), "torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending
 #: the values at POINTS with ODD from the code before the fast path (commit 191d7b4: ``kn`` and
 #: ``closed_form_lateral.evaluate`` on these arrays); the normal load's from its closed form as changed on branch
 #: closed-form-kn (issue 14 item 2: the stiff side's bonded punch, the rim's reach, the loaded zone's gap, the lens's
-#: local confinement, the truncated sphere's Poisson fade and confinement), ``kn`` pair by pair with scalar inputs,
-#: the per-pair path (the old formula gave 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768, 0.0328265)
+#: local confinement, the truncated sphere's Poisson fade and confinement) and again on branch kn-form (the uniform
+#: load's psi and fade at Ep ~ Eb, the contrasts as lateral-strain mismatch, the rim in ln(Ep/Eb), the sphere's
+#: confinement power, a soft bond's psi exponent; 21 constants), ``kn`` pair by pair with scalar inputs, the per-pair
+#: path (the closed-form-kn formula gave 0.0218813, 0.313119, 4.17439, 0.136849, 1.51768, 0.0326841; the one before
+#: it 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768, 0.0328265)
 BEFORE = {
-    "normal": [0.021881324355438176, 0.31311892784259726, 4.174386066169074, 0.13684908538143986, 1.517677610429852,
-               0.032684106268914465],
+    "normal": [0.02188132065508961, 0.31191626603906375, 5.0442141401620555, 0.1368835253101643, 1.517677610429852,
+               0.03268364481393516],
     "torsion": [9.705772812377839e-06, 0.016079996107269543, 2.7337872285819738, 0.003762484134900594,
                 0.2918610789288177, 7.359788394626389e-05],
     "bending": [5.576896542078119e-06, 0.01897727791995017, 11.206674990879776, 0.006858438944545893,

@@ -15,7 +15,8 @@ from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate.evaluator import Atlas, OutsideDomain
 
 #: constants with every fitted term switched on (the committed ones are read where a test needs them)
-PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21, 0.4])
+PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21, 0.4,
+                   2.4, 0.6, 0.12, -0.07, 2.0])
 
 
 # --- the closed form --------------------------------------------------------------------------------------
@@ -52,12 +53,14 @@ def test_small_neck_is_the_rigid_punch_neck(gap, nu):
     assert float(cf.kn(lam, 1.0, gap, nu, nu, params=PARAMS)) == pytest.approx(float(neck), rel=1e-4)
 
 
-def local_f(r, lam, gap, nub, shape, gradient, spheres=0.0, beta=np.inf):
+def local_f(r, lam, gap, nub, shape, gradient, spheres=0.0, beta=np.inf, nu=None):
     # the lens's local confinement at radius r (closed_form's module docstring), from its definition:
-    # S = shape ell/(2 t), 1/ell = 1/lam + gradient t'/t, t = g + 2 (1 - sqrt(1 - r^2)), reduced by the spheres
+    # S = shape contrast ell/(2 t), 1/ell = 1/lam + gradient t'/t, t = g + 2 (1 - sqrt(1 - r^2)), reduced by the
+    # spheres; the contrast 1 - nu_p/(nu_b beta) (without nu_p: 1 - 1/beta)
     s = math.sqrt(1 - r * r)
     t, slope = gap + 2 * (1 - s), 2 * r / s
-    S = shape * (1 - 1 / beta) / (2 * t * (1 / lam + gradient * slope / t))
+    contrast = 1 - (1 if nu is None else nu / nub) / beta
+    S = shape * contrast / (2 * t * (1 / lam + gradient * slope / t))
     S /= 1 + spheres * S * float(cf.confined_ratio(nub)) / beta
     return float(cf.confinement(S, nub)), t, s
 
@@ -88,17 +91,24 @@ POINTS_SOFT = [(0.02, 10.0, 0.0173, 0.4), (0.3, 3.0, 0.001, 0.25), (1.0, 100.0, 
 
 
 @pytest.mark.parametrize("lam, beta, gap, nub", POINTS_SOFT)
-def test_local_confinement_is_its_integral(lam, beta, gap, nub):
+@pytest.mark.parametrize("as_kn_block", [False, True])
+def test_local_confinement_is_its_integral(lam, beta, gap, nub, as_kn_block):
     # R = int 2 pi r dr / (2 eta (s - s_a) + beta t / f(r)) over the same with f = 1, and f's load-weighted
     # mean: the 6-point Gauss-Legendre rule in ln(1 + r^2/g) against adaptive quadrature (1e-11); they agree
     # to 5.1e-4 at worst here (measured: f's mean on the thin lens at lambda = 1; R there 8.4e-5, elsewhere
-    # 2e-5 or better), asserted to 1e-3
+    # 2e-5 or better), asserted to 1e-3.  as_kn_block: with kn_block's contrast 1 - nu_p/(nu_b beta) (nu_p = 0.25
+    # against nu_b 0.1-0.4)
     eta, sa = 0.8, math.sqrt(1 - lam * lam)
     t = cf.Terms(lam, beta, gap, 0.25, nub)
-    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, np.array([eta]))
+    extra = dict(contrast=t.bond_contrast) if as_kn_block else {}
+    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, np.array([eta]), **extra)
+    kw_f = dict(nu=0.25) if as_kn_block else {}
+    if as_kn_block and t.bond_contrast[0] == 0:
+        assert R[0] == 1.0 and f_mean[0] == 1.0
+        return
 
     def column(r, with_f, weight=False):
-        f, th, s = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14], PARAMS[5], beta)
+        f, th, s = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14], PARAMS[5], beta, **kw_f)
         value = 2 * math.pi * r / (2 * eta * (s - sa) + beta * th / (f if with_f else 1.0))
         return value * f if weight else value
 
@@ -123,10 +133,54 @@ def test_rigid_plate_factor_is_the_bessel_ratio():
 
 
 def test_no_confinement_where_the_bond_is_not_softer():
-    # beta <= 1: f = 1 and R = 1 exactly (the homogeneous cylinder and the neck limits rely on it)
+    # beta <= 1, nu_b = nu_p: f = 1 and R = 1 exactly (the homogeneous cylinder and the neck limits rely on it),
+    # with the default contrast 1 - 1/beta and with kn_block's 1 - nu_p/(nu_b beta), the same here
     t = cf.Terms(np.array([0.3, 1.0, 0.7]), np.array([1.0, 0.5, 0.01]), 0.01, 0.3)
-    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, 1.0)
-    assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
+    for extra in ({}, dict(contrast=t.bond_contrast)):
+        R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, 1.0, **extra)
+        assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
+
+
+def test_contrasts_are_the_lateral_strain_mismatch():
+    # bond: 1 - nu_p/(nu_b beta), spheres: 1 - nu_b beta/nu_p, each clipped at 0.  For nu_b = nu_p they are the
+    # moduli's contrasts 1 - 1/beta (Terms.soft) and 1 - beta, 0 at Ep = Eb (so the homogeneous cylinder stays
+    # exact); at Ep = Eb a bond of higher Poisson ratio is confined: 1 - 0.25/0.4 = 0.375
+    beta = np.array([0.01, 0.3, 1.0, 3.0, 100.0])
+    t = cf.Terms(0.5, beta, 0.01, 0.3)
+    np.testing.assert_allclose(t.bond_contrast, t.soft, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(t.sphere_contrast, np.maximum(1 - beta, 0), rtol=1e-15, atol=0)
+    t = cf.Terms(0.5, 1.0, 0.01, 0.25, np.array([0.4, 0.1]))
+    assert t.bond_contrast.tolist() == pytest.approx([0.375, 0.0]) and t.sphere_contrast.tolist() == [0.0, 0.6]
+    # and it stiffens the core: kn grows with nu_b at Ep = Eb, nu_p fixed (the FE at Rb/Rp 0.02, Lc/Rp 0.0173:
+    # +6 % from nu_b 0.25 to 0.4 against the form without it)
+    k = cf.kn(0.3, 1.0, 0.02, 0.25, np.array([0.25, 0.4]), params=PARAMS)
+    assert k[1] > k[0]
+
+
+@pytest.mark.parametrize("gap", [0.01, 0.1])
+@pytest.mark.parametrize("nu", [0.1, 0.25, 0.4])
+def test_small_stiff_neck_is_the_bonded_punch_neck(gap, nu):
+    # lambda -> 0 at fixed gap, a bond far stiffer than the spheres (Ep/Eb = 1e-4): Mossakovskii's bonded rigid
+    # punch on each half-space, (1 - nu^2)/(2 E Rb) / bonded_punch_ratio(nu), in series with the bond column
+    # (Ep/Eb) Lc/(E pi Rb^2); the uniform-load weight (1/cosh(ln beta/w) = 0.05 here) and the sphere's confinement
+    # only act at finite lambda.  Corrections: O(lambda), the caps' lambda^2/(beta g) and (1 - beta)^p2: 1e-4
+    lam, beta = 1e-5, 1e-4
+    punch = (1 - nu**2) / (2 * lam) / float(cf.bonded_punch_ratio(nu))
+    neck = 1 / (2 * punch + beta * gap / (math.pi * lam**2))
+    assert float(cf.kn(lam, beta, gap, nu, nu, params=PARAMS)) == pytest.approx(neck, rel=2e-4)
+
+
+@pytest.mark.parametrize("lam", [0.3, 0.8])
+def test_uniform_load_weight_is_one_at_equal_moduli_and_fades_either_way(lam):
+    # u = 1/cosh(ln beta / w): its terms (psi's exponent, the Poisson fade) take their full value at Ep = Eb and
+    # vanish as the disc becomes a rigid punch or a soft lens; with both constants 0 the form is the one without them
+    off = PARAMS.copy()
+    off[17] = off[18] = 0.0
+    far = np.array([1e-30, 1e30])
+    on = cf.kn(lam, far, 0.01, 0.3, params=PARAMS)
+    np.testing.assert_allclose(on, cf.kn(lam, far, 0.01, 0.3, params=off), rtol=1e-12)
+    assert float(cf.kn(lam, 1.0, 0.01, 0.3, params=PARAMS)) != pytest.approx(float(cf.kn(lam, 1.0, 0.01, 0.3,
+                                                                                         params=off)), rel=1e-3)
 
 
 @pytest.mark.parametrize("beta", [0.01, 0.1])
@@ -135,8 +189,9 @@ def test_a_stiff_bond_stiffens_before_it_reaches_the_equator(beta, nu):
     # the committed constants, between the atlas's last nodes (Rb/Rp 0.92 and 1): of the rise of kn from Rb/Rp 0.96
     # to 1, most comes before 0.998, as in the FE (Lc/Rp 0.0173, rtol 1e-3, computed for this test with
     # studies.atlas._solve_cases: 0.58, 0.61, 0.67 for Ep/Eb 0.01 and nu 0.1, 0.25, 0.4; 0.86, 0.87, 0.88 for 0.1);
-    # the closed form gives 0.70-0.92.  A rim narrower than the nodes resolve (width 1e-4, where a fit put it once)
-    # gave 0.03-0.44: a cliff at the equator.  And no dip on the way: kn grows from 0.9 to 0.999 in steps of 0.001.
+    # the closed form gives 0.66-0.96 (0.70-0.92 before branch kn-form's refit).  A rim narrower than the nodes
+    # resolve (width 1e-4, where a fit put it once) gave 0.03-0.44: a cliff at the equator.  And no dip on the way:
+    # kn grows from 0.9 to 0.999 in steps of 0.001.
     k = cf.kn(np.array([0.96, 0.998, 1.0]), beta, 0.0173, nu)
     assert (k[1] - k[0]) / (k[2] - k[0]) > 0.5
     assert np.all(np.diff(cf.kn(np.linspace(0.9, 0.999, 100), beta, 0.0173, nu)) > 0)

@@ -38,20 +38,37 @@ uniform; :func:`local_confinement`).
 **Truncated sphere**: the rigid-punch compliance of a half-space, reduced as the disc covers more of the
 section (:math:`\psi(1) = 0`),
 
-.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^q}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
+.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^{q + q_u u}}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
+   \qquad \psi = (1-\lambda)^{e + e_u u + e_s (1 - 1/\beta)_+}\,(1 + c\,\lambda(1-\lambda)),
 
 with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one.
 The :math:`(1-\lambda^2)^q` lets the half-space's :math:`1-\nu_p^2` fade to the 1 of a cylinder in uniaxial
 stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from :math:`\nu` 0.1 to 0.4, the
-half-space's factor by 18 %).  Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
+half-space's factor by 18 %).  How soon it fades depends on how the disc loads the truncated sphere: a rigid punch
+gathers the pressure at its edge, a soft lens at the axis, a bond like the spheres spreads it over the disc and
+the truncated sphere is the sooner a cylinder.  :math:`u = 1/\cosh(\ln\beta / w)` (1 at :math:`E_p = E_b`, 0 towards
+either) weighs the fade's and :math:`\psi`'s extra exponents (the FE at :math:`E_p = E_b` need :math:`q \approx 1.7`
+over :math:`\lambda` 0.35--0.98, the rigid and soft sides about 0: a single :math:`q` was fitted to 0.40, which left
++3 to +5 % at :math:`\lambda` 0.57--0.92, :math:`E_p = E_b`, the largest broad bias of the residual).
+Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
 :math:`1/` :func:`bonded_punch_ratio`, with no fitted factor (the FE necks at :math:`\lambda = 0.02`,
 :math:`E_p/E_b = 0.01` sit within 1.3 % of it, at 0.1 within 1.2 % but for the thinnest gap, 3.6 %), and the
 truncated sphere, a layer of height about :math:`s_a` bonded to the disc on one face and free to slide on the
 equator, is confined as one: :math:`f_s` is
-:func:`confinement` at :math:`S = \lambda/(4 s_a)` (its thin-layer limit as :math:`\lambda \to 1`; no fitted
-constant) times the contrast :math:`1 - \beta`, 1 where the bond is not stiffer.  (With a rigid bond at
-:math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math:`\nu_p` 0.1 to 0.4; the form without
-:math:`f_s` gave 11 %.)
+:func:`confinement` at :math:`S = \lambda/(4 s_a)` (its thin-layer limit as :math:`\lambda \to 1`) times the
+spheres' contrast to a fitted power, :math:`(1 - \nu_b\beta/\nu_p)_+^n`, 1 where the bond is not stiffer.  (With a
+rigid bond at :math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math:`\nu_p` 0.1 to 0.4; the form without
+:math:`f_s` gave 11 %.  Linear in the contrast (:math:`n = 1`) it confined the sphere under :math:`E_p/E_b = 0.316`
+too much: -6 % at :math:`\lambda = 0.98`, :math:`\nu = 0.4`; the fit puts :math:`n` near 5, a disc restrains the
+sphere only once it is much the stiffer.)
+
+**Contrasts.**  A bond confined by the spheres, or a sphere by a stiff bond, is held by the difference of their
+lateral strains under the same stress, :math:`\nu_b/E_b - \nu_p/E_p`: the lens's contrast is
+:math:`(1 - \nu_p/(\nu_b\beta))_+` (:attr:`Terms.bond_contrast`), the truncated sphere's :math:`(1 -
+\nu_b\beta/\nu_p)_+` (:attr:`Terms.sphere_contrast`); for :math:`\nu_b = \nu_p` these are :math:`1 - 1/\beta`
+and :math:`1 - \beta`, and at :math:`E_p = E_b` a bond of higher Poisson ratio is confined too (the FE's necks at
+:math:`\lambda = 0.02`, :math:`E_p = E_b`, :math:`\nu_p = 0.25`, :math:`\nu_b = 0.4` are up to 6 % stiffer than the
+form without it).
 
 **Limits, exact by construction** (tests/test_surrogate.py):
 
@@ -62,12 +79,15 @@ constant) times the contrast :math:`1 - \beta`, 1 where the bond is not stiffer.
   columns have the constant height :math:`2 + g`: the homogeneous cylinder :math:`\pi/(2+g)` exactly;
 - :math:`\beta \to \infty` (layer dominates): :math:`k \to (1/\beta) \int 2\pi r f(r)\,dr/t(r)`, the lens
   of bond between rigid spheres, free (:math:`f = 1`) for a thick layer, confined towards the uniaxial-strain
-  modulus :math:`M_b/E_b = (1-\nu_b)/((1+\nu_b)(1-2\nu_b))` for a thin one.
+  modulus :math:`M_b/E_b = (1-\nu_b)/((1+\nu_b)(1-2\nu_b))` for a thin one;
+- :math:`\lambda \to 0` at fixed :math:`g`, :math:`\beta \to 0`: Mossakovskii's bonded rigid punch on each
+  half-space in series with the bond column (:math:`u`, :math:`f_s` and the rim act only at finite :math:`\lambda`).
 
-The fitted terms (:data:`PARAMETER_NAMES`, 16 constants) are :math:`\psi`, :math:`\Phi`, the Poisson fade,
-the confinement's shape, gradient and contrast factors, the loaded radius under a soft bond, the caps' spreading and
-the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term); their constants
-come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
+The fitted terms (:data:`PARAMETER_NAMES`, 21 constants) are :math:`\psi` (with its uniform-load and soft-bond
+exponents), :math:`\Phi`, the Poisson fade (with its uniform-load part and :math:`u`'s width), the confinement's
+shape, gradient and contrast factors, the truncated sphere's confinement power, the loaded radius under a soft bond,
+the caps' spreading and the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term);
+their constants come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
 with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the reference the atlas
 evaluator interpolates against.
@@ -101,7 +121,8 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 #: names of the fitted constants, in the order of the parameter vector
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
-                   "conf_shape", "conf_gradient", "poisson_fade")
+                   "conf_shape", "conf_gradient", "poisson_fade", "uniform_width", "uniform_fade",
+                   "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power")
 
 
 def edge(lam):
@@ -162,6 +183,14 @@ class Terms:
     @cached_property
     def stiff(self):  # 0 for a bond at most as stiff as the particles
         return np.maximum(1.0 / self.beta - 1.0, 0.0)
+
+    @cached_property
+    def bond_contrast(self):  # the bond's lateral strain in excess of the spheres', over its own: 1 - nu_p/(nu_b beta)
+        return np.maximum(1.0 - self.nu / (self.nub * self.beta), 0.0)
+
+    @cached_property
+    def sphere_contrast(self):  # the spheres' in excess of the bond's, over their own: 1 - nu_b beta/nu_p
+        return np.maximum(1.0 - self.nub * self.beta / self.nu, 0.0)
 
     @cached_property
     def m_nu(self):
@@ -272,26 +301,28 @@ def _shape_factor(lam, lam2, gap, sa, w):  # 1 - s_a^3 = w (1 + s_a + s_a^2)
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
 
 
-def local_confinement(shape, gradient, spheres, t: Terms, eta) -> tuple[np.ndarray, np.ndarray]:
+def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) -> tuple[np.ndarray, np.ndarray]:
     r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
 
     :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
     and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
-    factor ``shape`` :math:`\cdot\,\ell/(2t)` times the contrast :math:`1 - 1/\beta`, reduced by the spheres'
+    factor ``shape`` :math:`\cdot\,\ell/(2t)` times ``contrast`` (default :math:`1 - 1/\beta`, ``Terms.soft``;
+    :func:`kn_block` passes ``Terms.bond_contrast``, the same for :math:`\nu_b = \nu_p`), reduced by the spheres'
     compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
     \text{gradient}\cdot t'/t`.  Both integrals by one 6-point Gauss--Legendre rule in :math:`u = \ln(1 +
-    r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the bond is at least as stiff as
-    the particles (no confinement).
+    r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
+    confinement).
     """
     R = np.ones_like(t.lam)
     f_mean = np.ones_like(t.lam)
-    k = np.flatnonzero(t.soft)
+    contrast = t.soft if contrast is None else contrast
+    k = np.flatnonzero(contrast)
     if not k.size:
         return R, f_mean
     lam, beta, gap = (a[k, None] for a in (t.lam, t.beta, t.gap))
     m, sa = t.m_nub[k, None], t.sa[k, None]
     eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape)[k, None]
-    inv_shape = 2.0 / (shape * t.soft[k, None])
+    inv_shape = 2.0 / (shape * contrast[k, None])
     e = np.log1p(t.lam2[k, None] / gap) * (0.5 * (_GAUSS_X + 1.0))
     np.exp(e, out=e)                               # 1 + r^2/g at the nodes
     r2 = e - 1.0
@@ -334,8 +365,13 @@ def kn_block(p, t: Terms) -> np.ndarray:
     """The normal closed form on a :class:`Terms` block (flat), the fitted constants ``p`` in
     :data:`PARAMETER_NAMES` order."""
     lam, beta, gap, nu, one_lam = t.lam, t.beta, t.gap, t.nu, t.one_lam
+    # u: how uniformly the disc loads the truncated sphere, 1 where bond and spheres are alike (Ep = Eb), -> 0 towards
+    # a rigid punch (stiff bond: the pressure gathers at the disc's edge) and a soft lens (at the axis).  Under a
+    # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
+    # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
+    u = 1.0 / np.cosh(np.log(beta) / p[16])
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1
-    psi = one_lam ** p[0] * (1.0 + p[1] * lam * one_lam)
+    psi = one_lam ** (p[0] + p[18] * u + p[19] * t.soft) * (1.0 + p[1] * lam * one_lam)
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
@@ -350,8 +386,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft
     # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
-    # pressure (S M_b/(E_p beta) against 1); none for beta <= 1.  R: its effect on the core, f_mean: its mean
-    R, f_mean = local_confinement(p[13], p[14], p[5], t, eta)
+    # pressure (S M_b/(E_p beta) against 1); the contrast is the bond's lateral strain in excess of the spheres' under
+    # the same stress, 1 - nu_p/(nu_b beta) (1 - 1/beta for nu_b = nu_p: none for beta <= 1; a bond of higher
+    # Poisson ratio is confined at Ep = Eb too).  R: its effect on the core, f_mean: its mean
+    R, f_mean = local_confinement(p[13], p[14], p[5], t, eta, t.bond_contrast)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
     # with the gap widened by the spheres' deflection under that load, which sits within r ~ sqrt(g') of the
@@ -362,22 +400,27 @@ def kn_block(p, t: Terms) -> np.ndarray:
     a_layer2 = np.clip(2.0 * g_eff * _excess(lam2 / g_eff), 1e-12, lam2)
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
     # the punch's (1 - nu^2) of a half-space fades towards the 1 of a cylinder in uniaxial stress as the disc covers
-    # the section; under a stiff bond the truncated sphere, a layer of height ~s_a bonded to the disc on one face,
-    # is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times the contrast 1 - beta
-    Cs = (1.0 - nu * nu * (1.0 - lam2) ** p[15]) / (2.0 * a_eff) * psi * phi
-    k = np.flatnonzero(t.stiff)
+    # the section, the sooner the more uniform the load; under a stiff bond the truncated sphere, a layer of height
+    # ~s_a bonded to the disc on one face, is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times
+    # the spheres' contrast 1 - nu_b beta/nu_p (1 - beta for nu_b = nu_p) to a power: a disc restrains the sphere
+    # only once it is much the stiffer
+    Cs = (1.0 - nu * nu * (1.0 - lam2) ** (p[15] + p[17] * u)) / (2.0 * a_eff) * psi * phi
+    k = np.flatnonzero(t.sphere_contrast)
     if k.size:
-        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * (1.0 - beta[k])
+        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * t.sphere_contrast[k] ** p[20]
         Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
-    # the bond is not stiffer (computed only where it is).  Its reach is the annulus outside the bond over the
+    # the bond is not stiffer (computed only where it is).  It grows as a power of ln(Eb/Ep): the FE at Rb/Rp = 1,
+    # Lc/Rp 0.3, nu 0.25 need K_rim = kn - K_c of 0.084, 0.47, 1.25, 2.34 at Ep/Eb 0.316, 0.1, 0.0316, 0.01, which
+    # is 0.06 ln(Eb/Ep)^2.4 within 6 %, where its ratio to Eb/Ep - 1 falls from 0.05 to 0.02 (the power of Eb/Ep - 1
+    # before left -4 % and +5 % at Ep/Eb 0.316 and 0.0316 there).  Its reach is the annulus outside the bond over the
     # bond's radius, (1 - lambda)/lambda, so that it vanishes for a small bond (exp(-sqrt(1/p7)) did not: it
     # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %); its width p7 >= 0.05 (see _LO)
     rim = np.zeros_like(lam)
     k = np.flatnonzero(t.stiff)
     if k.size:
-        rim[k] = p[6] * t.m_nu[k] ** p[12] * t.stiff[k] ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
+        rim[k] = p[6] * t.m_nu[k] ** p[12] * (-np.log(beta[k])) ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R
     core += rim
@@ -412,9 +455,12 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 #: the rim's width is bounded below by 0.05: the atlas has no node between Rb/Rp 0.92 and 1 and cannot resolve it
 #: (its objective 0.0252 at 1e-4, 0.0257 at 0.05), and a narrower rim is a cliff between those nodes (FE at Rb/Rp
 #: 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4, where the fit put it with the old bound; 10.1 % at 0.05)
-_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 0.5, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5])
-_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.05, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0])
-_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 2.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0])
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5,
+                   1.0, 1.0, 0.0, 0.0, 1.0])
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.3, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0,
+                0.05, -0.4, -0.4, -0.4, 0.2])
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0,
+                20.0, 10.0, 3.0, 3.0, 10.0])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

@@ -47,7 +47,7 @@ stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from
 half-space's factor by 18 %).  How soon it fades depends on how the disc loads the truncated sphere: a rigid punch
 gathers the pressure at its edge, a soft lens at the axis, a bond like the spheres spreads it over the disc and
 the truncated sphere is the sooner a cylinder.  :math:`u = 1/\cosh(\ln\beta / w)` (1 at :math:`E_p = E_b`, 0 towards
-either) weighs the fade's and :math:`\psi`'s extra exponents (the FE at :math:`E_p = E_b` need :math:`q \approx 1.7`
+either) weighs the fade's and :math:`\psi`'s extra exponents (the FE at :math:`E_p = E_b` need :math:`q` 1.2--1.8
 over :math:`\lambda` 0.35--0.98, the rigid and soft sides about 0: a single :math:`q` was fitted to 0.40, which left
 +3 to +5 % at :math:`\lambda` 0.57--0.92, :math:`E_p = E_b`, the largest broad bias of the residual).
 Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
@@ -59,8 +59,8 @@ equator, is confined as one: :math:`f_s` is
 spheres' contrast to a fitted power, :math:`(1 - \nu_b\beta/\nu_p)_+^n`, 1 where the bond is not stiffer.  (With a
 rigid bond at :math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math:`\nu_p` 0.1 to 0.4; the form without
 :math:`f_s` gave 11 %.  Linear in the contrast (:math:`n = 1`) it confined the sphere under :math:`E_p/E_b = 0.316`
-too much: -6 % at :math:`\lambda = 0.98`, :math:`\nu = 0.4`; the fit puts :math:`n` near 5, a disc restrains the
-sphere only once it is much the stiffer.)
+too much: 6 % too stiff at :math:`\lambda = 0.98`, :math:`\nu = 0.4`; the fit puts :math:`n` near 5, a disc
+restrains the sphere only once it is much the stiffer.)
 
 **Contrasts.**  A bond confined by the spheres, or a sphere by a stiff bond, is held by the difference of their
 lateral strains under the same stress, :math:`\nu_b/E_b - \nu_p/E_p`: the lens's contrast is

@@ -370,8 +370,9 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
     # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
     u = 1.0 / np.cosh(np.log(beta) / p[16])
-    # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1
-    psi = one_lam ** (p[0] + p[18] * u + p[19] * t.soft) * (1.0 + p[1] * lam * one_lam)
+    # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
+    # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
+    psi = one_lam ** np.maximum(p[0] + p[18] * u + p[19] * t.soft, 0.05) * (1.0 + p[1] * lam * one_lam)
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
@@ -404,7 +405,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # ~s_a bonded to the disc on one face, is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times
     # the spheres' contrast 1 - nu_b beta/nu_p (1 - beta for nu_b = nu_p) to a power: a disc restrains the sphere
     # only once it is much the stiffer
-    Cs = (1.0 - nu * nu * (1.0 - lam2) ** (p[15] + p[17] * u)) / (2.0 * a_eff) * psi * phi
+    Cs = (1.0 - nu * nu * (1.0 - lam2) ** np.maximum(p[15] + p[17] * u, 0.0)) / (2.0 * a_eff) * psi * phi
     k = np.flatnonzero(t.sphere_contrast)
     if k.size:
         S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * t.sphere_contrast[k] ** p[20]

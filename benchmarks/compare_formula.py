@@ -80,13 +80,16 @@ def main() -> None:
         norm = normalised_inputs(**x)
         a = (norm["bond_radius_ratio"], norm["modulus_ratio"], norm["gap_ratio"], norm["poisson_i"],
              norm["bond_poisson"])
-        # per load: the reference's function on the whole array, against the blocks bondcontact.stiffness uses
+        # per load: the reference's function on the whole array, against the blocks bondcontact.stiffness uses,
+        # each with its own package's fitted constants (a refit may change their number: the normal form's 16 -> 21)
         params = {"normal": [cf.constants()["closed_form"]["constants"][k] for k in cf.PARAMETER_NAMES]}
         params.update({load: cl.constants(load) for load in cl.LOADS})
-        cases = {"normal": (lambda: cf_old.kn(*a, params=params["normal"]),
+        params_old = {"normal": [cf_old.constants()["closed_form"]["constants"][k] for k in cf_old.PARAMETER_NAMES]}
+        params_old.update({load: cl_old.constants(load) for load in cl_old.LOADS})
+        cases = {"normal": (lambda: cf_old.kn(*a, params=params_old["normal"]),
                             lambda: formula_values({"normal": params["normal"]}, *a)["normal"])}
         for load in cl.LOADS:
-            cases[load] = (lambda load=load: cl_old.evaluate(load, params[load], *a),
+            cases[load] = (lambda load=load: cl_old.evaluate(load, params_old[load], *a),
                            lambda load=load: formula_values({load: params[load]}, *a)[load])
         cases["whole set (stiffness)"] = (lambda: flatten(old.stiffness(**x, method="formula")),
                                           lambda: flatten(bondcontact.stiffness(**x, method="formula")))

@@ -29,9 +29,9 @@ __all__ = ["Pattern", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "Solver
 
 #: 3D systems with fewer free unknowns than this are solved by a sparse Cholesky factorisation
 #: (:class:`Constrained`), larger ones by AMG-preconditioned CG. Measured on the one-eighth P2 model's shear
-#: (two motions, both solvers in one process, as benchmarks/bench_solid3d.py --solvers does; 2026-12-17, a
-#: loaded machine): the factorisation (CHOLMOD) took 1/9, 1/4.7 and 1/1.9 of CG's CPU time at 7.1k, 29k and
-#: 104k dofs, the last with a 2.1 GB peak; the limit keeps the factor's memory at about that.
+#: (two motions, both solvers in one process: benchmarks/bench_solid3d.py --solvers, 2026-12-17, quiet
+#: machine): the factorisation (CHOLMOD) took 1/5.7, 1/4.9 and 1/1.4 of CG's CPU time at 7.1k, 29k and 104k
+#: dofs, the last with a 2.2 GB peak; the limit keeps the factor's memory at about that.
 DIRECT_MAX_DOFS = 110_000
 
 

@@ -1,4 +1,4 @@
-"""The atlas evaluator's vectorised path (evaluator.evaluate_many, used by stiffness(method='atlas')) against the
+"""The atlas evaluator's vectorised path (stacked.evaluate_many, used by stiffness(method='atlas')) against the
 per-load path (each Atlas's and RadiusFactor's own __call__): the same values, refusals and messages."""
 
 import numpy as np
@@ -6,14 +6,8 @@ import pytest
 import xarray as xr
 
 from bondcontact import stiffness
-from bondcontact.surrogate.evaluator import (
-    PACKAGED_LATERAL_ATLAS,
-    Atlas,
-    OutsideDomain,
-    _stacked,
-    evaluate_many,
-    load_atlas,
-)
+from bondcontact.surrogate.evaluator import PACKAGED_LATERAL_ATLAS, Atlas, OutsideDomain, load_atlas
+from bondcontact.surrogate.stacked import evaluate_many, stacked
 from bondcontact.surrogate.unequal import load_factor
 
 LOADS = ("normal", "torsion", "bending", "shear", "coupling")
@@ -53,15 +47,15 @@ def refusal(f, *args) -> str:
     return str(info.value)
 
 
-def test_the_lateral_loads_and_the_factors_are_stacked():
+def test_the_lateral_loads_and_the_factors_arestacked():
     # else the comparisons below would compare the per-load path with itself
     lateral = tuple(load_atlas(None, load) for load in LOADS[1:])
     factors = tuple(load_factor(None, load) for load in LOADS)
-    assert _stacked(lateral, "main").c.shape[-1] == 4 and _stacked(lateral, "pairs").c.shape[-1] == 12
-    assert _stacked(factors, "main").c.shape[-1] == 5
-    assert _stacked((load_atlas(None, "normal"),), "pairs").c.shape[-1] == 3  # one atlas's three pair corrections
+    assert stacked(lateral, "main").c.shape[-1] == 4 and stacked(lateral, "pairs").c.shape[-1] == 12
+    assert stacked(factors, "main").c.shape[-1] == 5
+    assert stacked((load_atlas(None, "normal"),), "pairs").c.shape[-1] == 3  # one atlas's three pair corrections
     # the normal atlas has its own grid (and knots: the break at Ep = Eb): not stacked with the lateral loads
-    assert _stacked((load_atlas(None, "normal"), lateral[0]), "main") is None
+    assert stacked((load_atlas(None, "normal"), lateral[0]), "main") is None
 
 
 def test_evaluate_many_is_each_atlas_and_factor_call():
@@ -113,7 +107,7 @@ def test_evaluate_many_does_not_depend_on_the_grid_size():
     ds = xr.load_dataset(PACKAGED_LATERAL_ATLAS)
     sub = ds.isel(bond_radius_ratio=[i for i in range(ds.sizes["bond_radius_ratio"]) if i != 3])
     atlases = {load: Atlas(sub, load) for load in LOADS[1:]}
-    assert _stacked(tuple(atlases.values()), "main").c.shape[0] == ds.sizes["bond_radius_ratio"] - 1
+    assert stacked(tuple(atlases.values()), "main").c.shape[0] == ds.sizes["bond_radius_ratio"] - 1
     lam, mr, gap, nu, nub, _ = draw(200, seed=4)
     ok = np.all([ev.covers(lam, mr, gap, nu, nub) for ev in atlases.values()], axis=0)
     arrays = tuple(a[ok] for a in (lam, mr, gap, nu, nub))

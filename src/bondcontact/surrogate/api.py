@@ -244,7 +244,7 @@ def _atlas(x: dict, atlas) -> dict:
     Normalised by the smaller sphere (the atlas's sphere i, Rj/Ri >= 1).  The coupling is the moment about the
     user's sphere i: where that is the larger, it is the moment about the other centre, -d ks - c_small
     (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc).  The loads on one grid (the
-    lateral atlas's four, the factor's five) are evaluated together (:func:`~.evaluator.evaluate_many`: each
+    lateral atlas's four, the factor's five) are evaluated together (:func:`~.stacked.evaluate_many`: each
     load's own checks and values, the points and the splines' basis computed once)."""
     from .closed_form import Terms
     from .unequal import PACKAGED_UNEQUAL_ATLAS
@@ -288,8 +288,9 @@ def _atlas(x: dict, atlas) -> dict:
 
 def _equal_pair_values(loads, a, atlas, evs: dict, shared: tuple) -> dict:
     """{load: the equal-pair atlas's normalised stiffness at ``a`` (lam, beta, g, nu_p, nu_b), or the OutsideDomain
-    refusing it}, the atlases filling ``evs``; ``shared``: :func:`~.evaluator.evaluate_many`'s."""
-    from .evaluator import evaluate_many, load_atlas
+    refusing it}, the atlases filling ``evs``; ``shared``: :func:`~.stacked.evaluate_many`'s."""
+    from .evaluator import load_atlas
+    from .stacked import evaluate_many
 
     out = {}
     for load in loads:
@@ -304,7 +305,7 @@ def _equal_pair_values(loads, a, atlas, evs: dict, shared: tuple) -> dict:
 def _times_factor(values: dict, a, path) -> None:
     """Multiply ``values`` ({load: equal-pair value or refusal}) by the unequal-radius factor where Rj/Ri
     (``a[5]``) > 1, at the pair's mean Poisson ratio; a load the factor refuses gets its OutsideDomain."""
-    from .evaluator import evaluate_many
+    from .stacked import evaluate_many
     from .unequal import load_factor
 
     factors = {}

@@ -121,7 +121,7 @@ class RadiusFactor:
         self._check_holes(x)
         return self._finish(self.spline(x), x, a)
 
-    # the steps of __call__, shared with evaluator.evaluate_many: a = the broadcast (lam, mr, gap, nu, r)
+    # the steps of __call__, shared with stacked.evaluate_many: a = the broadcast (lam, mr, gap, nu, r)
     def _check_domain(self, a) -> None:
         self.check_domain(bond_radius_ratio=a[0], modulus_ratio=a[1], gap_ratio=a[2], poisson=a[3], radius_ratio=a[4])
 

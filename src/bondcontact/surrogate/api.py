@@ -246,7 +246,7 @@ def _atlas(x: dict, atlas) -> dict:
     (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc).  The loads on one grid (the
     lateral atlas's four, the factor's five) are evaluated together (:func:`~.stacked.evaluate_many`: each
     load's own checks and values, the points and the splines' basis computed once)."""
-    from .closed_form import Terms
+    from .terms import Terms
     from .unequal import PACKAGED_UNEQUAL_ATLAS
 
     small = np.minimum(x["radius_i"], x["radius_j"])

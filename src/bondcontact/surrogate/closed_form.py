@@ -96,7 +96,7 @@ evaluator interpolates against.
 from __future__ import annotations
 
 import json
-from functools import cached_property, lru_cache
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -109,6 +109,7 @@ from .confinement import (
     rigid_plate_factor,
     shaped,
 )
+from .terms import Terms, _shape_factor, edge
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
            "rigid_plate_factor", "confined_fast", "local_confinement", "skeleton", "kn", "confined_ratio",
@@ -123,90 +124,6 @@ PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
                    "conf_shape", "conf_gradient", "poisson_fade", "uniform_width", "uniform_fade",
                    "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power")
-
-
-def edge(lam):
-    """(lam^2, s_a, w): the bond's edge at height s_a = sqrt(1 - lam^2), w = 1 - s_a without cancellation."""
-    lam2 = lam * lam
-    sa = np.sqrt(np.maximum(1.0 - lam2, 0.0))
-    return lam2, sa, lam2 / (1.0 + sa)
-
-
-class Terms:
-    """A block of equal pairs: the five normalised inputs, broadcast and flattened, and the terms the closed
-    forms of every load share (the bond's edge, the lens's shape factor, the moduli), each computed once, on
-    first use.  :func:`kn` and :func:`bondcontact.surrogate.closed_form_lateral.evaluate` build one per call;
-    :func:`bondcontact.stiffness` builds one per block of pairs and hands it to every load."""
-
-    def __init__(self, lam, beta, gap, nu, nub=None):
-        nub = nu if nub is None else nub
-        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, beta, gap, nu, nub)))
-        self.shape = arrays[0].shape
-        self.lam, self.beta, self.gap, self.nu, self.nub = (np.ravel(a) for a in arrays)
-
-    def shaped(self, value: np.ndarray) -> np.ndarray:
-        """``value`` (one per pair, flat) in the shape of the inputs."""
-        return shaped(value, self.shape)
-
-    @cached_property
-    def edge(self):
-        return edge(self.lam)
-
-    @property
-    def lam2(self):
-        return self.edge[0]
-
-    @property
-    def sa(self):
-        return self.edge[1]
-
-    @property
-    def w(self):
-        return self.edge[2]
-
-    @cached_property
-    def one_lam(self):
-        return 1.0 - self.lam
-
-    @cached_property
-    def lam3(self):
-        return self.lam**3
-
-    @cached_property
-    def shape_factor(self):
-        return _shape_factor(self.lam, self.lam2, self.gap, self.sa, self.w)
-
-    @cached_property
-    def soft(self):  # 0 for a bond at least as stiff as the particles
-        return np.maximum(1.0 - 1.0 / self.beta, 0.0)
-
-    @cached_property
-    def stiff(self):  # 0 for a bond at most as stiff as the particles
-        return np.maximum(1.0 / self.beta - 1.0, 0.0)
-
-    @cached_property
-    def bond_contrast(self):  # the bond's lateral strain in excess of the spheres', over its own: 1 - nu_p/(nu_b beta)
-        return np.maximum(1.0 - self.nu / (self.nub * self.beta), 0.0)
-
-    @cached_property
-    def sphere_contrast(self):  # the spheres' in excess of the bond's, over their own: 1 - nu_b beta/nu_p
-        return np.maximum(1.0 - self.nub * self.beta / self.nu, 0.0)
-
-    @cached_property
-    def m_nu(self):
-        return confined_ratio(self.nu)
-
-    @cached_property
-    def m_nub(self):
-        return confined_ratio(self.nub)
-
-    @cached_property
-    def Gp(self):  # the particles' shear modulus (E_p = 1)
-        return 1.0 / (2.0 * (1.0 + self.nu))
-
-    @cached_property
-    def Gb(self):  # the bond's
-        return 1.0 / (self.beta * 2.0 * (1.0 + self.nub))
 
 
 def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -288,10 +205,6 @@ def shape_factor(lam, gap) -> np.ndarray:
     lam, gap = np.asarray(lam, dtype=float), np.asarray(gap, dtype=float)
     lam2, sa, w = edge(lam)
     return _shape_factor(lam, lam2, gap, sa, w)
-
-
-def _shape_factor(lam, lam2, gap, sa, w):  # 1 - s_a^3 = w (1 + s_a + s_a^2)
-    return lam / (2.0 * (gap + 2.0 - 4.0 * w * (1.0 + sa + sa * sa) / (3.0 * lam2)))
 
 
 #: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .closed_form import Terms
+from .terms import Terms
 from .evaluator import NPAIRTERMS, Atlas, OutsideDomain, cell_index
 
 __all__ = ["evaluate_many", "stacked"]

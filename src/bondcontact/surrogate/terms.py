@@ -1,0 +1,107 @@
+"""The terms the closed forms of every load share, computed once per block of pairs: :class:`Terms` (split from
+:mod:`bondcontact.surrogate.closed_form`, which re-exports it).
+
+The inputs normalised as in :mod:`~bondcontact.surrogate.closed_form` (:math:`E_p = R_p = 1`, :math:`\lambda =
+R_b/R_p`, :math:`\beta = E_p/E_b`, :math:`g = L_c/R_p`, :math:`\nu_p`, :math:`\nu_b`), the bond's edge
+(:func:`edge`), the lens's mean-thickness shape factor, the moduli and the contrasts; the normal load's
+(:func:`~.closed_form.kn_block`) and the lateral loads' (:func:`~.closed_form_lateral.evaluate_block`) closed forms
+take them from one :class:`Terms`.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from .confinement import confined_ratio, shaped
+
+__all__ = ["Terms", "edge"]
+
+
+def edge(lam):
+    """(lam^2, s_a, w): the bond's edge at height s_a = sqrt(1 - lam^2), w = 1 - s_a without cancellation."""
+    lam2 = lam * lam
+    sa = np.sqrt(np.maximum(1.0 - lam2, 0.0))
+    return lam2, sa, lam2 / (1.0 + sa)
+
+
+class Terms:
+    """A block of equal pairs: the five normalised inputs, broadcast and flattened, and the terms the closed
+    forms of every load share (the bond's edge, the lens's shape factor, the moduli), each computed once, on
+    first use.  :func:`~.closed_form.kn` and :func:`~.closed_form_lateral.evaluate` build one per call;
+    :func:`bondcontact.stiffness` builds one per block of pairs and hands it to every load."""
+
+    def __init__(self, lam, beta, gap, nu, nub=None):
+        nub = nu if nub is None else nub
+        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, beta, gap, nu, nub)))
+        self.shape = arrays[0].shape
+        self.lam, self.beta, self.gap, self.nu, self.nub = (np.ravel(a) for a in arrays)
+
+    def shaped(self, value: np.ndarray) -> np.ndarray:
+        """``value`` (one per pair, flat) in the shape of the inputs."""
+        return shaped(value, self.shape)
+
+    @cached_property
+    def edge(self):
+        return edge(self.lam)
+
+    @property
+    def lam2(self):
+        return self.edge[0]
+
+    @property
+    def sa(self):
+        return self.edge[1]
+
+    @property
+    def w(self):
+        return self.edge[2]
+
+    @cached_property
+    def one_lam(self):
+        return 1.0 - self.lam
+
+    @cached_property
+    def lam3(self):
+        return self.lam**3
+
+    @cached_property
+    def shape_factor(self):
+        return _shape_factor(self.lam, self.lam2, self.gap, self.sa, self.w)
+
+    @cached_property
+    def soft(self):  # 0 for a bond at least as stiff as the particles
+        return np.maximum(1.0 - 1.0 / self.beta, 0.0)
+
+    @cached_property
+    def stiff(self):  # 0 for a bond at most as stiff as the particles
+        return np.maximum(1.0 / self.beta - 1.0, 0.0)
+
+    @cached_property
+    def bond_contrast(self):  # the bond's lateral strain in excess of the spheres', over its own: 1 - nu_p/(nu_b beta)
+        return np.maximum(1.0 - self.nu / (self.nub * self.beta), 0.0)
+
+    @cached_property
+    def sphere_contrast(self):  # the spheres' in excess of the bond's, over their own: 1 - nu_b beta/nu_p
+        return np.maximum(1.0 - self.nub * self.beta / self.nu, 0.0)
+
+    @cached_property
+    def m_nu(self):
+        return confined_ratio(self.nu)
+
+    @cached_property
+    def m_nub(self):
+        return confined_ratio(self.nub)
+
+    @cached_property
+    def Gp(self):  # the particles' shear modulus (E_p = 1)
+        return 1.0 / (2.0 * (1.0 + self.nu))
+
+    @cached_property
+    def Gb(self):  # the bond's
+        return 1.0 / (self.beta * 2.0 * (1.0 + self.nub))
+
+
+def _shape_factor(lam, lam2, gap, sa, w):  # 1 - s_a^3 = w (1 + s_a + s_a^2)
+    return lam / (2.0 * (gap + 2.0 - 4.0 * w * (1.0 + sa + sa * sa) / (3.0 * lam2)))

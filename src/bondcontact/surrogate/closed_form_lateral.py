@@ -66,7 +66,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .closed_form import Terms, confinement, edge, shaped
+from .confinement import confinement, shaped
+from .terms import Terms, edge
 
 __all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "START", "LOWER", "UPPER", "psi_n", "core_integral", "punch_compliance",
            "kappa", "flexure_compliance", "rim", "evaluate", "evaluate_block", "coupling", "neck"]
@@ -138,8 +139,8 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
         a_small = au[small]
         group = np.add(a_small >= _PSI_GROUPS[0], a_small >= _PSI_GROUPS[1], dtype=np.int8)
         for k in (2, 1, 0):
-            mine = group == k
-            if mine.any():
+            mine = np.flatnonzero(group == k)  # integer indices: a boolean mask gathers ~10 times slower
+            if mine.size:
                 idx = small[mine]
                 top = float(np.max(a_small[mine]))
                 steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
@@ -241,11 +242,11 @@ _SPLIT = 0.02
 #: Gauss-Legendre nodes and weights on [0, 1] for :func:`flexure_compliance`
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 _GL_X, _GL_W = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
-#: the same as columns (a node per row of a sub-block), and for :func:`_gauss_x` the weights times 1, xi, xi^2 (rows)
-#: and 2 xi, xi^2 (columns)
-_GL_XC = _GL_X[:, None]
+#: the weights times 1, xi, xi^2 (rows, for :func:`_gauss_x`), the nodes as a column, and the quartic Bernstein basis
+#: C(4, k) xi^k (1 - xi)^(4 - k) at the nodes (columns k = 0..4: :func:`_gauss_x`'s denominator, one matrix product)
 _GL_WX = np.stack([_GL_W, _GL_W * _GL_X, _GL_W * _GL_X**2])
-_GL_2X, _GL_X2 = 2.0 * _GL_XC, _GL_XC**2
+_GL_XC = _GL_X[:, None]
+_GL_BERNSTEIN = np.stack([math.comb(4, k) * _GL_X**k * (1.0 - _GL_X) ** (4 - k) for k in range(5)], axis=1)
 
 
 def flexure_compliance(lam, gap, Eb) -> np.ndarray:
@@ -276,32 +277,32 @@ def _gauss_x(lo, h, a, b, half):
 
     With :math:`x = l + \xi h` (:math:`\xi` the nodes on [0, 1], :math:`H = g/2 + l`) the numerator is
     :math:`H^2 + 2Hh\,\xi + h^2\xi^2`, so only :math:`1/(a + b q^2)` is evaluated node by node and the rule is
-    three weighted sums of it, :math:`\sum w\,\xi^k/(a + bq^2)` (k = 0, 1, 2), one matrix product; every term is
-    positive, so the sums do not cancel.  From 0, :math:`q = h\,\xi(2 - \xi h)`: :math:`bq^2 = (bh^2)(2\xi -
-    \xi^2 h)^2`."""
-    out = np.empty(h.shape)
+    three weighted sums of it, :math:`\sum w\,\xi^k/(a + bq^2)` (k = 0, 1, 2), one matrix product.  The
+    denominator is a quartic in :math:`\xi`, so it too is one matrix product, of the nodes' Bernstein basis
+    :math:`B_k(\xi)` with its coefficients: :math:`q = c_0 B_0 + c_1 B_1 + c_2 B_2` (degree 2: :math:`c_0 = q(l)`,
+    :math:`c_1 = c_0 + h(1 - l)`, :math:`c_2 = q(l + h)`), so :math:`q^2` has :math:`d = (c_0^2, c_0c_1, (2c_1^2 +
+    c_0c_2)/3, c_1c_2, c_2^2)` and, the basis summing to 1, :math:`a + bq^2 = \sum_k (a + b d_k) B_k`.  Every
+    :math:`d_k` lies in [0, :math:`q(l+h)^2`] and :math:`a + b\,q^2 = E_b(\lambda^4 - q^2) + q^2` with :math:`q \le
+    \lambda^2` in the caps, so every term of both products is positive: no cancellation beyond that of
+    :math:`a + b\,d_k` itself (the same as the node-by-node :math:`a + b\,q^2`'s)."""
+    c0 = 0.0 if lo is None else lo * (2.0 - lo)
+    c1 = h if lo is None else c0 + h * (1.0 - lo)
+    end = h if lo is None else lo + h
+    c2 = end * (2.0 - end)
+    coef = np.empty((5, h.size))
+    for k, d in enumerate((c0 * c0, c0 * c1, (2.0 * c1 * c1 + c0 * c2) / 3.0, c1 * c2, c2 * c2)):
+        np.multiply(b, d, out=coef[k])
+        coef[k] += a
+    out = np.empty(h.size)
     m = min(_SUB, h.size)
-    x, q, sums = np.empty((_GL_X.size, m)), np.empty((_GL_X.size, m)), np.empty((3, m))
+    den, sums = np.empty((_GL_X.size, m)), np.empty((3, m))
     H = half if lo is None else half + lo
-    bh2 = None if lo is not None else b * h * h
     for s in range(0, h.size, _SUB):
         e = min(s + _SUB, h.size)
-        xs, qs, ss = x[:, :e - s], q[:, :e - s], sums[:, :e - s]
-        if lo is None:  # (2 xi - xi^2 h)^2 (b h^2)
-            np.multiply(_GL_X2, h[s:e], out=qs)
-            np.subtract(_GL_2X, qs, out=qs)
-            qs *= qs
-            qs *= bh2[s:e]
-        else:
-            np.multiply(_GL_XC, h[s:e], out=xs)
-            xs += lo[s:e]
-            np.subtract(2.0, xs, out=qs)
-            qs *= xs
-            qs *= qs
-            qs *= b[s:e]
-        qs += a[s:e]
-        np.reciprocal(qs, out=qs)
-        np.matmul(_GL_WX, qs, out=ss)
+        ds, ss = den[:, :e - s], sums[:, :e - s]
+        np.matmul(_GL_BERNSTEIN, coef[:, s:e], out=ds)
+        np.reciprocal(ds, out=ds)
+        np.matmul(_GL_WX, ds, out=ss)
         hh, Hh = h[s:e], H[s:e]
         # H^2 S0 + 2 H h S1 + h^2 S2, times h
         ss[0] *= Hh * Hh
@@ -332,28 +333,29 @@ def _flexure(lam, w, gap, Eb):
         w_, half_, a_, b_, e_ = (v[pk] for v in (w, half, a, b, eps))
         split = np.minimum(w_, _SPLIT)
         top = np.arctan(split / e_)
+        # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as
+        # 4 b eps^2 = a, a + b q^2 = a (1 + (t - (eps/2) t^2)^2): the integrand over eps^3/a
+        r, c = half_ / e_, 0.5 * e_
         sub = np.empty(top.shape)
-        buf = np.empty((4, _GL_X.size, min(_SUB, top.size)))
+        buf = np.empty((3, _GL_X.size, min(_SUB, top.size)))
         for s in range(0, top.size, _SUB):
             e = min(s + _SUB, top.size)
-            t, x, q, num = buf[:, :, :e - s]
+            t, t2, num = buf[:, :, :e - s]
             np.multiply(_GL_XC, top[s:e], out=t)
             np.tan(t, out=t)
-            np.multiply(t, e_[s:e], out=x)
-            np.multiply(t, t, out=num)  # 1/cos^2 = 1 + tan^2
-            num += 1.0
-            np.add(x, half_[s:e], out=t)
+            np.multiply(t, t, out=t2)
+            np.add(t2, 1.0, out=num)  # 1/cos^2 = 1 + tan^2
+            t2 *= c[s:e]
+            np.subtract(t, t2, out=t2)
+            t2 *= t2
+            t2 += 1.0
+            t += r[s:e]
             t *= t
             num *= t
-            np.subtract(2.0, x, out=q)
-            q *= x
-            np.multiply(q, b_[s:e], out=x)  # b q
-            x *= q
-            x += a_[s:e]
-            num /= x
+            num /= t2
             np.matmul(_GL_W, num, out=sub[s:e])
         sub *= top
-        sub *= e_
+        sub *= e_**3 / a_
         up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
         if up.size:
             sub[up] += _gauss_x(split[up], w_[up] - split[up], a_[up], b_[up], half_[up])

@@ -290,7 +290,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
     phi = np.ones_like(beta)
-    k = np.flatnonzero(t.stiff)
+    k = t.stiff_at
     if k.size:
         phi[k] += (1.0 - beta[k]) ** p[2] * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
     k = np.flatnonzero(t.soft)
@@ -332,7 +332,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # bond's radius, (1 - lambda)/lambda, so that it vanishes for a small bond (exp(-sqrt(1/p7)) did not: it
     # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %); its width p7 >= 0.05 (see _LO)
     rim = np.zeros_like(lam)
-    k = np.flatnonzero(t.stiff)
+    k = t.stiff_at
     if k.size:
         rim[k] = p[6] * t.m_nu[k] ** p[12] * (-np.log(beta[k])) ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
     core = _core_columns(t.sa, t.w, gap, beta, eta)

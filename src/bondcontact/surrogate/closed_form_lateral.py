@@ -374,16 +374,30 @@ def rim(load: str, p, lam, beta, nu) -> np.ndarray:
     :math:`\propto \lambda^4`, a slender neck's flexure) as :math:`\lambda \to 0`; it is 0 at :math:`\beta \ge 1`."""
     shape = np.broadcast_shapes(*(np.shape(x) for x in (lam, beta, nu)))
     lam, beta, nu = (np.ravel(np.broadcast_to(np.asarray(x, dtype=float), shape)) for x in (lam, beta, nu))
-    return shaped(_rim(p, lam, np.maximum(1.0 / beta - 1.0, 0.0), 1.0 / (2.0 * (1.0 + nu))), shape)
+    stiff = np.maximum(1.0 / beta - 1.0, 0.0)
+    return shaped(_rim(p, _rim_factors(lam, stiff, 1.0 / (2.0 * (1.0 + nu)), np.flatnonzero(stiff))), shape)
 
 
-def _rim(p, lam, stiff, Gp):
-    """:func:`rim` on flat arrays, with (1/beta - 1)_+ and G_p given; computed only where the bond is stiffer."""
+def _rim_factors(lam, stiff, Gp, k) -> tuple:
+    """What the loads' rims share on the pairs ``k`` where the bond is stiffer (``stiff`` = (1/beta - 1)_+ > 0):
+    ``(size, k, G_p lam^6, ln stiff, sqrt(1 - lam))``, for :func:`_rim`."""
+    lam_k = lam[k]
+    return lam.size, k, Gp[k] * lam_k**6, np.log(stiff[k]), np.sqrt(np.maximum(1.0 - lam_k, 0.0))
+
+
+def _rim(p, factors) -> np.ndarray:
+    """:func:`rim` from :func:`_rim_factors`: gain G_p lam^6 exp(power ln stiff - sqrt((1 - lam)/width)) where the
+    bond is stiffer, 0 elsewhere."""
     gain, width, power = p[-3], p[-2], p[-1]
-    out = np.zeros(lam.shape)
-    k = np.flatnonzero(stiff)
+    size, k, g_lam6, log_stiff, root = factors
+    out = np.zeros(size)
     if k.size:
-        out[k] = gain * Gp[k] * stiff[k] ** power * lam[k] ** 6 * np.exp(-np.sqrt(np.maximum(1.0 - lam[k], 0.0) / width))
+        e = log_stiff * power
+        e -= root / math.sqrt(width)
+        np.exp(e, out=e)
+        e *= g_lam6
+        e *= gain
+        out[k] = e
     return out
 
 
@@ -405,7 +419,9 @@ def evaluate_block(load: str, p, t: Terms) -> np.ndarray:
         half = 0.5 * (t.gap + 2.0 * t.w)
         spheres = spheres + 2.0 * half**2 * _punch("bending", lam, t.lam3, nu, t.Gp) * psi
     core = _cores(load, p, t)
-    core += _rim(p, lam, t.stiff, t.Gp)
+    if "rim" not in t.memo:  # the three loads' rims share their factors
+        t.memo["rim"] = _rim_factors(lam, t.stiff, t.Gp, t.stiff_at)
+    core += _rim(p, t.memo["rim"])
     return 1.0 / (spheres + 1.0 / core)
 
 

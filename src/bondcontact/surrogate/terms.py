@@ -1,4 +1,4 @@
-"""The terms the closed forms of every load share, computed once per block of pairs: :class:`Terms` (split from
+r"""The terms the closed forms of every load share, computed once per block of pairs: :class:`Terms` (split from
 :mod:`bondcontact.surrogate.closed_form`, which re-exports it).
 
 The inputs normalised as in :mod:`~bondcontact.surrogate.closed_form` (:math:`E_p = R_p = 1`, :math:`\lambda =
@@ -37,6 +37,8 @@ class Terms:
         arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (lam, beta, gap, nu, nub)))
         self.shape = arrays[0].shape
         self.lam, self.beta, self.gap, self.nu, self.nub = (np.ravel(a) for a in arrays)
+        #: intermediate values several loads' closed forms share, by name (filled by them on first use)
+        self.memo: dict = {}
 
     def shaped(self, value: np.ndarray) -> np.ndarray:
         """``value`` (one per pair, flat) in the shape of the inputs."""
@@ -77,6 +79,10 @@ class Terms:
     @cached_property
     def stiff(self):  # 0 for a bond at most as stiff as the particles
         return np.maximum(1.0 / self.beta - 1.0, 0.0)
+
+    @cached_property
+    def stiff_at(self):  # the pairs whose bond is stiffer than the particles (the normal's Phi and rim, the rims)
+        return np.flatnonzero(self.stiff)
 
     @cached_property
     def bond_contrast(self):  # the bond's lateral strain in excess of the spheres', over its own: 1 - nu_p/(nu_b beta)

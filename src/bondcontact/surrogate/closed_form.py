@@ -129,13 +129,16 @@ PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi
 def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(phi_1, phi_2) of :func:`core_columns`, by series where |u| is small (cancellation)."""
     u = np.asarray(u, dtype=float)
-    small = np.abs(u) < 1e-4
-    us = np.where(small, 1.0, u)
+    small = np.flatnonzero(np.abs(u) < 1e-4)  # few: indices, not a mask (np.where and masks cost ~10x more)
+    us = u
+    if small.size:
+        us = u.copy()
+        us[small] = 1.0
     phi2 = np.log1p(us)
     phi2 /= us
     phi1 = 1.0 - phi2
     phi1 /= us
-    if small.any():
+    if small.size:
         s = u[small]
         phi2[small] = 1.0 - s / 2 + s**2 / 3
         phi1[small] = 0.5 - s / 3 + s**2 / 4
@@ -150,10 +153,10 @@ def _excess(x: np.ndarray) -> np.ndarray:
     """x/ln(1 + x) - 1, by its series below x = 0.01 (the difference cancels there; the series' remainder is
     ~0.02 x^7 relative, 2e-16 at the switch)."""
     x = np.asarray(x, dtype=float)
-    small = x < 0.01
-    xs = np.where(small, 1.0, x)
+    small = np.flatnonzero(x < 0.01)
+    xs = np.maximum(x, 0.01)  # the series' points overwritten below
     out = xs / np.log1p(xs) - 1.0
-    if small.any():
+    if small.size:
         s = x[small]
         acc = np.zeros_like(s)
         for c in reversed(_GREGORY):

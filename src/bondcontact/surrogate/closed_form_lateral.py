@@ -318,19 +318,23 @@ def _flexure(lam, w, gap, Eb):
     I0 = np.pi / 4.0
     a, b = Eb * lam**4, 1.0 - Eb
     bond = 2.0 * (0.5 * gap) ** 3 / (3.0 * I0 * a)
-    eps = np.where(b > 0, 0.5 * np.sqrt(a / np.where(b > 0, b, 1.0)), np.inf)
-    peaked = eps < np.minimum(w, _SPLIT)
+    soft = np.flatnonzero(b > 0)  # eps = inf elsewhere
+    eps = 0.5 * np.sqrt(a[soft] / b[soft])
+    peaked = np.flatnonzero(eps < np.minimum(w[soft], _SPLIT))
+    pk = soft[peaked]
     half = 0.5 * gap
     caps = np.empty(lam.shape)
-    pk = np.flatnonzero(peaked)
     if pk.size < lam.size:
         if pk.size:
-            rest = np.flatnonzero(~peaked)
+            rest = np.ones(lam.shape, dtype=bool)
+            rest[pk] = False
+            rest = np.flatnonzero(rest)
             caps[rest] = _gauss_x(None, w[rest], a[rest], b[rest], half[rest])
         else:
             caps = _gauss_x(None, w, a, b, half)
     if pk.size:  # a soft bond: x = eps tan(phi) on [0, x_split], where the peak is; Gauss in x above it
-        w_, half_, a_, b_, e_ = (v[pk] for v in (w, half, a, b, eps))
+        w_, half_, a_, b_ = (v[pk] for v in (w, half, a, b))
+        e_ = eps[peaked]
         split = np.minimum(w_, _SPLIT)
         top = np.arctan(split / e_)
         # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as

@@ -59,8 +59,8 @@ def confinement(S, nu, m=None) -> np.ndarray:
     x = np.sqrt(48.0 * G_over_M) * S
     B = x * x
     B /= 8.0
-    big = x > 1e-4
-    if big.any():
+    big = np.flatnonzero(x > 1e-4)
+    if big.size:
         xs = x[big]
         B[big] = 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs))
     B *= m - 1.0

@@ -63,6 +63,8 @@ def _checked(name: str, value, option_style: bool) -> np.ndarray:
     rng = PAIR_RANGES[INPUTS[name]]
     label = f"--{name.replace('_', '-')}" if option_style else name
     a = np.asarray(value, dtype=float)
+    if a.size and rng.contains(float(a.min())) and rng.contains(float(a.max())):  # a NaN fails both
+        return a
     with np.errstate(invalid="ignore"):
         above = a > rng.lo if rng.lo_open else a >= rng.lo
         below = a < rng.hi if rng.hi_open else a <= rng.hi
@@ -103,8 +105,9 @@ def normalised_inputs(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_rat
     else:
         lam = np.asarray(bond_radius_ratio, dtype=float)
         label = "--bond-radius-ratio" if option_style else "bond_radius_ratio"
-        bad = ~(np.isfinite(lam) & (lam > 0) & (lam <= 1))
-        if np.any(bad):
+        inside = lam.size and 0 < float(lam.min()) and float(lam.max()) <= 1  # a NaN fails both
+        bad = None if inside else ~(np.isfinite(lam) & (lam > 0) & (lam <= 1))
+        if bad is not None and np.any(bad):
             raise ParameterError(f"{label} = {float(np.ravel(lam)[np.ravel(bad)][0])!r} is outside its allowed "
                                  "range (0, 1] (Rb/min(Ri, Rj): the bond is at most as wide as the smaller sphere)")
         out["bond_radius"] = lam * rmin
@@ -118,7 +121,7 @@ def normalised_inputs(*, radius_i, modulus_i, bond_modulus, gap, bond_radius_rat
                              f"(0, min(Ri, Rj)] = (0, {Rm:g}] m")
     arrays = np.broadcast_arrays(*out.values())
     out = dict(zip(out, arrays))
-    out["bond_radius_ratio"] = out["bond_radius"] / np.minimum(out["radius_i"], out["radius_j"])
+    out["bond_radius_ratio"] = out["bond_radius"] / rmin
     out["modulus_ratio"] = out["modulus_i"] / out["bond_modulus"]
     out["gap_ratio"] = out["gap"] / out["radius_i"]
     return out
@@ -136,7 +139,7 @@ def _equal_pairs_only(x: dict, method: str) -> None:
     checks = (("radius_j", "radius_i", "Rj/Ri"), ("modulus_j", "modulus_i", "Ej/Ei"),
               ("poisson_j", "poisson_i", "nu_j - nu_i"))
     for a, b, what in checks[1:] if method == "atlas" else checks:
-        if _same_elements(x[a], x[b]):  # sphere j's input defaulted to sphere i's
+        if _same_elements(x[a], x[b]) or np.array_equal(x[a], x[b]):  # j's input defaulted to i's, or equals it
             continue
         differ = ~np.isclose(x[a], x[b], rtol=1e-9, atol=1e-12)
         if np.any(differ):
@@ -160,6 +163,8 @@ def _domain_check(x: dict, domain: dict, what: str, passed: list | None = None) 
         return
     for (key, option), (lo, hi) in zip(_DOMAIN_KEYS, bounds):
         v = x[key]
+        if v.size and float(v.min()) >= lo * (1 - 1e-12) and float(v.max()) <= hi * (1 + 1e-12):
+            continue
         out = ~((v >= lo * (1 - 1e-12)) & (v <= hi * (1 + 1e-12)))
         if np.any(out):
             bad = float(np.ravel(v)[np.ravel(out)][0])

@@ -108,61 +108,40 @@ def constants(load: str) -> list[float]:
 def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
     r""":math:`\psi_n(u) = \int_0^1 t^n/(1+ut)\,dt` for n = 0..n_max (u > -1): the recurrence
     :math:`\psi_n = (1/n - \psi_{n-1})/u` from :math:`\psi_0 = \ln(1+u)/u` where :math:`|u| \ge 1/2`; below, where
-    it cancels, the same recurrence run downward, :math:`\psi_{n-1} = 1/n - u\psi_n`."""
+    it cancels, the integral by the Gauss-Legendre rule :data:`_PSI_X`, :data:`_PSI_W` (a sum of positive terms)."""
     u = np.asarray(u, dtype=float)
     flat = np.ravel(u)
     out = [np.empty(flat.shape) for _ in range(n_max + 1)]
-    au = np.abs(flat)
-    below = au < 0.5
+    below = np.abs(flat) < 0.5
     n_below = int(np.count_nonzero(below))
-    if n_below < flat.size:  # the recurrence upward at |u| >= 1/2 (NaN too)
-        whole = n_below == 0  # no gather and scatter when every point is here
-        big = None if whole else np.flatnonzero(~below)
-        ub = flat if whole else flat[big]
-        rec = np.log1p(ub)
-        rec /= ub
+    parts = (("up", n_below < flat.size, ~below), ("below", n_below > 0, below))
+    for part, any_, mask in parts:
+        if not any_:
+            continue
+        at = None if n_below in (0, flat.size) else np.flatnonzero(mask)  # no gather, scatter for all in one part
+        x = flat if at is None else flat[at]
+        if part == "up":  # NaN too
+            rec = [np.log1p(x) / x]
+            for n in range(1, n_max + 1):
+                rec.append((1.0 / n - rec[-1]) / x)
+        else:
+            r = np.multiply.outer(_PSI_X, x)
+            r += 1.0
+            rec = np.stack([_PSI_W * _PSI_X**n for n in range(n_max + 1)]) @ np.reciprocal(r, out=r)
         for n in range(n_max + 1):
-            if n:
-                rec = 1.0 / n - rec
-                rec /= ub
-            if whole:
-                out[n][...] = rec
+            if at is None:
+                out[n][...] = rec[n]
             else:
-                out[n][big] = rec
-    # below: the recurrence run downward, psi_{m-1} = 1/m - u psi_m, from psi_N = 0, N = n_max + K; its error
-    # shrinks by |u| per step, so K steps with max|u|^K < 1e-17 reach round-off (K = 57 at |u| = 1/2), K taken
-    # from the largest |u| of each group: the groups of smaller |u| join the recurrence (at psi = 0) where their
-    # own K starts, so each point runs only the steps its group needs
-    starts = {}
-    if n_below:
-        small = np.flatnonzero(below) if n_below < flat.size else np.arange(flat.size)
-        a_small = au[small]
-        group = np.add(a_small >= _PSI_GROUPS[0], a_small >= _PSI_GROUPS[1], dtype=np.int8)
-        for k in (2, 1, 0):
-            mine = np.flatnonzero(group == k)  # integer indices: a boolean mask gathers ~10 times slower
-            if mine.size:
-                idx = small[mine]
-                top = float(np.max(a_small[mine]))
-                steps = 1 if top == 0.0 else min(60, max(1, math.ceil(-17.0 / math.log10(top))))
-                starts.setdefault(n_max + steps, []).append(idx)
-    if starts:
-        sel, us, psi = np.empty(0, dtype=np.intp), np.empty(0), np.empty(0)
-        for m in range(max(starts), n_max, -1):
-            if m in starts:
-                sel = np.concatenate([sel, *starts[m]])
-                us = flat[sel]
-                psi = np.concatenate([psi, np.zeros(sel.size - psi.size)])
-            psi *= us
-            np.subtract(1.0 / m, psi, out=psi)
-        out[n_max][sel] = psi
-        for n in range(n_max, 0, -1):
-            psi = 1.0 / n - us * psi
-            out[n - 1][sel] = psi
+                out[n][at] = rec[n]
     return [o.reshape(u.shape) for o in out]
 
 
-#: |u| where the groups of :func:`psi_n`'s downward recurrence change (below 1/2)
-_PSI_GROUPS = (0.1, 0.25)
+#: the 12-point Gauss-Legendre rule on [0, 1] of :func:`psi_n` below |u| = 1/2: the integrand's pole at t = -1/u
+#: lies outside the Bernstein ellipse of [0, 1] of parameter 3 + 8^(1/2) = 5.8, so its error falls as 5.8^-24 < 1e-18;
+#: measured against the series in extended precision on 2e4 u in (-1/2, 1/2): 4.9e-16 at most for n <= 3 (the
+#: downward recurrence it replaced 2.3e-16, at ~3 times the cost)
+_PSI_X, _PSI_W = np.polynomial.legendre.leggauss(12)
+_PSI_X, _PSI_W = 0.5 * (_PSI_X + 1.0), 0.5 * _PSI_W
 
 
 def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:

@@ -157,19 +157,17 @@ def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:
     return shaped(_core_integral(lam2, sa, w, np.ravel(gap), np.ravel(Mp), np.ravel(Mb), weight), lam.shape)
 
 
-def _core_integral(lam2, sa, w, gap, Mp, Mb, weight: int) -> np.ndarray:
+def _core_integral(lam2, sa, w, gap, Mp, Mb, weight: int, p=None) -> np.ndarray:
+    """:func:`core_integral` on flat arrays; ``p``: :func:`psi_n` of these columns' u if known (u depends on
+    M_b/M_p alone, :func:`_torsion_psi`)."""
     Da = gap + 2.0 * w
     Da /= Mb
-    D1 = 2.0 * w / Mp
-    D1 += gap / Mb
-    u = D1 / Da
-    u -= 1.0
+    if p is None and weight in (0, 1):
+        p = psi_n(_columns_u(w, gap, Da, Mp, Mb), 1 if weight == 0 else 3)
     if weight == 0:  # s = sa + w tau
-        p = psi_n(u, 1)
         poly = sa * p[0]
         poly += w * p[1]
     elif weight == 1:  # s - s^3 with s = sa + w tau; s_a (1 - s_a^2) = s_a lam^2
-        p = psi_n(u)
         poly = sa * lam2 * p[0]
         poly += w * (1.0 - 3.0 * (sa * sa)) * p[1]
         poly -= 3.0 * sa * (w * w) * p[2]
@@ -179,6 +177,25 @@ def _core_integral(lam2, sa, w, gap, Mp, Mb, weight: int) -> np.ndarray:
     w_Da = w / Da
     w_Da *= poly
     return w_Da
+
+
+def _columns_u(w, gap, Da, Mp, Mb) -> np.ndarray:
+    """u = D_1/D_a - 1 of :func:`core_integral` (D_a given)."""
+    u = 2.0 * w / Mp
+    u += gap / Mb
+    u /= Da
+    u -= 1.0
+    return u
+
+
+def _torsion_psi(t: Terms) -> list[np.ndarray]:
+    """:func:`psi_n` (n <= 3) of the columns of moduli (G_p, G_b), the torsion's; the shear's, (kappa_p G_p,
+    kappa_b G_b) times its factor, have the same M_b/M_p, and so the same u, where nu_b = nu_p.  Once per block."""
+    if "psi_G" not in t.memo:
+        Da = t.gap + 2.0 * t.w
+        Da /= t.Gb
+        t.memo["psi_G"] = psi_n(_columns_u(t.w, t.gap, Da, t.Gp, t.Gb))
+    return t.memo["psi_G"]
 
 
 def kappa(nu) -> np.ndarray:
@@ -205,13 +222,14 @@ def _punch(load, a, a3, nu, G):
 
 def _cores(load, p, t: Terms):
     if load == "torsion":
-        return 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, t.Gp, t.Gb, 1)
+        return 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, t.Gp, t.Gb, 1, _torsion_psi(t))
     if load == "bending":
         # a bond softer than the particles is confined, as the normal's
         fb = confinement(p[2] * t.shape_factor * t.soft, t.nub, t.m_nub)
         return np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, 1.0, fb / t.beta, 1)
-    shear_cols = 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, p[2] * kappa(t.nu) * t.Gp,
-                                              p[2] * kappa(t.nub) * t.Gb, 0)
+    kp = kappa(t.nu)
+    kb, psi = (kp, _torsion_psi(t)) if t.same_poisson else (kappa(t.nub), None)
+    shear_cols = 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, p[2] * kp * t.Gp, p[2] * kb * t.Gb, 0, psi)
     return 1.0 / (1.0 / shear_cols + _flexure(t.lam, t.w, t.gap, 1.0 / t.beta))
 
 

@@ -97,8 +97,12 @@ class Terms:
         return confined_ratio(self.nu)
 
     @cached_property
+    def same_poisson(self) -> bool:  # nu_b = nu_p at every pair (the default): the bond's Poisson terms are the spheres'
+        return bool(np.array_equal(self.nub, self.nu))
+
+    @cached_property
     def m_nub(self):
-        return confined_ratio(self.nub)
+        return self.m_nu if self.same_poisson else confined_ratio(self.nub)
 
     @cached_property
     def Gp(self):  # the particles' shear modulus (E_p = 1)

@@ -235,11 +235,11 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     k = np.flatnonzero(contrast)
     if not k.size:
         return R, f_mean
-    lam, beta, gap = (a[k, None] for a in (t.lam, t.beta, t.gap))
-    m, sa = t.m_nub[k, None], t.sa[k, None]
-    eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape)[k, None]
-    inv_shape = 2.0 / (shape * contrast[k, None])
-    e = np.log1p(t.lam2[k, None] / gap) * (0.5 * (_GAUSS_X + 1.0))
+    # the nodes along the rows, the pairs along the columns: a pair's terms broadcast along contiguous rows
+    lam, beta, gap, m, sa, lam2, c = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast))
+    eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape).take(k)
+    inv_shape = 2.0 / (shape * c)
+    e = np.multiply.outer(0.5 * (_GAUSS_X + 1.0), np.log1p(lam2 / gap))
     np.exp(e, out=e)                               # 1 + r^2/g at the nodes
     r2 = e - 1.0
     r2 *= gap
@@ -256,7 +256,7 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     inv_S += th / lam
     inv_S *= inv_shape
     inv_S += spheres * m / beta
-    f = confined_fast(1.0 / inv_S, t.nub[k, None], m)
+    f = confined_fast(1.0 / inv_S, t.nub.take(k), m)
     caps = s - sa
     caps *= eta2
     bt = beta * th
@@ -265,10 +265,10 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     bt /= f
     bt += caps
     held = np.divide(e, bt, out=bt)
-    hw = held @ _GAUSS_W
-    R[k] = hw / (free @ _GAUSS_W)
+    hw = _GAUSS_W @ held
+    R[k] = hw / (_GAUSS_W @ free)
     held *= f
-    f_mean[k] = (held @ _GAUSS_W) / hw
+    f_mean[k] = (_GAUSS_W @ held) / hw
     return R, f_mean
 
 

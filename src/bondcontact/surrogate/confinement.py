@@ -92,8 +92,8 @@ def rigid_plate_factor(x) -> np.ndarray:
     i = pos.astype(np.intp)
     np.clip(i, 0, len(dlB) - 1, out=i)
     pos -= i
-    pos *= dlB[i]
-    pos += lB[i]
+    pos *= dlB.take(i)  # take: ~2x faster than indexing with a 2-D index array
+    pos += lB.take(i)
     return np.exp(pos, out=pos)
 
 

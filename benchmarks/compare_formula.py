@@ -13,13 +13,9 @@ four loads, the coupling, units).  The largest |new/old - 1| is taken over every
 """
 
 import argparse
-import importlib
-import io
 import os
 import statistics
-import subprocess
 import sys
-import tarfile
 import tempfile
 import time
 from pathlib import Path
@@ -33,22 +29,10 @@ from bondcontact.surrogate.api import formula_values, normalised_inputs
 from bondcontact.surrogate.evaluator import load_atlas
 
 sys.path.insert(0, str(Path(__file__).parent))
-from bench_stiffness import TARGETS, pairs  # noqa: E402
+from bench_stiffness import TARGETS, pairs, reference_package  # noqa: E402
 
 #: the last commit before the closed forms' blocks, shared terms and in-place quadrature
 REF = "191d7b4"
-
-
-def reference_package(rev: str, where: Path):
-    """``src/bondcontact`` at ``rev`` imported as ``bondcontact_ref`` from ``where``."""
-    root = subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True, text=True, check=True,
-                          cwd=Path(__file__).parent).stdout.strip()
-    blob = subprocess.run(["git", "archive", rev, "src/bondcontact"], capture_output=True, check=True, cwd=root).stdout
-    with tarfile.open(fileobj=io.BytesIO(blob)) as tar:
-        tar.extractall(where, filter="data")
-    (where / "src" / "bondcontact").rename(where / "bondcontact_ref")
-    sys.path.insert(0, str(where))
-    return importlib.import_module("bondcontact_ref")
 
 
 def cpu_time(fn) -> tuple[float, object]:

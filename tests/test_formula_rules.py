@@ -1,0 +1,78 @@
+"""The closed forms' rules as rearranged for speed, against their definitions (round-off only).
+
+``psi_n`` below |u| = 1/2 by a 12-point Gauss rule, the flexure's substituted rule with 4 b eps^2 = a folded in,
+and the shear sharing the torsion's psi_n where nu_b = nu_p (``Terms.same_poisson``): each the same function as
+the form it replaced, to round-off.
+"""
+
+import numpy as np
+
+from bondcontact.surrogate import closed_form_lateral as cl
+from bondcontact.surrogate.terms import Terms
+
+
+def test_psi_n_below_half_is_the_series():
+    # psi_n(u) = sum_k (-u)^k/(n + k + 1), summed in extended precision (90 terms: 0.5^90 ~ 1e-27) at 4001 u
+    # across (-1/2, 1/2); the rule's truncation is < 1e-18 (closed_form_lateral._PSI_X's comment), its round-off
+    # measured 4.4e-16 here, so 1e-15 (a few ulp of a sum of 12 positive terms)
+    u = np.linspace(-0.4999999, 0.4999999, 4001)
+    x = u.astype(np.longdouble)
+    got = cl.psi_n(u)
+    for n in range(4):
+        acc = np.zeros_like(x)
+        for k in range(90, -1, -1):
+            acc = acc * (-x) + np.longdouble(1) / (n + k + 1)
+        np.testing.assert_allclose(got[n], acc.astype(float), rtol=1e-15, atol=0)
+
+
+def test_substituted_flexure_rule_is_its_definition():
+    # soft bonds whose caps' peak takes the substitution x = eps tan(phi) (eps < min(w, 0.02)): the compliance
+    # from the rule written node by node as defined, (1 + t^2)(x + g/2)^2/(a + b q^2) with x = eps t, q = x (2 - x),
+    # plus the plain rule above the split and the bond below g/2; the code folds 4 b eps^2 = a into the
+    # denominator, round-off only (measured 8.9e-16; 1e-13 as the rearranged rules of tests/test_formula_blocks.py)
+    rng = np.random.default_rng(17)
+    n = 4000
+    lam = np.exp(rng.uniform(np.log(0.02), 0.0, n))
+    gap = np.exp(rng.uniform(np.log(0.001), np.log(0.3), n))
+    Eb = np.exp(rng.uniform(np.log(0.01), np.log(0.5), n))
+    w = lam**2 / (1.0 + np.sqrt(1.0 - lam**2))
+    a, b, half = Eb * lam**4, 1.0 - Eb, 0.5 * gap
+    eps = 0.5 * np.sqrt(a / b)
+    keep = eps < np.minimum(w, cl._SPLIT)
+    assert keep.sum() > 1000 and (w[keep] > cl._SPLIT).any() and (w[keep] <= cl._SPLIT).any()
+    lam, gap, Eb, w, a, b, half, eps = (v[keep] for v in (lam, gap, Eb, w, a, b, half, eps))
+    split = np.minimum(w, cl._SPLIT)
+    top = np.arctan(split / eps)
+    t = np.tan(cl._GL_X[:, None] * top)
+    x = eps * t
+    q = x * (2.0 - x)
+    sub = top * eps * np.sum(cl._GL_W[:, None] * (1.0 + t * t) * (x + half) ** 2 / (a + b * q * q), axis=0)
+    h = w - split
+    x = split + cl._GL_X[:, None] * h
+    q = x * (2.0 - x)
+    sub += h * np.sum(cl._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
+    I0 = np.pi / 4.0
+    expected = 2.0 * sub / I0 + 2.0 * half**3 / (3.0 * I0 * a)
+    np.testing.assert_allclose(cl._flexure(lam, w, gap, Eb), expected, rtol=1e-13, atol=0)
+
+
+def test_shared_poisson_terms_are_the_general_ones():
+    # nu_b = nu_p: the shear takes the torsion's psi_n (its columns' u depends on M_b/M_p alone) and the bond's
+    # M_b, kappa are the spheres'; forcing the general path on the same pairs gives the same loads to round-off
+    # (the two u differ in their last bits: measured 1.1e-15 on the shear, torsion and bending bitwise the same;
+    # 1e-13 as the rearranged rules of tests/test_formula_blocks.py)
+    rng = np.random.default_rng(23)
+    n = 5000
+    lam = np.exp(rng.uniform(np.log(0.02), 0.0, n))
+    beta = np.exp(rng.uniform(np.log(0.01), np.log(100.0), n))
+    gap = np.exp(rng.uniform(np.log(0.001), np.log(0.3), n))
+    nu = rng.uniform(0.1, 0.4, n)
+    params = {"torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending": [1.4, -0.5, 0.9, 3.0, 0.03, 1.2],
+              "shear": [0.6, 0.8, 1.3, 1.5, 0.2, 0.4]}
+    shared, general = Terms(lam, beta, gap, nu, nu.copy()), Terms(lam, beta, gap, nu, nu.copy())
+    general.__dict__["same_poisson"] = False  # the cached property, as for nu_b != nu_p
+    assert shared.same_poisson
+    for load, p in params.items():
+        p = np.asarray(p)
+        np.testing.assert_allclose(cl.evaluate_block(load, p, shared), cl.evaluate_block(load, p, general),
+                                   rtol=1e-13, atol=0)

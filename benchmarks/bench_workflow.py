@@ -53,6 +53,18 @@ def timed(cmd: list[str], cwd: Path = REPO, env: dict | None = None) -> tuple[fl
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), jobs
 
 
+def benchmarked_cpu(directory: Path) -> tuple[float, int]:
+    """``(cpu_s, jobs)``: the CPU time the jobs with a ``benchmark:`` file spent, from those files (every FE solve
+    but the meridian field's, and the analytical, claims and report tables)."""
+    total, n = 0.0, 0
+    for tsv in (directory / "results" / "benchmarks").rglob("*.tsv"):
+        header, *rows = tsv.read_text().splitlines()
+        if rows:
+            total += float(rows[-1].split("\t")[header.split("\t").index("cpu_time")])
+            n += 1
+    return total, n
+
+
 def snakemake(configfile: str, directory: Path, cores: int) -> list[str]:
     return [str(BIN / "snakemake"), "--cores", str(cores), "--rerun-incomplete", "--configfile", configfile,
             "--directory", str(directory), "--snakefile", "Snakefile", "--quiet", "rules", "--keep-going"]
@@ -88,6 +100,7 @@ def main(argv=None) -> None:
             smoke = snakemake("config/smoke.yaml", work / f"smoke{i}", args.cores)
             runs.setdefault("make smoke", []).append(timed(smoke))
             runs.setdefault("no-op rerun", []).append(timed(smoke))
+            runs.setdefault("smoke's FE jobs", []).append(benchmarked_cpu(work / f"smoke{i}"))
             if old:
                 before = snakemake("config/smoke.yaml", work / f"smoke-before{i}", args.cores)
                 runs.setdefault("make smoke (before)", []).append(timed(before, cwd=old, env=env))
@@ -102,6 +115,7 @@ def main(argv=None) -> None:
           f"{os.getloadavg()[0]:.1f} at the end")
     print(f"{'run':<22} {'issue':>7} {'wall':>8} {'cpu':>8} {'cpu/cores':>9} {'jobs':>5} {'target':>7}  met (wall)"
           "  every run's wall")
+    fe = runs.pop("smoke's FE jobs")
     for name, got in runs.items():
         key = name.replace(" (before)", "")
         wall, cpu = (statistics.median(x[k] for x in got) for k in (0, 1))
@@ -109,6 +123,11 @@ def main(argv=None) -> None:
         print(f"{name:<22} {BEFORE[key]:7.1f} {wall:8.1f} {cpu:8.1f} {cpu / args.cores:9.1f} "
               f"{'-' if jobs is None else jobs:>5} {TARGET[key]:7.1f}  {'yes' if wall <= TARGET[key] else 'NO':<10}"
               f"  {', '.join(f'{x[0]:.1f}' for x in got)}")
+    fe_cpu, smoke_cpu = statistics.median(x[0] for x in fe), statistics.median(x[1] for x in runs["make smoke"])
+    print(f"make smoke's {fe[0][1]} jobs with a benchmark file (the FE solves, a few tables) spent {fe_cpu:.1f} "
+          f"CPU-s (median), {fe_cpu / args.cores:.1f} s on {args.cores} cores against the "
+          f"{TARGET['make smoke']:.0f} s target; "
+          f"the other jobs and Snakemake itself {smoke_cpu - fe_cpu:.1f} CPU-s")
 
 
 if __name__ == "__main__":

@@ -124,10 +124,17 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
             rec = [np.log1p(x) / x]
             for n in range(1, n_max + 1):
                 rec.append((1.0 / n - rec[-1]) / x)
-        else:
-            r = np.multiply.outer(_PSI_X, x)
-            r += 1.0
-            rec = np.stack([_PSI_W * _PSI_X**n for n in range(n_max + 1)]) @ np.reciprocal(r, out=r)
+        else:  # sum_i w_i x_i^n/(1 + u x_i), a sub-block of points at a time (the nodes' temporaries stay small)
+            rec = np.empty((n_max + 1, x.size))
+            weights = np.stack([_PSI_W * _PSI_X**n for n in range(n_max + 1)])
+            buf = np.empty((_PSI_X.size, min(_PSI_SUB, x.size)))
+            for s in range(0, x.size, _PSI_SUB):
+                e = min(s + _PSI_SUB, x.size)
+                r = buf[:, :e - s]
+                np.multiply(_PSI_X[:, None], x[s:e], out=r)
+                r += 1.0
+                np.reciprocal(r, out=r)
+                np.matmul(weights, r, out=rec[:, s:e])
         for n in range(n_max + 1):
             if at is None:
                 out[n][...] = rec[n]
@@ -142,6 +149,10 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
 #: downward recurrence it replaced 2.3e-16, at ~3 times the cost)
 _PSI_X, _PSI_W = np.polynomial.legendre.leggauss(12)
 _PSI_X, _PSI_W = 0.5 * (_PSI_X + 1.0), 0.5 * _PSI_W
+#: points per sub-block of that rule, whose (12, 4096) temporary is reused: on 1e5 points at once (the atlas's
+#: references are not cut in blocks) one temporary of all of them cost 120-160 ns a point (fresh pages on every
+#: call), the sub-blocks 33-37
+_PSI_SUB = 4096
 
 
 def core_integral(lam, gap, Mp, Mb, weight: int) -> np.ndarray:

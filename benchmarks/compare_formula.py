@@ -7,7 +7,11 @@ packaged atlas's domain), interleaved: old, new, old, new, ... ``--repeat`` time
 CPU time of each gives its pairs per second.  Per load (the normalised closed form alone: the reference's ``kn``
 or ``closed_form_lateral.evaluate`` on the whole array, against ``api.formula_values`` of that load, block by block,
 which is what ``stiffness`` runs) and the whole set through ``bondcontact.stiffness(method="formula")`` (checks, the
-four loads, the coupling, units).  The largest |new/old - 1| is taken over every pair of every output.
+four loads, the coupling, units).  The largest |new/old - 1| is taken over every pair of every output.  Then the
+values alone where the benchmark's pairs do not go (``--pairs`` of each): random pairs of the closed forms' whole
+domain with nu_b != nu_p and with nu_b = nu_p, the domain's 32 corners and points on its faces and edges (each input
+at a bound or random) and at Ep = Eb or Rb = Rp exactly, the whole set with nu_b != nu_p, and the atlas evaluator
+(whose references are the closed forms) on equal and on unequal radii (Rj/Ri 1-4).
 
     .venv/bin/python benchmarks/compare_formula.py [--ref REV] [--pairs 1000000] [--repeat 5]
 """
@@ -41,10 +45,11 @@ def cpu_time(fn) -> tuple[float, object]:
     return time.process_time() - c0, out
 
 
-def flatten(result: dict) -> dict:
+def flatten(result: dict, loads=("normal", "torsion", "bending", "shear")) -> dict:
     s = result["stiffness"]
-    out = {load: np.asarray(s[load]["value"]) for load in ("normal", "torsion", "bending", "shear")}
-    out["coupling"] = np.asarray(s["lateral_matrix"]["coupling"])
+    out = {load: np.asarray(s[load]["value"]) for load in loads}
+    if s["lateral_matrix"].get("coupling") is not None:
+        out["coupling"] = np.asarray(s["lateral_matrix"]["coupling"])
     return out
 
 
@@ -95,6 +100,71 @@ def main() -> None:
                   f"max |new/old - 1| {diff:.2g}")
         print(f"target (issue 14): {TARGETS['formula']:.0e} pairs/s for the whole set; load average "
               f"{os.getloadavg()[0]:.2f} at the end")
+        values_elsewhere(old, args.pairs, params, params_old)
+
+
+def domain_pairs(n: int, seed: int = 42) -> dict:
+    """{name: (lam, beta, gap, nu, nub)} of the closed forms' domain (``kn_surrogates.json``'s): ``n`` random pairs
+    with nu_b != nu_p and with nu_b = nu_p, and the corners, faces, Ep = Eb and Rb = Rp points."""
+    dom = cf.constants()["closed_form"]["domain"]
+    keys = ("bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson", "poisson_bond")
+    lo, hi = (np.array([dom[k][i] for k in keys]) for i in (0, 1))
+    rng = np.random.default_rng(seed)
+
+    def draw(m):  # log-uniform lam, beta, gap; uniform Poisson ratios
+        u = rng.uniform(size=(m, 5))
+        logs = np.exp(np.log(lo[:3]) + u[:, :3] * np.log(hi[:3] / lo[:3]))
+        return np.column_stack([logs, lo[3:] + u[:, 3:] * (hi[3:] - lo[3:])])
+
+    out = {"random, nu_b != nu_p": tuple(draw(n).T)}
+    same = draw(n)
+    same[:, 4] = same[:, 3]
+    out["random, nu_b = nu_p"] = tuple(same.T)
+    m = max(n // 10, 100)
+    face = draw(m)
+    pick = rng.integers(0, 3, face.shape)  # each input at its lower bound, its upper bound or random
+    face = np.where(pick == 0, lo, np.where(pick == 1, hi, face))
+    special = face.copy()
+    special[: m // 2, 1] = 1.0  # Ep = Eb
+    special[m // 2:, 0] = 1.0  # Rb = Rp
+    corners = np.array(np.meshgrid(*zip(lo, hi))).reshape(5, -1).T
+    out["corners, faces, Ep = Eb, Rb = Rp"] = tuple(np.vstack([corners, face, special]).T)
+    return out
+
+
+def values_elsewhere(old, n: int, params: dict, params_old: dict) -> None:
+    """The largest |new/old - 1| per output where the benchmark's pairs do not go (the module docstring)."""
+    from bondcontact_ref.surrogate import api as api_old
+    from bondcontact_ref.surrogate import closed_form as cf_old
+    from bondcontact_ref.surrogate import closed_form_lateral as cl_old
+
+    def reference(a):  # a reference without formula_values: each load's public function on the whole array
+        if hasattr(api_old, "formula_values"):
+            return api_old.formula_values(params_old, *a)
+        return {load: cf_old.kn(*a, params=p) if load == "normal" else cl_old.evaluate(load, p, *a)
+                for load, p in params_old.items()}
+
+    def worst(new, ref):
+        return ", ".join(f"{k} {float(np.max(np.abs(new[k] / ref[k] - 1.0))):.2g}" for k in ref)
+
+    for name, a in domain_pairs(n).items():
+        print(f"values, {name} ({len(a[0])} pairs): " + worst(formula_values(params, *a), reference(a)))
+    rng = np.random.default_rng(43)
+    for method, unequal in (("formula", False), ("atlas", False), ("atlas", True)):
+        x = pairs(n, load_atlas(None), seed=7, unequal=unequal)
+        label = "nu_b != nu_p" if method == "formula" else ("Rj/Ri 1-4" if unequal else "equal radii")
+        if method == "formula":
+            x["bond_poisson"] = rng.uniform(0.1, 0.4, len(x["radius_i"]))
+        try:
+            ref = old.stiffness(**x, method=method)
+        except Exception as exc:  # an older package's atlas or domain: nothing to set against
+            print(f"values, stiffness(method={method!r}), {label}: the reference refuses ({type(exc).__name__}: "
+                  f"{str(exc)[:80]}...)")
+            continue
+        new = bondcontact.stiffness(**x, method=method)
+        keep = [k for k in ("normal", "torsion", "bending", "shear") if ref["stiffness"][k]["value"] is not None]
+        v_old, v_new = flatten(ref, keep), flatten(new, keep)
+        print(f"values, stiffness(method={method!r}), {label} ({len(x['radius_i'])} pairs): {worst(v_new, v_old)}")
 
 
 if __name__ == "__main__":

@@ -109,7 +109,7 @@ from .confinement import (
     rigid_plate_factor,
     shaped,
 )
-from .terms import Terms, _shape_factor, edge
+from .terms import Terms, edge, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
            "rigid_plate_factor", "confined_fast", "local_confinement", "skeleton", "kn", "confined_ratio",
@@ -200,14 +200,6 @@ def lens_columns(lam, gap) -> np.ndarray:
     sa = np.sqrt(np.maximum(1.0 - lam**2, 0.0))
     w = lam**2 / (1.0 + sa)
     return np.pi * ((1.0 + 0.5 * gap) * np.log1p(2.0 * w / gap) - w)
-
-
-def shape_factor(lam, gap) -> np.ndarray:
-    """Shape factor of the lens of bond, :math:`S = \\lambda/(2 t_m)`, with its mean thickness over the disc
-    :math:`t_m = g + 2 - 4(1 - s_a^3)/(3\\lambda^2)` (:math:`g + \\lambda^2/2` for a small bond)."""
-    lam, gap = np.asarray(lam, dtype=float), np.asarray(gap, dtype=float)
-    lam2, sa, w = edge(lam)
-    return _shape_factor(lam, lam2, gap, sa, w)
 
 
 #: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a

@@ -3,7 +3,7 @@ r"""The terms the closed forms of every load share, computed once per block of p
 
 The inputs normalised as in :mod:`~bondcontact.surrogate.closed_form` (:math:`E_p = R_p = 1`, :math:`\lambda =
 R_b/R_p`, :math:`\beta = E_p/E_b`, :math:`g = L_c/R_p`, :math:`\nu_p`, :math:`\nu_b`), the bond's edge
-(:func:`edge`), the lens's mean-thickness shape factor, the moduli and the contrasts; the normal load's
+(:func:`edge`), the lens's mean-thickness shape factor (:func:`shape_factor`), the moduli and the contrasts; the normal load's
 (:func:`~.closed_form.kn_block`) and the lateral loads' (:func:`~.closed_form_lateral.evaluate_block`) closed forms
 take them from one :class:`Terms`.
 """
@@ -16,7 +16,7 @@ import numpy as np
 
 from .confinement import confined_ratio, shaped
 
-__all__ = ["Terms", "edge"]
+__all__ = ["Terms", "edge", "shape_factor"]
 
 
 def edge(lam):
@@ -111,6 +111,14 @@ class Terms:
     @cached_property
     def Gb(self):  # the bond's
         return 1.0 / (self.beta * 2.0 * (1.0 + self.nub))
+
+
+def shape_factor(lam, gap) -> np.ndarray:
+    """Shape factor of the lens of bond, :math:`S = \\lambda/(2 t_m)`, with its mean thickness over the disc
+    :math:`t_m = g + 2 - 4(1 - s_a^3)/(3\\lambda^2)` (:math:`g + \\lambda^2/2` for a small bond)."""
+    lam, gap = np.asarray(lam, dtype=float), np.asarray(gap, dtype=float)
+    lam2, sa, w = edge(lam)
+    return _shape_factor(lam, lam2, gap, sa, w)
 
 
 def _shape_factor(lam, lam2, gap, sa, w):  # 1 - s_a^3 = w (1 + s_a + s_a^2)

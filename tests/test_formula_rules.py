@@ -11,6 +11,10 @@ from bondcontact.surrogate import closed_form_lateral as cl
 from bondcontact.surrogate.terms import Terms
 
 
+def log_uniform(rng, lo, hi, n):
+    return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+
+
 def test_psi_n_below_half_is_the_series():
     # psi_n(u) = sum_k (-u)^k/(n + k + 1), summed in extended precision (90 terms: 0.5^90 ~ 1e-27) at 4001 u
     # across (-1/2, 1/2); the rule's truncation is < 1e-18 (closed_form_lateral._PSI_X's comment), its round-off
@@ -31,10 +35,7 @@ def test_substituted_flexure_rule_is_its_definition():
     # plus the plain rule above the split and the bond below g/2; the code folds 4 b eps^2 = a into the
     # denominator, round-off only (measured 8.9e-16; 1e-13 as the rearranged rules of tests/test_formula_blocks.py)
     rng = np.random.default_rng(17)
-    n = 4000
-    lam = np.exp(rng.uniform(np.log(0.02), 0.0, n))
-    gap = np.exp(rng.uniform(np.log(0.001), np.log(0.3), n))
-    Eb = np.exp(rng.uniform(np.log(0.01), np.log(0.5), n))
+    lam, gap, Eb = (log_uniform(rng, lo, hi, 4000) for lo, hi in ((0.02, 1.0), (0.001, 0.3), (0.01, 0.5)))
     w = lam**2 / (1.0 + np.sqrt(1.0 - lam**2))
     a, b, half = Eb * lam**4, 1.0 - Eb, 0.5 * gap
     eps = 0.5 * np.sqrt(a / b)
@@ -62,11 +63,8 @@ def test_shared_poisson_terms_are_the_general_ones():
     # (the two u differ in their last bits: measured 1.1e-15 on the shear, torsion and bending bitwise the same;
     # 1e-13 as the rearranged rules of tests/test_formula_blocks.py)
     rng = np.random.default_rng(23)
-    n = 5000
-    lam = np.exp(rng.uniform(np.log(0.02), 0.0, n))
-    beta = np.exp(rng.uniform(np.log(0.01), np.log(100.0), n))
-    gap = np.exp(rng.uniform(np.log(0.001), np.log(0.3), n))
-    nu = rng.uniform(0.1, 0.4, n)
+    lam, beta, gap = (log_uniform(rng, lo, hi, 5000) for lo, hi in ((0.02, 1.0), (0.01, 100.0), (0.001, 0.3)))
+    nu = rng.uniform(0.1, 0.4, 5000)
     params = {"torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending": [1.4, -0.5, 0.9, 3.0, 0.03, 1.2],
               "shear": [0.6, 0.8, 1.3, 1.5, 0.2, 0.4]}
     shared, general = Terms(lam, beta, gap, nu, nu.copy()), Terms(lam, beta, gap, nu, nu.copy())

@@ -331,6 +331,16 @@ def test_evaluator_refuses_in_a_cell_without_converged_values():
     ev(0.5, 2.0, 0.02, 0.3)  # a cell away from the hole answers
 
 
+def test_node_error_counts_only_the_nodes_with_a_value():
+    # a ladder stopped at the dof budget leaves a NaN value beside its (large) last estimate: that node is not
+    # interpolated (its cells are refused, above), so its estimate must not become every answer's error bound
+    ds = synthetic_atlas()
+    ds["kn_estimated_rel_error"][0, 3, 1, 2, 0] = 5e-4  # a converged node: its estimate counts
+    ds["kn"][0, 2, 2, 1, 1] = np.nan
+    ds["kn_estimated_rel_error"][0, 2, 2, 1, 1] = 2e-2
+    assert Atlas(ds).max_node_error == 5e-4
+
+
 # --- the load registry and the atlas study -------------------------------------------------------------------
 
 def test_every_load_is_registered_for_equal_and_unequal_pairs():

@@ -233,8 +233,11 @@ class Atlas:
         self._spline = _Spline(spline, nodes, bad_cells(valid), source, dict(ds.attrs))
         self._pairs = self._pair_correction(ds, symbol, coords, nodes)
         self.rtol = float(ds.attrs.get("rtol", math.nan))
-        node_errors = sub[f"{symbol}_estimated_rel_error"].values
-        # NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
+        node_errors = sub[f"{symbol}_estimated_rel_error"].isel(radius_ratio=0).transpose(
+            "bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair").values
+        # only the nodes the spline stands on: a ladder stopped at the dof budget keeps its estimate beside a NaN
+        # value; NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
+        node_errors = np.where(valid, node_errors, np.nan)
         self.max_node_error = float(np.nanmax(node_errors)) if np.isfinite(node_errors).any() else math.nan
 
     # ------------------------------------------------------------------

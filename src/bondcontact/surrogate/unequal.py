@@ -77,8 +77,11 @@ class RadiusFactor:
         self.nodes = (*transform(*coords[:4]), np.log(coords[4]))
         self.spline, _ = tensor_spline(self.nodes, fill_holes(np.where(valid, y, np.nan)))
         self.bad_cell = bad_cells(valid)
-        errors = sub[f"{symbol}_estimated_rel_error"].values
+        errors = sub[f"{symbol}_estimated_rel_error"].transpose("bond_radius_ratio", "modulus_ratio", "gap_ratio",
+                                                                "poisson_pair", "radius_ratio").values
+        # only the nodes with a value (a ladder stopped at the dof budget keeps its estimate beside a NaN value);
         # NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
+        errors = np.where(np.isfinite(k), errors, np.nan)
         self.max_node_error = float(np.nanmax(errors)) if np.isfinite(errors).any() else math.nan
 
     def check_domain(self, **values) -> None:

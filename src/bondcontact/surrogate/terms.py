@@ -3,9 +3,9 @@ r"""The terms the closed forms of every load share, computed once per block of p
 
 The inputs normalised as in :mod:`~bondcontact.surrogate.closed_form` (:math:`E_p = R_p = 1`, :math:`\lambda =
 R_b/R_p`, :math:`\beta = E_p/E_b`, :math:`g = L_c/R_p`, :math:`\nu_p`, :math:`\nu_b`), the bond's edge
-(:func:`edge`), the lens's mean-thickness shape factor (:func:`shape_factor`), the moduli and the contrasts; the normal load's
-(:func:`~.closed_form.kn_block`) and the lateral loads' (:func:`~.closed_form_lateral.evaluate_block`) closed forms
-take them from one :class:`Terms`.
+(:func:`edge`), the lens's mean-thickness shape factor (:func:`shape_factor`), the moduli and the contrasts; the
+normal load's (:func:`~.closed_form.kn_block`) and the lateral loads'
+(:func:`~.closed_form_lateral.evaluate_block`) closed forms take them from one :class:`Terms`.
 """
 
 from __future__ import annotations
@@ -97,7 +97,8 @@ class Terms:
         return confined_ratio(self.nu)
 
     @cached_property
-    def same_poisson(self) -> bool:  # nu_b = nu_p at every pair (the default): the bond's Poisson terms are the spheres'
+    def same_poisson(self) -> bool:
+        """nu_b = nu_p at every pair (the default): the bond's Poisson terms are the spheres'."""
         return bool(np.array_equal(self.nub, self.nu))
 
     @cached_property

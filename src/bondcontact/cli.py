@@ -85,7 +85,7 @@ def _add_case_options(p: argparse.ArgumentParser) -> None:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="bondcontact",
-        description="Normal stiffness of two elastic spheres (equal by default) joined by a cylindrical cement bond.",
+        description="Stiffness (normal, shear, bending, twisting) of two elastic spheres joined by a cylindrical cement bond.",
         epilog="Numeric options take a comma-separated list (e.g. --modulus-ratio 0.5,1,2): every combination "
                "is solved, one result per case.",
     )

@@ -31,17 +31,43 @@ ODD = {"normal": list(cf._START), "torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending
 #: load's psi and fade at Ep ~ Eb, the contrasts as lateral-strain mismatch, the rim in ln(Ep/Eb), the sphere's
 #: confinement power, a soft bond's psi exponent; 21 constants), ``kn`` pair by pair with scalar inputs, the per-pair
 #: path (the closed-form-kn formula gave 0.0218813, 0.313119, 4.17439, 0.136849, 1.51768, 0.0326841; the one before
-#: it 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768, 0.0328265)
+#: it 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768, 0.0328265); torsion's and bending's with psi in the
+#: truncated sphere's height s_a instead of 1 - lambda (``closed_form_lateral.PSI_VARIABLE``): the values before
+#: that change are BEFORE_ONE_MINUS_LAMBDA, from which test_psi_in_the_height_changes_only_the_spheres derives these
 BEFORE = {
     "normal": [0.02188132065508961, 0.31191626603906375, 5.0442141401620555, 0.1368835253101643, 1.517677610429852,
                0.03268364481393516],
+    "torsion": [9.570676190783803e-06, 0.014303411062976126, 1.3815148928433472, 0.003738216254459974,
+                0.2918610789288176, 7.323280390428036e-05],
+    "bending": [5.424497258892426e-06, 0.015109774357074121, 4.043045586989465, 0.006761946372142051,
+                0.3794194026074629, 9.81590864565991e-05],
+    "shear": [0.018970126109508358, 0.20983649484981642, 1.4143921721283137, 0.05331456957175144,
+              0.4118851971575136, 0.015761123516015912],
+}
+
+#: torsion's and bending's values at POINTS with ODD while their psi was (1 - lambda)**p0 (1 + p1 lambda (1 - lambda))
+BEFORE_ONE_MINUS_LAMBDA = {
     "torsion": [9.705772812377839e-06, 0.016079996107269543, 2.7337872285819738, 0.003762484134900594,
                 0.2918610789288177, 7.359788394626389e-05],
     "bending": [5.576896542078119e-06, 0.01897727791995017, 11.206674990879776, 0.006858438944545893,
                 0.379419402607463, 9.980623747402154e-05],
-    "shear": [0.018970126109508358, 0.20983649484981642, 1.4143921721283137, 0.05331456957175144,
-              0.4118851971575136, 0.015761123516015912],
 }
+
+
+@pytest.mark.parametrize("load", ["torsion", "bending"])
+def test_psi_in_the_height_changes_only_the_spheres(load):
+    # 1/k = spheres + 1/core with spheres = 2 C_punch psi (torsion, bending): moving psi's variable from
+    # 1 - lambda to s_a = sqrt(1 - lambda^2) adds 2 C_punch (psi_new - psi_old) to 1/k and changes nothing else
+    # (round-off on values of order one: 1e-13 as the other pins; 4.4e-16 measured)
+    assert cl.PSI_VARIABLE[load] == "height"
+    p = ODD[load]
+    lam, beta, gap, nu, nub = (np.array(c) for c in zip(*POINTS))
+    sa = np.sqrt(1.0 - lam**2)
+    psi_old = (1.0 - lam) ** p[0] * (1.0 + p[1] * lam * (1.0 - lam))
+    psi_new = sa ** p[0] * (1.0 + p[1] * lam * sa)
+    spheres_change = 2.0 * cl.punch_compliance(load, lam, nu) * (psi_new - psi_old)
+    inverse = 1.0 / np.array(BEFORE_ONE_MINUS_LAMBDA[load]) + spheres_change
+    np.testing.assert_allclose(cl.evaluate(load, p, lam, beta, gap, nu, nub), 1.0 / inverse, rtol=1e-13, atol=0)
 
 
 def random_pairs(n: int, seed: int = 3):

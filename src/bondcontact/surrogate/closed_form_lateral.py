@@ -22,8 +22,10 @@ thickness :math:`t(r) = g + 2(1 - s(r))`) in series (:func:`core_integral`, exac
   factor) in series with the flexure of the core held at both ends (:func:`flexure_compliance`).
 
 **Truncated sphere**: the rigid circular punch on a half-space, of radius :math:`a = \lambda`, reduced as the
-disc covers more of the section by :math:`\psi(\lambda) = (1-\lambda)^{p_0}(1 + p_1\lambda(1-\lambda))`
-(:math:`\psi(0) = 1`, :math:`\psi(1) = 0`):
+disc covers more of the section by :math:`\psi(\lambda) = h^{p_0}(1 + p_1\lambda h)` (:math:`\psi(0) = 1`,
+:math:`\psi(1) = 0`), :math:`h` (:data:`PSI_VARIABLE`) the truncated sphere's height :math:`s_a = \sqrt{1-\lambda^2}`
+for torsion and bending (as :math:`\lambda \to 1` it becomes a slab of that height, which vanishes as
+:math:`\sqrt{2(1-\lambda)}`, not as :math:`1-\lambda`), :math:`1-\lambda` for shear:
 
 - torsion (Reissner-Sagoci, bonded punch): :math:`T = \tfrac{16}{3} G a^3 \varphi`, :math:`C = 3\psi/(16 G_p a^3)`;
 - rocking (frictionless punch): :math:`M = \tfrac43 E^* a^3\theta = 8 G a^3\theta/(3(1-\nu))`,
@@ -69,8 +71,9 @@ import numpy as np
 from .confinement import confinement, shaped
 from .terms import Terms, edge
 
-__all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "START", "LOWER", "UPPER", "psi_n", "core_integral", "punch_compliance",
-           "kappa", "flexure_compliance", "rim", "evaluate", "evaluate_block", "coupling", "neck"]
+__all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "PSI_VARIABLE", "START", "LOWER", "UPPER",
+           "psi_n", "core_integral", "punch_compliance", "kappa", "flexure_compliance", "rim", "evaluate",
+           "evaluate_block", "coupling", "neck"]
 
 LOADS = ("torsion", "bending", "shear")
 
@@ -84,6 +87,12 @@ PARAMETER_NAMES = {
     "bending": ("psi_exponent", "psi_linear", "conf_shape", *_RIM),
     "shear": ("psi_exponent", "psi_linear", "kappa_factor", *_RIM),
 }
+#: the variable h of each load's psi = h**p0 (1 + p1 lam h): the truncated sphere's height s_a ("height") or
+#: 1 - lambda ("one_minus_lambda").  Chosen by the fit objective on the fit set (mean |ln(k/k_FE)|^4)^(1/4), on the
+#: default-grid lateral atlas: torsion 0.1016 -> 0.0826 and bending 0.0674 -> 0.0606 with s_a, shear 0.0812 ->
+#: 0.0878 (worse), so shear keeps 1 - lambda; with 1 - lambda the torsion's exponent sat at its lower bound 0.05.
+#: (The normal load's closed form keeps 1 - lambda: s_a raised its objective 0.0180 -> 0.0195.)
+PSI_VARIABLE = {"torsion": "height", "bending": "height", "shear": "one_minus_lambda"}
 #: starting values and bounds of the fit (exponents positive; kappa_factor near the Timoshenko 1)
 START = {"torsion": [1.0, 0.0, 0.5, 0.05, 0.5], "bending": [1.0, 0.0, 0.4, 0.5, 0.05, 0.5],
          "shear": [1.0, 0.0, 1.0, 0.5, 0.05, 0.5]}
@@ -425,7 +434,8 @@ def evaluate_block(load: str, p, t: Terms) -> np.ndarray:
     """:func:`evaluate` on a :class:`Terms` block (flat), the fitted constants ``p`` in :data:`PARAMETER_NAMES`
     order."""
     lam, nu = t.lam, t.nu
-    psi = t.one_lam ** p[0] * (1.0 + p[1] * lam * t.one_lam)
+    h = t.sa if PSI_VARIABLE[load] == "height" else t.one_lam
+    psi = h ** p[0] * (1.0 + p[1] * lam * h)
     spheres = 2.0 * _punch(load, lam, t.lam3, nu, t.Gp) * psi
     if load == "shear":  # the core's end moments Q L_c/2 rock the punches
         half = 0.5 * (t.gap + 2.0 * t.w)

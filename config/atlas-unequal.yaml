@@ -7,8 +7,9 @@
 # three gaps (its ends and middle), nu = nu_b = 0.1, 0.25, 0.4. Coarse because the factor is smooth (0.36-1.9
 # over this grid's FE; 0.9-1.3 on the trial geometry that chose the grid) and the full pair costs 2-3x the half
 # model; its interpolation error is measured, not assumed: 16 check points at Rj/Ri drawn in (1, 4), each with
-# its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points). The packaged run: 4,240 CPU-s of batches,
-# the factor within 1.0 / 1.9 / 1.6 / 1.3 % (normal, torsion, bending, shear) on those points (README).
+# its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points). The packaged run (rebuilt at 1dc7a8e):
+# 4,085 CPU-s of batches, the factor within 1.0 / 1.9 / 1.6 / 1.3 % (normal, torsion, bending, shear) on those
+# points (README).
 atlas:
   build: true
   rtol: 1.0e-3

@@ -63,19 +63,21 @@ def test_full_bond_of_particle_material_is_a_cylinder(order):
 
 def test_force_converges_faster_than_second_order_on_graded_mesh():
     # lambda = 0.6, Ep/Eb = 2: a bimaterial corner at r = Rb. On an ungraded mesh the force's
-    # order is ~1.2 (twice the singular exponent); with the corner grading the measured order
-    # over mesh scales 0.5, 0.25, 0.125 is 2.56 (3.0 one level finer). Assert clearly more than 2.
+    # order is ~1.2 (twice the singular exponent); the corner grading (MeshSizes: h ~ s rho^0.75,
+    # floor ~ s^4) is designed for the P2 force's full order 4 (2k), and the measured order over
+    # mesh scales 0.5, 0.25, 0.125 is 3.88 (3.86 and 3.94 one and two levels finer). Assert > 3.5.
     case = BondedPair(0.6, 2.0)
     forces = [solve_level(case, s).value for s in (0.5, 0.25, 0.125)]
     extrapolated, order, err = richardson(forces, 0.5, safety=1.0)
-    assert order > 2.3
-    # Regression pin: the force on mesh scale 0.0625 (219,878 dofs, computed once with this mesh
-    # family) is 86401.081 N; the extrapolated value must be within 1e-6 of it and closer to it
-    # than the finest level used here (mesh scale 0.125, 7.8e-7 away).
-    fine = 86401.081
-    assert abs(extrapolated / fine - 1) < 1e-6
+    assert order > 3.5
+    # Regression pin: the force on mesh scale 0.03125 (1,117,722 dofs, computed once with this mesh
+    # family; the levels 0.125-0.03125 extrapolate to 86401.06876, 1.3e-10 from it) is 86401.068775 N;
+    # the extrapolated value must be within 1e-8 of it and closer to it than the finest level used here
+    # (mesh scale 0.125, 3.1e-8 away).
+    fine = 86401.068775
+    assert abs(extrapolated / fine - 1) < 1e-8
     assert abs(extrapolated - fine) < abs(forces[-1] - fine)
-    assert err < 1e-5
+    assert err < 1e-6
 
 
 def test_small_neck_limit_matches_rigid_punch_constriction():

@@ -22,6 +22,7 @@ from bondcontact.fem.refinement import richardson
 from bondcontact.fem.result import ConvergenceError
 from bondcontact.case import BondedPair
 from bondcontact.fem.mesh2d import mesh_half_model
+from bondcontact.fem.sizing import MeshSizes
 
 REPO = Path(__file__).resolve().parents[1]
 RTOL = 1e-3
@@ -110,20 +111,37 @@ def test_physical_check(check):
 
 
 def test_cylinder_closed_form_on_a_mesh_with_straightened_cusp():
-    # At Rb/Rp = 1 and Lc/Rp = 0.5 gmsh closes the equator's sliver at mesh scale 0.25 with a triangle that its
-    # curved edge inverts (min scaled Jacobian -0.79 before the fix); geometry straightens it. With Ep = Eb the
-    # body is still the cylinder, whose linear field the elements reproduce: the force is exact to round-off.
-    case = BondedPair(1.0, 1.0, gap_ratio=0.5)
-    mesh = mesh_half_model(case, 0.25)
+    # At Rb/Rp = 1 and the paper's Lc/Rp = 0.07 gmsh closes the equator's sliver at mesh scale 1 with a triangle
+    # that its curved edge inverts (so did the earlier mesh family at Lc/Rp = 0.5, mesh scale 0.25: min scaled
+    # Jacobian -0.79 before the fix); geometry straightens it. With Ep = Eb the body is still the cylinder, whose
+    # linear field the elements reproduce: the force is exact to round-off.
+    case = BondedPair(1.0, 1.0)
+    mesh = mesh_half_model(case, 1.0)
     assert mesh.counts["straightened"] >= 1 and mesh.min_scaled_jacobian > 0
     exact = extremes_checks.cylinder_force_normalised(case.as_dict()) * case.Ep * case.Rp**2
-    assert solve_level(case, 0.25).value == pytest.approx(exact, rel=1e-10)
+    assert solve_level(case, 1.0).value == pytest.approx(exact, rel=1e-10)
 
 
-@pytest.mark.parametrize("scale", [2.0, 1.0, 0.5])
-def test_paper_gap_meshes_are_not_straightened(scale):
-    # The fix touches only meshes gmsh inverts: the paper's Lc/Rp = 0.07 at Rb/Rp = 1 is meshed as before.
-    assert mesh_half_model(BondedPair(1.0, 2.0), scale).counts["straightened"] == 0
+@pytest.mark.parametrize("scale", [2.0, 1.0, 0.5, 0.25])
+def test_only_the_triangles_gmsh_inverts_are_straightened(scale, monkeypatch):
+    # The fix touches only what gmsh inverts: on the paper's Lc/Rp = 0.07 at Rb/Rp = 1 the count of straightened
+    # triangles is the count of gmsh's triangles with a non-positive scaled Jacobian before the fix (0 on most
+    # levels, 1 at mesh scale 1), and a mesh without one is gmsh's as it is.
+    import numpy as np
+
+    from bondcontact.fem import mesh2d
+
+    inverted = []
+    real = mesh2d.straighten_inverted
+
+    def counting(gmsh, surfaces, passes=3):
+        for tag in surfaces:
+            etags, _ = gmsh.model.mesh.getElementsByType(9, tag)
+            inverted.append(int(np.sum(np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ")) <= 0.0)))
+        return real(gmsh, surfaces, passes)
+
+    monkeypatch.setattr(mesh2d, "straighten_inverted", counting)
+    assert mesh_half_model(BondedPair(1.0, 2.0), scale).counts["straightened"] == sum(inverted)
 
 
 #: Rb/Rp = 0.6, Ep/Eb = 1e-3: the force on mesh scales 2 ... 0.0625 (219,878 dofs) is 139078.9, 135668.0, 135349.0,
@@ -136,9 +154,15 @@ STIFF_BOND_REFERENCE_N = 135136.5
 STIFF_BOND_REFERENCE_REL = 1.4e-5
 
 
+#: The mesh family before the corner grading was derived from the singularity (sizing.MeshSizes: h ~ s rho^0.5,
+#: floor ~ s^2). Its ladders at this corner are pre-asymptotic, which is what the acceptance rule's second
+#: condition guards against; the default family's are not (next test).
+PRE_ASYMPTOTIC_SIZES = MeshSizes(corner_exponent=0.5, floor_power=2.0)
+
+
 def test_pre_asymptotic_levels_do_not_pass_for_converged():
     case = BondedPair(0.6, 1e-3)
-    result = solve(case, rtol=RTOL)
+    result = solve(case, rtol=RTOL, sizes=PRE_ASYMPTOTIC_SIZES)
     forces = [lv["value"] for lv in result.levels]
     # the first three levels claim convergence (their observed order, 3.4 on OpenCASCADE's meshes and 3.0 on the
     # built-in kernel's, is not yet the asymptotic one) ...
@@ -150,6 +174,17 @@ def test_pre_asymptotic_levels_do_not_pass_for_converged():
     # the accepted force is within its estimate of the reference, up to the reference's own uncertainty (on the
     # built-in kernel's ladder the estimate, 1.490e-4, lies inside the true error's range, 1.45e-4 to 1.63e-4: it is
     # not conservative by the safety factor's margin there)
+    true_error = abs(result.normal_force_N / STIFF_BOND_REFERENCE_N - 1)
+    assert result.converged and result.estimated_rel_error <= RTOL
+    assert true_error <= result.estimated_rel_error + STIFF_BOND_REFERENCE_REL
+
+
+def test_the_graded_family_is_asymptotic_at_the_stiff_bond_corner():
+    # The default family, graded for the corner's singularity, reaches the reference within its estimate
+    # (up to the reference's own uncertainty) and its third level is already within rtol of it.
+    result = solve(BondedPair(0.6, 1e-3), rtol=RTOL)
+    forces = [lv["value"] for lv in result.levels]
+    assert abs(forces[2] / STIFF_BOND_REFERENCE_N - 1) < RTOL
     true_error = abs(result.normal_force_N / STIFF_BOND_REFERENCE_N - 1)
     assert result.converged and result.estimated_rel_error <= RTOL
     assert true_error <= result.estimated_rel_error + STIFF_BOND_REFERENCE_REL

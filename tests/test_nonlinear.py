@@ -317,7 +317,10 @@ def test_dataset_table_and_figure(tmp_path):
     ds = parts[0]
     assert missing_cf_attrs(ds) == []
     np.testing.assert_allclose(ds.relative_difference, ds.relative_difference_levels.sel(mesh_scale=1.0))
-    assert np.all(ds.estimated_rel_error_linear < 5e-3) and np.all(np.isfinite(ds.estimated_rel_error_nonlinear))
+    # the three coarse levels (mesh scales 2 to 1) are pre-asymptotic: the linear force's estimate is 5.7e-3 where
+    # the finest's true error is 1.3e-3 (against a solve to rtol 1e-5); on the mesh family before the corner
+    # grading was derived from the singularity the estimate was below 5e-3 and the true error 3.0e-3
+    assert np.all(ds.estimated_rel_error_linear < 1e-2) and np.all(np.isfinite(ds.estimated_rel_error_nonlinear))
     # the layer's mean strain at h = 0.04 Rp: the layer takes ~2.2 % of the overlap 0.04 Rp over its 0.07 Rp
     # (a bond 5 x stiffer than the spheres), i.e. ~1.3 % strain; and the strains are far above cement's 0.2 %
     assert np.all((ds.layer_strain_linear > 0.01) & (ds.layer_strain_linear < 0.02))

@@ -102,7 +102,7 @@ def test_size_formula_is_the_documented_law():
         ell = geo.corner_length
         rho = math.hypot(x - geo.cx, y - geo.cy)
         corner = max(law.corner_gain * ell * (rho / ell) ** law.corner_exponent if rho < ell
-                     else law.corner_gain * rho, law.corner_floor * ell * s) * s
+                     else law.corner_gain * rho, law.corner_floor * ell * s ** (law.floor_power - 1)) * s
         t = geo.zc - math.sqrt(1 - min(x, geo.lam) ** 2)
         inside = x <= geo.lam and y <= geo.zc - math.sqrt(1 - x * x)
         d = 0.0 if inside else (1 - math.hypot(x, y - geo.zc) if x <= geo.lam * math.hypot(x, y - geo.zc) else rho)

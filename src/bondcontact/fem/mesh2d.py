@@ -36,7 +36,7 @@ Physical groups: surfaces ``sphere`` and ``bond``; curves ``loaded``,
 every boundary by these names and never tests coordinates.
 
 All sizes are in units of :math:`R_p` and scale with ``mesh_scale``; the floor
-at the corner scales with ``mesh_scale**2`` so that refinement also strengthens
+at the corner scales with ``mesh_scale**4`` so that refinement also strengthens
 the grading (needed for the full convergence rate at a singular corner).  The
 law is :class:`bondcontact.fem.sizing.MeshSizes` (any law of that module can be
 given), evaluated by gmsh itself as a background field.

@@ -11,8 +11,9 @@ can be given to either mesher.
 Three laws:
 
 * :class:`MeshSizes`, the axisymmetric default: power-law grading toward the
-  bimaterial corner with a floor that shrinks as ``mesh_scale**2`` (the full
-  convergence rate at the singular corner), elements across the bond's local
+  bimaterial corner, ``h ~ s * rho**0.75``, with a floor that shrinks as
+  ``mesh_scale**4`` (both chosen for the force's full convergence rate at the
+  singular corner: see the class), elements across the bond's local
   thickness, and grading toward the loaded edge when it is clamped;
 * :class:`SolidMeshSizes`, the 3D default: linear growth from a corner size
   ``h_c``, cheaper per dof in 3D (at Rb/Rp = 0.6, Ep/Eb = 2, P2, the
@@ -96,19 +97,37 @@ class MeshSizes:
     ``corner_gain * ell * (rho/ell)**corner_exponent`` at distance ``rho``
     from the bimaterial corner, ``ell`` being the corner's length scale (bond
     radius or bond thickness there), growing linearly beyond ``ell``, never
-    below ``corner_floor * ell * mesh_scale**2`` (``* mesh_scale`` at the
+    below ``corner_floor * ell * mesh_scale**floor_power`` (``* mesh_scale`` at the
     zero-angle cusp of lambda = 1, whose sliver holds no smaller elements);
     ``across_layer``: elements across the bond's local half-thickness;
     ``across_radius``: elements across the bond radius (matters for small bonds);
     ``layer_growth``: growth of the size with the distance from the bond.
-    With ``grade_loaded_edge`` the same power law (floor ``corner_floor *
-    mesh_scale**2``) grades toward the loaded section's outer edge.
+    With ``grade_loaded_edge`` the same power law and floor grade toward the
+    loaded section's outer edge.
+
+    **The grading, from the singularity** (not fitted to any case). Near the
+    corner the displacement goes as ``rho**alpha``; the strongest singularity
+    of this corner is the edge of a bond much stiffer than the sphere, the
+    bonded rigid punch's ``alpha = 1/2`` (a soft bond's 90-degree wedge,
+    clamped on one face and free on the other, has ``alpha ~ 0.7``).  With
+    elements of degree ``k = 2`` of size ``h = s * rho**g``, the interpolation
+    error in energy summed over the elements is finite at the corner, and so
+    the energy error ``O(s**k)`` and the force's (an energy) ``O(s**(2k)) =
+    O(s**4)``, when ``g > 1 - alpha/k = 3/4``: ``corner_exponent = 0.75`` is
+    that bound (it costs a logarithm at most).  Inside the floor, of radius
+    ``rho_f ~ s**((q - 1)/g)``, the force's error is ``O(rho_f**(2 alpha))``,
+    which is ``O(s**4)`` when ``q >= 1 + 2g/alpha = 4``: ``floor_power = 4``.
+    The previous law (``g = 0.5``, ``q = 2``) gives the force ``O(s**(4 alpha))``
+    at best, about ``s**1.2`` observed where the corner is strongest (Rb/Rp 0.05,
+    Ep/Eb 0.2), and needed 5 or 6 levels there; this one observes orders of
+    about 3-4 (benchmarks/bench_grading.py measures both).
     """
 
     far: float = 0.25
     corner_gain: float = 0.35
-    corner_exponent: float = 0.5
+    corner_exponent: float = 0.75
     corner_floor: float = 0.01
+    floor_power: float = 4.0
     across_layer: float = 2.0
     across_radius: float = 5.0
     layer_growth: float = 0.35
@@ -118,7 +137,7 @@ class MeshSizes:
         n = _num
         lam, zc = geo.lam, geo.zc
         ell, expo = geo.corner_length, self.corner_exponent
-        floor = self.corner_floor * ell * (s if geo.cusp else s * s)
+        floor = self.corner_floor * ell * (s if geo.cusp else s**self.floor_power)
         gain = s * self.corner_gain * ell ** (1.0 - expo)
         lin_gain = s * self.corner_gain
         rho = _hypot(f"({r} - {n(geo.cx)})", f"({z} - {n(geo.cy)})")
@@ -126,7 +145,7 @@ class MeshSizes:
         h = f"Min({n(self.far * s)}, Max(Max({n(gain)}*{rho}^{n(expo)}, {n(lin_gain)}*{rho}), {n(floor)}))"
         if geo.grade_loaded_edge:
             rho_e = _hypot(f"({r} - 1.0)", f"({z} - {n(zc)})")
-            h = f"Min({h}, Max({n(lin_gain)}*{rho_e}^{n(expo)}, {n(self.corner_floor * s * s)}))"
+            h = f"Min({h}, Max({n(lin_gain)}*{rho_e}^{n(expo)}, {n(self.corner_floor * s**self.floor_power)}))"
         # the bond layer: the size follows the local half-thickness t(min(r, lam)), growing away from the bond
         rb = f"Min({r}, {n(lam)})"
         local = f"Min(({n(zc)} - Sqrt(Max(1.0 - {rb}*{rb}, 0.0)))*{n(1.0 / self.across_layer)}, " \

@@ -118,9 +118,11 @@ class MeshSizes:
     ``rho_f ~ s**((q - 1)/g)``, the force's error is ``O(rho_f**(2 alpha))``,
     which is ``O(s**4)`` when ``q >= 1 + 2g/alpha = 4``: ``floor_power = 4``.
     The previous law (``g = 0.5``, ``q = 2``) gives the force ``O(s**(4 alpha))``
-    at best, about ``s**1.2`` observed where the corner is strongest (Rb/Rp 0.05,
-    Ep/Eb 0.2), and needed 5 or 6 levels there; this one observes orders of
-    about 3-4 (benchmarks/bench_grading.py measures both).
+    at best (order 1.1 observed on one triple of the hardest paper case, Rb/Rp
+    0.05, Ep/Eb 0.2); this one observes 3.9 at Rb/Rp 0.6, Ep/Eb 2
+    (tests/test_axisymmetric.py).  ``MeshSizes(corner_exponent=0.5,
+    floor_power=2.0)`` is the previous law; benchmarks/bench_grading.py
+    measures both on the atlas's sweeps.
     """
 
     far: float = 0.25

@@ -73,13 +73,18 @@ def test_evaluate_many_is_each_atlas_and_factor_call():
 
 def test_evaluate_many_refuses_each_load_as_its_call_does():
     lam, mr, gap, nu, nub, r = draw(40, seed=2)
-    atlases = {load: load_atlas(None, load) for load in LOADS[1:]}
-    # a point in a cell some lateral load refuses (a corner without a converged FE value) and others answer
+    # the packaged lateral atlas has no hole (every ladder converged), so one is made: bending's node at
+    # Rb/Rp 0.27, Ep/Eb 1, Lc/Rp 0.0173 without a converged FE value, as a ladder stopped at the budget leaves it
+    ds = xr.load_dataset(PACKAGED_LATERAL_ATLAS)
+    hole = dict(bond_radius_ratio=8, modulus_ratio=4, gap_ratio=3)
+    ds["kb"][hole] = np.nan
+    ds["kb_converged"][hole] = 0.0
+    atlases = {load: Atlas(ds, load) for load in LOADS[1:]}
+    # points in the cells around it, which bending refuses and the other loads answer
     rng = np.random.default_rng(3)
-    b = atlases["torsion"].bounds
-    cand = [np.exp(rng.uniform(np.log(b[k][0]), np.log(b[k][1]), 4000))
-            for k in ("bond_radius_ratio", "modulus_ratio", "gap_ratio")]
-    cand.append(rng.uniform(*b["poisson"], 4000))
+    node = [float(ds[k][hole[k]]) for k in ("bond_radius_ratio", "modulus_ratio", "gap_ratio")]
+    cand = [x * np.exp(rng.uniform(-0.1, 0.1, 200)) for x in node]
+    cand.append(rng.uniform(0.15, 0.35, 200))
     covered = np.array([ev.covers(*cand) for ev in atlases.values()])
     mixed = np.flatnonzero(covered.any(axis=0) & ~covered.all(axis=0))
     assert mixed.size, "the packaged lateral atlas has holes in some loads only"

@@ -76,7 +76,7 @@ def test_evaluate_many_refuses_each_load_as_its_call_does():
     # the packaged lateral atlas has no hole (every ladder converged), so one is made: bending's node at
     # Rb/Rp 0.27, Ep/Eb 1, Lc/Rp 0.0173 without a converged FE value, as a ladder stopped at the budget leaves it
     ds = xr.load_dataset(PACKAGED_LATERAL_ATLAS)
-    hole = dict(bond_radius_ratio=8, modulus_ratio=4, gap_ratio=3)
+    hole = {"bond_radius_ratio": 8, "modulus_ratio": 4, "gap_ratio": 3}
     ds["kb"][hole] = np.nan
     ds["kb_converged"][hole] = 0.0
     atlases = {load: Atlas(ds, load) for load in LOADS[1:]}

@@ -87,7 +87,7 @@ def test_evaluate_many_refuses_each_load_as_its_call_does():
     cand.append(rng.uniform(0.15, 0.35, 200))
     covered = np.array([ev.covers(*cand) for ev in atlases.values()])
     mixed = np.flatnonzero(covered.any(axis=0) & ~covered.all(axis=0))
-    assert mixed.size, "the packaged lateral atlas has holes in some loads only"
+    assert mixed.size, "the made hole leaves no cell that some loads refuse and others answer"
     i = mixed[0]
     arrays = tuple(np.append(a, c[i]) for a, c in zip((lam, mr, gap, nu), cand)) + (np.append(nub, cand[3][i]),)
     got = evaluate_many(atlases, arrays)

@@ -17,7 +17,7 @@ import pytest
 import yaml
 
 from bondcontact.studies import extremes, extremes_checks
-from bondcontact.fem.axisymmetric import MAX_DOFS, solve, solve_level
+from bondcontact.fem.axisymmetric import solve, solve_level
 from bondcontact.fem.refinement import richardson
 from bondcontact.fem.result import ConvergenceError
 from bondcontact.case import BondedPair
@@ -45,7 +45,6 @@ REFUSALS = {
     "Ep/Eb=1e5": "ParameterError: modulus_ratio = 100000 is outside its allowed range [0.0001, 10000]",
     "Rb/Rp=nan": "ParameterError: bond_radius_ratio must be finite and in (0, 1], got nan",
     "Rb/Rp=1 Ep/Eb=1e-3 max_dofs=20000": "refinement stopped by max_dofs=20000",
-    "Rb/Rp=1 Lc/Rp=0.001 Ep/Eb=1e-3": f"refinement stopped by max_dofs={MAX_DOFS}",
 }
 _ROWS: dict[str, dict] = {}
 

@@ -30,6 +30,21 @@ vanishes at the cusp: :func:`straighten_degenerate`).  C is a bimaterial corner
 the sphere next to it sizes follow the local bond thickness, so thin gaps mesh
 with several elements across.
 
+**A thin bond's structured layer.** Where the bond is thin
+(:meth:`~bondcontact.fem.sizing.MeshSizes.layer_split`: from the axis to a
+radius ``r1``, short of its edge by a few local thicknesses) it is meshed as
+columns between the mid-plane and the interface, ``ceil(across_layer/s)``
+rows of right triangles across the half-thickness, each column as wide as
+the size law puts nodes along the interface there (``sqrt(2 t)/2`` at
+``s = 1``: the length over which the thickness changes by its own size,
+:func:`layer_columns`).  Elements the size of the local half-thickness all
+along a thin bond made the element count grow as ``1/s**2`` times the
+bond's aspect ratio; the columns keep the thickness resolved, as before, and
+are as long along r as the solution's variation there allows.  The part
+beyond ``r1`` (toward the corner) is meshed as before.  The forces agree
+with the isotropic layer's within their estimates (tests/test_layer_mesh.py);
+``MeshSizes(layer_columns=False)`` is that layer.
+
 Physical groups: surfaces ``sphere`` and ``bond``; curves ``loaded``,
 ``midplane``, ``axis``, ``free`` (sphere surface outside the bond),
 ``bond_free`` (the bond's lateral surface) and ``interface``.  The solver finds
@@ -44,6 +59,7 @@ given), evaluated by gmsh itself as a background field.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -51,13 +67,14 @@ import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
 from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians
-from .sizing import PAPER_SIZES, MeshSizes, set_background
+from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
            "straighten_degenerate",
            "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
-           "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry"]
+           "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry", "layer_columns", "layer_rows",
+           "column_edges"]
 
 #: Smallest gap and bond radius the meshes are verified on (tests/test_extremes.py).
 MIN_GAP_RATIO = 1e-4
@@ -109,7 +126,7 @@ class AxisymmetricMesh:
 
 
 def size_law(sizes: MeshSizes, lam: float, gap: float, mesh_scale: float, grade_loaded_edge: bool = False,
-             r: str = "x", z: str = "y") -> str:
+             r: str = "x", z: str = "y", layer_split: float = 0.0) -> str:
     """The half model's target element size for one sphere as a gmsh formula, all in units of its radius.
 
     The sphere has radius 1 and its centre at ``(0, 1 + gap/2)``, the bond
@@ -117,7 +134,49 @@ def size_law(sizes: MeshSizes, lam: float, gap: float, mesh_scale: float, grade_
     formulas of those coordinates, so the full-pair mesher
     (:mod:`bondcontact.fem.mesh2d_pair`) applies it to each sphere in its frame.
     """
-    return sizes.expression(_Geometry(lam, gap, grade_loaded_edge), mesh_scale, r=r, z=z)
+    geo = _Geometry(lam, gap, grade_loaded_edge)
+    if layer_split > 0.0:
+        return sizes.expression(geo, mesh_scale, r=r, z=z, layer_split=layer_split)
+    return sizes.expression(geo, mesh_scale, r=r, z=z)
+
+
+def layer_columns(sizes: MeshSizes, geo: _Geometry, mesh_scale: float) -> tuple[np.ndarray, int] | None:
+    """``(r_k, rows)``: the structured layer's column edges from the axis to its end, and its rows; None if none.
+
+    The end is :meth:`MeshSizes.layer_split`; the columns are spaced as the
+    size law puts nodes along the interface there (its value integrated as
+    gmsh integrates it along a curve: ``round(integral dr/h)`` elements,
+    equidistributed), so the sphere's elements meet them at their own size;
+    ``rows = ceil(across_layer / mesh_scale)`` across the half-thickness.
+    """
+    r1 = sizes.layer_split(geo) if isinstance(sizes, MeshSizes) else 0.0
+    if r1 <= 0.0:
+        return None
+    law = sizes.expression(geo, mesh_scale, r="x", z="y", layer_split=r1)
+    return column_edges(r1, [(law, lambda r: sizes.thickness(geo, r))]), layer_rows(sizes, mesh_scale)
+
+
+def layer_rows(sizes: MeshSizes, mesh_scale: float) -> int:
+    """Rows of the structured layer across one sphere's half of the bond: ``ceil(across_layer / mesh_scale)``."""
+    return max(1, math.ceil(sizes.across_layer / mesh_scale - 1e-9))
+
+
+def column_edges(r1: float, sides) -> np.ndarray:
+    """The columns' edges on ``[0, r1]``: where gmsh would put a curve's nodes under the least of ``sides``' sizes.
+
+    ``sides`` holds ``(formula, z_of_r)``: a size law (gmsh formula in x, y)
+    and the height of the interface it is evaluated on.  The size is
+    integrated as gmsh integrates it along a curve (``round(integral dr/h)``
+    elements, equidistributed).
+    """
+    r = np.linspace(0.0, r1, 2001)
+    h = np.min([evaluate(law, r, z_of(r)) for law, z_of in sides], axis=0)
+    inv = 1.0 / h
+    count = np.concatenate([[0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1]) * np.diff(r))])
+    n = max(1, round(count[-1]))
+    r_k = np.interp(np.linspace(0.0, count[-1], n + 1), count, r)
+    r_k[0], r_k[-1] = 0.0, r1
+    return r_k
 
 
 def check_geometry(case: BondedPair) -> None:
@@ -219,7 +278,21 @@ def mesh_half_model(
             O = cad.addPoint(0.0, zc, 0.0)
             if full:
                 C = E
-            midplane = cad.addLine(A, B)
+            # the structured part of a thin bond, 0 <= r <= r1: columns at r_k between the mid-plane and the interface
+            columns = layer_columns(sizes, geo, mesh_scale)
+            inner, cols_mid, cols_int, split = [], [], [], None
+            if columns is not None:
+                r_k, rows = columns
+                r1 = float(r_k[-1])
+                mid_pts = [A] + [cad.addPoint(float(x), 0.0, 0.0) for x in r_k[1:]]
+                int_pts = [D] + [cad.addPoint(float(x), float(zc - math.sqrt(1.0 - x * x)), 0.0) for x in r_k[1:]]
+                cols_mid = [cad.addLine(a, b) for a, b in itertools.pairwise(mid_pts)]
+                cols_int = [cad.addCircleArc(a, O, b) for a, b in itertools.pairwise(int_pts)]
+                B1, C1 = mid_pts[-1], int_pts[-1]
+                split = cad.addLine(B1, C1)
+                midplane = cad.addLine(B1, B)
+            else:
+                midplane = cad.addLine(A, B)
             if fillet:  # the meniscus: B -> foot on r = Rb -> arc -> foot on the sphere, which replaces C
                 Q, F_, C = (cad.addPoint(*xy, 0.0) for xy in fillet)
                 bond_free = [cad.addLine(B, F_), cad.addCircleArc(F_, Q, C)]
@@ -227,23 +300,34 @@ def mesh_half_model(
                     cad.remove([(0, Q)])
             else:
                 bond_free = [cad.addLine(B, C)]
-            interface = cad.addCircleArc(D, O, C)
+            interface = cad.addCircleArc(C1 if split else D, O, C)
             axis_bond = cad.addLine(D, A)
             loaded = cad.addLine(E, O)
             axis_sphere = cad.addLine(O, D)
             free = None if full else cad.addCircleArc(C, O, E)
-            # both loops counter-clockwise in (r, z), each curve signed by its direction along the loop
-            bond_loop = cad.addCurveLoop([midplane, *bond_free, -interface, axis_bond])
-            sphere_curves = [interface] + ([free] if free else []) + [loaded, axis_sphere]
+            # every loop counter-clockwise in (r, z), each curve signed by its direction along the loop
+            if split:
+                inner_loop = cad.addCurveLoop([*cols_mid, split, *[-c for c in reversed(cols_int)], axis_bond])
+                inner = [cad.addPlaneSurface([inner_loop])]
+                bond_loop = cad.addCurveLoop([midplane, *bond_free, -interface, -split])
+            else:
+                bond_loop = cad.addCurveLoop([midplane, *bond_free, -interface, axis_bond])
+            sphere_curves = [*cols_int, interface] + ([free] if free else []) + [loaded, axis_sphere]
             sphere_loop = cad.addCurveLoop(sphere_curves)
             bond = cad.addPlaneSurface([bond_loop])
             sphere = cad.addPlaneSurface([sphere_loop])
             cad.synchronize()
+            if split:  # one element per column along r, ``rows`` across the half-thickness
+                for c in cols_mid + cols_int:
+                    gmsh.model.mesh.setTransfiniteCurve(c, 2)
+                for c in (split, axis_bond):
+                    gmsh.model.mesh.setTransfiniteCurve(c, rows + 1)
+                gmsh.model.mesh.setTransfiniteSurface(inner[0], "Alternate", [A, B1, C1, D])
 
             groups = {
-                (2, "sphere"): [sphere], (2, "bond"): [bond],
-                (1, "loaded"): [loaded], (1, "midplane"): [midplane],
-                (1, "axis"): [axis_bond, axis_sphere], (1, "interface"): [interface],
+                (2, "sphere"): [sphere], (2, "bond"): [*inner, bond],
+                (1, "loaded"): [loaded], (1, "midplane"): [*cols_mid, midplane],
+                (1, "axis"): [axis_bond, axis_sphere], (1, "interface"): [*cols_int, interface],
                 (1, "bond_free"): bond_free,
             }
             if free:
@@ -251,14 +335,15 @@ def mesh_half_model(
             for (dim, name), tags in groups.items():
                 gmsh.model.addPhysicalGroup(dim, tags, name=name)
 
-            set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y"))
+            split_at = {} if columns is None else {"layer_split": r1}  # only MeshSizes has a structured layer
+            set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y", **split_at))
             gmsh.option.setNumber("Mesh.LcIntegrationPrecision", LC_INTEGRATION_PRECISION)
             gmsh.option.setNumber("Mesh.Algorithm", 6)  # Frontal-Delaunay
             gmsh.option.setNumber("Mesh.ElementOrder", element_order)
             gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)  # mid-nodes on the arcs
             gmsh.option.setNumber("Mesh.HighOrderOptimize", 0)
             gmsh.model.mesh.generate(2)
-            straightened = straighten_inverted(gmsh, [sphere, bond]) if element_order == 2 else 0
+            straightened = straighten_inverted(gmsh, [sphere, bond, *inner]) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
         if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
             mesh, cusp = straighten_degenerate(mesh)

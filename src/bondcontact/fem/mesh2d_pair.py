@@ -39,19 +39,20 @@ must agree to round-off (tests/test_pair.py).
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 
 import numpy as np
 
 from ..case import BondedPair, ParameterError, check
-from .sizing import set_background
-from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, size_law,
-                     cad_kernel, check_kernel, straighten_degenerate, straighten_inverted,
-                     to_skfem)
+from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, cad_kernel, check_kernel,
+                     column_edges, layer_rows, size_law, straighten_degenerate, straighten_inverted, to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets
+from .sizing import Geometry as _Geometry
+from .sizing import set_background
 
-__all__ = ["SURFACES", "check_pair_geometry", "pair_size", "mesh_pair_model", "mirror_half_mesh"]
+__all__ = ["SURFACES", "check_pair_geometry", "pair_split", "pair_size", "mesh_pair_model", "mirror_half_mesh"]
 
 #: Subdomains of the full-pair mesh, each with its own material.
 SURFACES = ("sphere_i", "sphere_j", "bond")
@@ -82,16 +83,33 @@ def check_pair_geometry(case: BondedPair) -> None:
         )
 
 
-def pair_size(case: BondedPair, sizes: MeshSizes, s: float, grade_loaded_edge: bool = False) -> str:
+def pair_split(case: BondedPair, sizes: MeshSizes) -> float:
+    """Where the full pair's structured layer ends (units of Ri): the lesser of the two spheres' (0: none).
+
+    Each sphere's :meth:`~bondcontact.fem.sizing.MeshSizes.layer_split` in its
+    own frame; the layer is structured only where both call it thin.
+    """
+    if not isinstance(sizes, MeshSizes):
+        return 0.0
+    rho, gap, b = case.partner_radius_ratio, case.gap_ratio, case.Rb / case.Ri
+    r_i = sizes.layer_split(_Geometry(b, gap))
+    r_j = rho * sizes.layer_split(_Geometry(b / rho, gap / rho))
+    return max(0.0, min(r_i, r_j))
+
+
+def pair_size(case: BondedPair, sizes: MeshSizes, s: float, grade_loaded_edge: bool = False,
+              layer_split: float = 0.0) -> str:
     """The target element size (units of Ri) as a gmsh formula: each sphere's half-model law in its own frame.
 
     ``y >= 0`` (sphere j's side of the gap's middle): ``Rj * law_j(x/Rj, y/Rj)``;
-    ``y < 0``: ``law_i(x, -y)``.
+    ``y < 0``: ``law_i(x, -y)``.  ``layer_split`` (units of Ri) as in
+    :func:`~bondcontact.fem.mesh2d.size_law`.
     """
     rho, gap, b = case.partner_radius_ratio, case.gap_ratio, case.Rb / case.Ri
     inv = repr(1.0 / rho)
-    law_j = size_law(sizes, b / rho, gap / rho, s, grade_loaded_edge, r=f"(x*{inv})", z=f"(y*{inv})")
-    law_i = size_law(sizes, b, gap, s, grade_loaded_edge, r="x", z="(-y)")
+    law_j = size_law(sizes, b / rho, gap / rho, s, grade_loaded_edge, r=f"(x*{inv})", z=f"(y*{inv})",
+                     layer_split=layer_split / rho)
+    law_i = size_law(sizes, b, gap, s, grade_loaded_edge, r="x", z="(-y)", layer_split=layer_split)
     return f"Step(y)*{rho!r}*{law_j} + (1 - Step(y))*{law_i}"
 
 
@@ -130,21 +148,53 @@ def mesh_pair_model(
             loaded_i, loaded_j = cad.addLine(Oi, Ei), cad.addLine(Ej, Oj)
             free_i = None if cusp_i else cad.addCircleArc(Ei, Oi, Ci)
             free_j = None if cusp_j else cad.addCircleArc(Cj, Oj, Ej)
-            interface_i, interface_j = cad.addCircleArc(Ci, Oi, Di), cad.addCircleArc(Dj, Oj, Cj)
+            # the structured part of a thin bond, 0 <= r <= r1 (mesh2d.mesh_half_model): columns from
+            # interface i to interface j, ``rows`` for each sphere's half of the bond
+            r1 = pair_split(case, sizes)
+            cols_i, cols_j, inner, split = [], [], [], None
+            if r1 > 0.0:
+                def t_i(r):
+                    return 0.5 * g + 1.0 - np.sqrt(1.0 - r * r)
+
+                def t_j(r):
+                    return 0.5 * g + rho - np.sqrt(rho * rho - r * r)
+                law = pair_size(case, sizes, mesh_scale, grade_loaded_edge, layer_split=r1)
+                r_k = column_edges(r1, [(law, lambda r: -t_i(r)), (law, t_j)])
+                rows = 2 * layer_rows(sizes, mesh_scale)
+                pts_i = [Di] + [cad.addPoint(float(x), float(-t_i(x)), 0.0) for x in r_k[1:]]
+                pts_j = [Dj] + [cad.addPoint(float(x), float(t_j(x)), 0.0) for x in r_k[1:]]
+                cols_i = [cad.addCircleArc(a, Oi, c) for a, c in itertools.pairwise(pts_i)]
+                cols_j = [cad.addCircleArc(a, Oj, c) for a, c in itertools.pairwise(pts_j)]
+                Pi, Pj = pts_i[-1], pts_j[-1]
+                split = cad.addLine(Pi, Pj)
+            interface_i = cad.addCircleArc(Ci, Oi, Pi if split else Di)
+            interface_j = cad.addCircleArc(Pj if split else Dj, Oj, Cj)
             bond_free = cad.addLine(Ci, Cj)
             axis_i, axis_bond, axis_j = cad.addLine(Di, Oi), cad.addLine(Dj, Di), cad.addLine(Oj, Dj)
             sphere_i = cad.addPlaneSurface([cad.addCurveLoop(
-                [loaded_i] + ([free_i] if free_i else []) + [interface_i, axis_i])])
+                [loaded_i] + ([free_i] if free_i else []) + [interface_i, *[-c for c in reversed(cols_i)], axis_i])])
             sphere_j = cad.addPlaneSurface([cad.addCurveLoop(
-                [axis_j, interface_j] + ([free_j] if free_j else []) + [loaded_j])])
-            bond = cad.addPlaneSurface([cad.addCurveLoop([-interface_i, bond_free, -interface_j, axis_bond])])
+                [axis_j, *cols_j, interface_j] + ([free_j] if free_j else []) + [loaded_j])])
+            if split:
+                inner = [cad.addPlaneSurface([cad.addCurveLoop(
+                    [*cols_i, split, *[-c for c in reversed(cols_j)], axis_bond])])]
+                bond = cad.addPlaneSurface([cad.addCurveLoop([-interface_i, bond_free, -interface_j, -split])])
+            else:
+                bond = cad.addPlaneSurface([cad.addCurveLoop([-interface_i, bond_free, -interface_j, axis_bond])])
             cad.synchronize()
+            if split:  # one element per column along r, ``rows`` across the bond
+                for c in cols_i + cols_j:
+                    gmsh.model.mesh.setTransfiniteCurve(c, 2)
+                for c in (split, axis_bond):
+                    gmsh.model.mesh.setTransfiniteCurve(c, rows + 1)
+                gmsh.model.mesh.setTransfiniteSurface(inner[0], "Alternate", [Di, Pi, Pj, Dj])
 
             groups = {
-                (2, "sphere_i"): [sphere_i], (2, "sphere_j"): [sphere_j], (2, "bond"): [bond],
+                (2, "sphere_i"): [sphere_i], (2, "sphere_j"): [sphere_j], (2, "bond"): [*inner, bond],
                 (1, "loaded_i"): [loaded_i], (1, "loaded_j"): [loaded_j],
                 (1, "axis"): [axis_i, axis_bond, axis_j],
-                (1, "interface_i"): [interface_i], (1, "interface_j"): [interface_j], (1, "bond_free"): [bond_free],
+                (1, "interface_i"): [*cols_i, interface_i], (1, "interface_j"): [*cols_j, interface_j],
+                (1, "bond_free"): [bond_free],
             }
             if free_i:
                 groups[(1, "free_i")] = [free_i]
@@ -154,14 +204,14 @@ def mesh_pair_model(
                 gmsh.model.addPhysicalGroup(dim, tags, name=name)
 
             # the half model's meshing options (mesh2d.mesh_half_model), with the per-sphere size law
-            set_background(gmsh, pair_size(case, sizes, mesh_scale, grade_loaded_edge))
+            set_background(gmsh, pair_size(case, sizes, mesh_scale, grade_loaded_edge, layer_split=r1))
             for name, value in (("Mesh.MeshSizeExtendFromBoundary", 0), ("Mesh.MeshSizeFromPoints", 0),
                                 ("Mesh.MeshSizeFromCurvature", 0), ("Mesh.Algorithm", 6),
                                 ("Mesh.ElementOrder", element_order), ("Mesh.SecondOrderLinear", 0),
                                 ("Mesh.HighOrderOptimize", 0)):
                 gmsh.option.setNumber(name, value)
             gmsh.model.mesh.generate(2)
-            surfaces = [sphere_i, sphere_j, bond]
+            surfaces = [sphere_i, sphere_j, bond, *inner]
             straightened = straighten_inverted(gmsh, surfaces) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
         cusp = 0

@@ -14,7 +14,9 @@ Three laws:
   bimaterial corner, ``h ~ s * rho**0.75``, with a floor that shrinks as
   ``mesh_scale**4`` (both chosen for the force's full convergence rate at the
   singular corner: see the class), elements across the bond's local
-  thickness, and grading toward the loaded edge when it is clamped;
+  thickness (and, where the bond is thin, the structured layer's columns
+  along it: :meth:`MeshSizes.layer_split`), and grading toward the loaded
+  edge when it is clamped;
 * :class:`SolidMeshSizes`, the 3D default: linear growth from a corner size
   ``h_c``, cheaper per dof in 3D (at Rb/Rp = 0.6, Ep/Eb = 2, P2, the
   axisymmetric law in 3D reached 2.1e-3 at 9.9k dofs where this one reaches
@@ -33,7 +35,9 @@ import math
 from dataclasses import dataclass
 from typing import Protocol
 
-__all__ = ["SizeLaw", "Geometry", "MeshSizes", "SolidMeshSizes", "PaperSizes", "PAPER_SIZES", "set_background"]
+import numpy as np
+
+__all__ = ["SizeLaw", "Geometry", "MeshSizes", "SolidMeshSizes", "PaperSizes", "PAPER_SIZES", "set_background", "evaluate"]
 
 
 def _num(x: float) -> str:
@@ -101,7 +105,10 @@ class MeshSizes:
     zero-angle cusp of lambda = 1, whose sliver holds no smaller elements);
     ``across_layer``: elements across the bond's local half-thickness;
     ``across_radius``: elements across the bond radius (matters for small bonds);
-    ``layer_growth``: growth of the size with the distance from the bond.
+    ``layer_growth``: growth of the size with the distance from the bond;
+    ``layer_columns``, ``column_length``, ``layer_aspect``, ``edge_zone``: the
+    thin bond's structured layer (:meth:`layer_split`; off with
+    ``layer_columns=False``, the isotropic layer of the earlier meshes).
     With ``grade_loaded_edge`` the same power law and floor grade toward the
     loaded section's outer edge.
 
@@ -133,9 +140,64 @@ class MeshSizes:
     across_layer: float = 2.0
     across_radius: float = 5.0
     layer_growth: float = 0.35
+    layer_columns: bool = True
+    column_length: float = 0.5
+    layer_aspect: float = 2.0
+    edge_zone: float = 4.0
 
-    def expression(self, geo: Geometry, s: float, r: str = "x", z: str = "y") -> str:
-        """The size at ``(r, z)`` for mesh scale ``s``, as a gmsh formula."""
+    def thickness(self, geo: Geometry, r):
+        """The bond's local half-thickness ``t(r) = zc - sqrt(1 - r**2)`` (units of Rp), for ``r <= lam``."""
+        r = np.minimum(np.asarray(r, dtype=float), geo.lam)
+        return geo.zc - np.sqrt(np.maximum(1.0 - r * r, 0.0))
+
+    def column_width(self, geo: Geometry, r):
+        """The structured layer's column width at ``s = 1``: ``column_length * sqrt(2 t(r))``, at most ``lam/across_radius``.
+
+        ``sqrt(2 t)`` is the length over which the layer's thickness changes by
+        its own size: ``sqrt(2 a)`` on the axis (``a`` = Lc/2Rp, ``t = a + r**2/2``
+        near it) and about ``r`` away from it.
+        """
+        return np.minimum(self.column_length * np.sqrt(2.0 * self.thickness(geo, r)), geo.lam / self.across_radius)
+
+    def layer_split(self, geo: Geometry) -> float:
+        """Where the bond's structured part ends (units of Rp); 0 if the bond has none (:mod:`.mesh2d`).
+
+        The bond is thin where a column (:meth:`column_width`) is at least
+        ``layer_aspect`` times the isotropic size across it,
+        ``t/across_layer``: there its elements are columns of ``across_layer/s``
+        rows, elongated along r, instead of triangles the size of the local
+        half-thickness (whose count grows as ``1/s**2`` along the whole layer).
+        The part stops ``edge_zone`` local thicknesses short of the bond's edge
+        (``integral dr/t >= edge_zone`` between them), where the layer's free edge
+        makes its solution two-dimensional.  A bond with fewer than two columns
+        of structured part at ``s = 1`` gets none.  Independent of ``s``: every
+        level of a ladder is split at the same radius.
+        """
+        if not self.layer_columns:
+            return 0.0
+        r = np.linspace(0.0, geo.lam, 4001)
+        t = self.thickness(geo, r)
+        iso = np.minimum(t / self.across_layer, geo.lam / self.across_radius)
+        thin = self.column_width(geo, r) >= self.layer_aspect * iso
+        if not thin[0]:
+            return 0.0
+        r_thin = r[np.argmin(thin) - 1] if not thin.all() else geo.lam
+        inv = 1.0 / t
+        from_axis = np.concatenate([[0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1]) * np.diff(r))])
+        to_edge = from_axis[-1] - from_axis  # integral of dr/t from r to the edge
+        r_edge = r[np.flatnonzero(to_edge >= self.edge_zone)[-1]] if to_edge[0] >= self.edge_zone else 0.0
+        r1 = float(min(r_thin, r_edge))
+        rr = np.linspace(0.0, r1, 401)
+        return r1 if r1 > 0.0 and np.trapezoid(1.0 / self.column_width(geo, rr), rr) >= 2.0 else 0.0
+
+    def expression(self, geo: Geometry, s: float, r: str = "x", z: str = "y", layer_split: float = 0.0) -> str:
+        """The size at ``(r, z)`` for mesh scale ``s``, as a gmsh formula.
+
+        ``layer_split`` (units of Rp, from :meth:`layer_split`; 0: none) is where
+        the 2D meshers' structured layer ends: for ``r`` below it the sizes next
+        to the bond follow the layer's columns (:meth:`column_width`) instead of
+        its half-thickness.
+        """
         n = _num
         lam, zc = geo.lam, geo.zc
         ell, expo = geo.corner_length, self.corner_exponent
@@ -150,8 +212,12 @@ class MeshSizes:
             h = f"Min({h}, Max({n(lin_gain)}*{rho_e}^{n(expo)}, {n(self.corner_floor * s**self.floor_power)}))"
         # the bond layer: the size follows the local half-thickness t(min(r, lam)), growing away from the bond
         rb = f"Min({r}, {n(lam)})"
-        local = f"Min(({n(zc)} - Sqrt(Max(1.0 - {rb}*{rb}, 0.0)))*{n(1.0 / self.across_layer)}, " \
-                f"{n(lam / self.across_radius)})"
+        thick = f"({n(zc)} - Sqrt(Max(1.0 - {rb}*{rb}, 0.0)))"
+        local = f"Min({thick}*{n(1.0 / self.across_layer)}, {n(lam / self.across_radius)})"
+        if layer_split > 0.0:  # over the structured layer: its columns' width (column_width)
+            columns = f"Min({n(self.column_length)}*Sqrt(2.0*{thick}), {n(lam / self.across_radius)})"
+            below = f"Step({n(layer_split)} - {r})"
+            local = f"({below}*{columns} + (1 - {below})*{local})"
         # distance from the bond region: 0 inside it; to the interface inside the cone of the interface
         # about the sphere's centre; to the corner outside that cone
         d_centre = _hypot(r, f"({z} - {n(zc)})")
@@ -238,6 +304,21 @@ class PaperSizes:
 
 #: The paper's mesh, about 0.007 Rp in a fictive sphere around the bond zone and 0.07 Rp elsewhere, in 2D and 3D.
 PAPER_SIZES = PaperSizes()
+
+
+def evaluate(formula: str, x, y, z=0.0):
+    """``formula`` (a size law's gmsh ``MathEval`` expression) evaluated with numpy at the points ``(x, y, z)``.
+
+    The operators and functions the laws use, as gmsh's parser reads them:
+    ``^`` is the power, ``Step(v)`` is 0 for ``v < 0`` and 1 for ``v > 0`` (its
+    value at 0, taken as 1 here, only matters on lines of measure zero).  Used
+    to place nodes that gmsh does not place (the structured layer's columns,
+    :mod:`.mesh2d`) where the law puts them.
+    """
+    names = {"Min": np.minimum, "Max": np.maximum, "Sqrt": np.sqrt, "Abs": np.abs,
+             "Step": lambda v: np.where(np.asarray(v) >= 0.0, 1.0, 0.0),
+             "x": np.asarray(x, dtype=float), "y": np.asarray(y, dtype=float), "z": np.asarray(z, dtype=float)}
+    return np.asarray(eval(formula.replace("^", "**"), {"__builtins__": {}}, names), dtype=float)
 
 
 def set_background(gmsh, formula: str, size_max: float | None = None) -> int:

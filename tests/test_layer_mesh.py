@@ -110,16 +110,19 @@ def test_thin_gaps_keep_the_isotropic_layers_forces_within_the_estimates(lam, ep
     assert new.ndofs < 0.5 * old.ndofs
 
 
-def test_a_tight_reference_sides_with_the_structured_layer():
-    """Rb/Rp 1, Lc/Rp 0.001, Ep/Eb 0.01, torsion: the two meshes' rtol-1e-3 answers differ by 1.4 of their estimates.
+@pytest.mark.parametrize("gap, reference", [(0.001, 1.9295351704), (0.0173, 1.9285052567)])
+def test_a_tight_reference_sides_with_the_structured_layer(gap, reference):
+    """Rb/Rp 1, Ep/Eb 0.01, torsion, where the two meshes' rtol-1e-3 answers differ most (1.4 and 3.6 of their
+    summed estimates on benchmarks/bench_grading.py --compare layer's panel).
 
-    The reference, 1.9295351704 Ep Rp^3, is both families' rtol 2e-6 answer (96k dofs structured, 1.16M isotropic;
-    they agree to 7e-10; measured for this test). The structured layer's answer is within its estimate of it; the
-    isotropic layer's (1.929859, estimate 1.1e-4) was 1.7e-4 off.
+    Each reference (Ep Rp^3) is both families' rtol 2e-6 / 3e-6 answer (Lc/Rp 0.001: 96k dofs structured, 1.16M
+    isotropic, agreeing to 7e-10; Lc/Rp 0.0173: 81k and 271k, to 3e-9; measured for this test). The structured
+    layer's answer is within its estimate of it; the isotropic layer's was not (1.929859 and 1.928781: 1.7e-4 and
+    1.4e-4 off, under estimates of 1.1e-4 and 3.0e-5).
     """
-    case = BondedPair(bond_radius_ratio=1.0, modulus_ratio=0.01, gap_ratio=0.001)
+    case = BondedPair(bond_radius_ratio=1.0, modulus_ratio=0.01, gap_ratio=gap)
     r = fourier.solve(case, "torsion", rtol=1e-3)
-    assert abs(r.stiffness_normalised / 1.9295351704 - 1.0) <= r.estimated_rel_error
+    assert abs(r.stiffness_normalised / reference - 1.0) <= r.estimated_rel_error
 
 
 def test_the_full_pair_is_split_where_both_spheres_call_the_layer_thin():

@@ -20,6 +20,11 @@ def cost_rows(benchmarks: Sequence[Mapping], batches: Sequence[xr.Dataset], grid
     ``benchmarks``: one ``{s, cpu_time}`` per batch, in the order of ``batches``.  CPU time is what the
     solves cost (the wall time of a shared machine mostly waits); the cost per case is taken per gap
     (thin gaps mesh finer) and interpolated in log(gap) for another grid's gaps.
+
+    A batch's CPU is the larger of two lower bounds: Snakemake's benchmark ``cpu_time`` (the whole job,
+    start-up included, but sampled: it read 15 CPU-s for normal-load batches of 35-43 s wall on one core,
+    whose solves alone took 33-43 s) and the batch's own ``cpu_time``, summed (each solve's process time,
+    exact, without the job's start-up).
     """
     per_gap: dict[float, list[float]] = {}
     rows = []
@@ -27,10 +32,12 @@ def cost_rows(benchmarks: Sequence[Mapping], batches: Sequence[xr.Dataset], grid
         n = int(np.prod([ds.sizes[d] for d in ("bond_radius_ratio", "modulus_ratio", "poisson_pair")]))
         n *= len(grid.computed_loads)
         g = float(ds.gap_ratio.values[0])
-        per_gap.setdefault(g, []).append(float(bench["cpu_time"]) / n)
+        solves = float(np.nansum(ds.cpu_time.values)) if "cpu_time" in ds else 0.0
+        cpu = max(float(bench["cpu_time"]), solves)
+        per_gap.setdefault(g, []).append(cpu / n)
         rows.append({"grid": "this run", "job": ds.attrs.get("job", ""), "gap_ratio": g, "cases": n,
-                     "wall_s": float(bench["s"]), "cpu_s": float(bench["cpu_time"]),
-                     "cpu_s_per_case": float(bench["cpu_time"]) / n})
+                     "wall_s": float(bench["s"]), "cpu_s": cpu, "benchmark_cpu_s": float(bench["cpu_time"]),
+                     "solves_cpu_s": solves, "cpu_s_per_case": cpu / n})
     gaps = np.array(sorted(per_gap))
     cost = np.array([np.mean(per_gap[g]) for g in gaps])
 
@@ -42,7 +49,7 @@ def cost_rows(benchmarks: Sequence[Mapping], batches: Sequence[xr.Dataset], grid
         cpu = sum(n_per_gap * per_case(g) for g in other_grid.gap_ratios)
         rows.append({"grid": name, "job": "total (extrapolated per gap)" if name != "this run" else "total",
                      "gap_ratio": math.nan, "cases": other_grid.cases, "wall_s": cpu / cores, "cpu_s": cpu,
-                     "cpu_s_per_case": cpu / other_grid.cases})
+                     "benchmark_cpu_s": math.nan, "solves_cpu_s": math.nan, "cpu_s_per_case": cpu / other_grid.cases})
     return rows
 
 

@@ -37,7 +37,8 @@ from typing import Protocol
 
 import numpy as np
 
-__all__ = ["SizeLaw", "Geometry", "MeshSizes", "SolidMeshSizes", "PaperSizes", "PAPER_SIZES", "set_background", "evaluate"]
+__all__ = ["SizeLaw", "Geometry", "MeshSizes", "SolidMeshSizes", "PaperSizes", "PAPER_SIZES", "set_background",
+           "evaluate"]
 
 
 def _num(x: float) -> str:
@@ -151,7 +152,7 @@ class MeshSizes:
         return geo.zc - np.sqrt(np.maximum(1.0 - r * r, 0.0))
 
     def column_width(self, geo: Geometry, r):
-        """The structured layer's column width at ``s = 1``: ``column_length * sqrt(2 t(r))``, at most ``lam/across_radius``.
+        """The layer's column width at ``s = 1``: ``column_length * sqrt(2 t)``, capped at ``lam/across_radius``.
 
         ``sqrt(2 t)`` is the length over which the layer's thickness changes by
         its own size: ``sqrt(2 a)`` on the axis (``a`` = Lc/2Rp, ``t = a + r**2/2``

@@ -36,8 +36,8 @@ def cost_rows(benchmarks: Sequence[Mapping], batches: Sequence[xr.Dataset], grid
         cpu = max(float(bench["cpu_time"]), solves)
         per_gap.setdefault(g, []).append(cpu / n)
         rows.append({"grid": "this run", "job": ds.attrs.get("job", ""), "gap_ratio": g, "cases": n,
-                     "wall_s": float(bench["s"]), "cpu_s": cpu, "benchmark_cpu_s": float(bench["cpu_time"]),
-                     "solves_cpu_s": solves, "cpu_s_per_case": cpu / n})
+                     "wall_s": float(bench["s"]), "cpu_s": cpu, "cpu_s_benchmark": float(bench["cpu_time"]),
+                     "cpu_s_solves": solves, "cpu_s_per_case": cpu / n})
     gaps = np.array(sorted(per_gap))
     cost = np.array([np.mean(per_gap[g]) for g in gaps])
 
@@ -49,7 +49,7 @@ def cost_rows(benchmarks: Sequence[Mapping], batches: Sequence[xr.Dataset], grid
         cpu = sum(n_per_gap * per_case(g) for g in other_grid.gap_ratios)
         rows.append({"grid": name, "job": "total (extrapolated per gap)" if name != "this run" else "total",
                      "gap_ratio": math.nan, "cases": other_grid.cases, "wall_s": cpu / cores, "cpu_s": cpu,
-                     "benchmark_cpu_s": math.nan, "solves_cpu_s": math.nan, "cpu_s_per_case": cpu / other_grid.cases})
+                     "cpu_s_benchmark": math.nan, "cpu_s_solves": math.nan, "cpu_s_per_case": cpu / other_grid.cases})
     return rows
 
 

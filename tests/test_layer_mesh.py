@@ -90,7 +90,7 @@ def test_the_structured_part_is_columns_of_rows_and_the_mesh_is_valid():
     # every vertex of the structured part is on a column's edge
     r_vertices = np.unique(m.p[0, m.t[:, inner]] / Rp)
     assert np.allclose(r_vertices, r_k[np.argmin(np.abs(r_vertices[:, None] - r_k[None, :]), axis=1)], atol=1e-12)
-    # far fewer elements in the bond than the isotropic layer's (about 9x at this scale)
+    # far fewer elements in the bond than the isotropic layer's (9.9x fewer at this scale, measured)
     iso = mesh_half_model(case, s, sizes=ISOTROPIC).mesh
     assert len(bond) < 0.25 * len(iso.subdomains["bond"])
 

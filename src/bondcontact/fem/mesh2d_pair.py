@@ -46,8 +46,9 @@ import time
 import numpy as np
 
 from ..case import BondedPair, ParameterError, check
-from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, cad_kernel, check_kernel,
-                     column_edges, layer_rows, size_law, straighten_degenerate, straighten_inverted, to_skfem)
+from .mesh2d import (LC_INTEGRATION_PRECISION, MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes,
+                     cad_kernel, check_kernel, column_edges, layer_rows, size_law, straighten_degenerate,
+                     straighten_inverted, to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets
 from .sizing import Geometry as _Geometry
 from .sizing import set_background
@@ -207,6 +208,7 @@ def mesh_pair_model(
             set_background(gmsh, pair_size(case, sizes, mesh_scale, grade_loaded_edge, layer_split=r1))
             for name, value in (("Mesh.MeshSizeExtendFromBoundary", 0), ("Mesh.MeshSizeFromPoints", 0),
                                 ("Mesh.MeshSizeFromCurvature", 0), ("Mesh.Algorithm", 6),
+                                ("Mesh.LcIntegrationPrecision", LC_INTEGRATION_PRECISION),
                                 ("Mesh.ElementOrder", element_order), ("Mesh.SecondOrderLinear", 0),
                                 ("Mesh.HighOrderOptimize", 0)):
                 gmsh.option.setNumber(name, value)

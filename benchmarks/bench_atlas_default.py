@@ -17,9 +17,15 @@ geometries is printed beside it.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from dataclasses import replace
 from pathlib import Path
+
+# One BLAS thread, as in an atlas batch (Snakemake sets these variables to a job's threads, 1 here): a
+# multithreaded BLAS counts its threads' waiting as CPU time (a Lc/Ri 0.001 geometry read 72-115 CPU-s so).
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GOTO_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 import numpy as np
 import yaml

@@ -86,7 +86,9 @@ MAX_MESH_SCALE = PARAMETERS["mesh_scale"].hi
 #: gmsh's tolerance on the integral of 1/size along a curve, which places the curves' nodes (its default,
 #: 1e-9, took 20,000-37,000 evaluations of the size law per mesh, 30 % of a case; 1e-5 takes about 2,000
 #: and moves nodes by about 1e-5 Rp where the triangulation is the same; the 48 paper cases and the
-#: extremes panel keep their forces within their estimates: benchmarks/compare_forces.py).
+#: extremes panel keep their forces within their estimates: benchmarks/compare_forces.py).  The full pair's
+#: mesher (mesh2d_pair) uses it too since f150375 (before, gmsh's 1e-9 made its meshes 2-3x dearer:
+#: benchmarks/bench_pair_mesh.py).
 LC_INTEGRATION_PRECISION = 1e-5
 
 

@@ -51,8 +51,7 @@ def floats(text: str) -> list[float]:
 
 def clear() -> None:
     ax.LEVELS.clear()
-    L._LAST_SHEAR.clear()
-    L._LAST_SHEAR_SWEEP.clear()
+    L.clear_caches()
 
 
 def cpu(fn, repeat: int):

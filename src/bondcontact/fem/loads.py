@@ -24,7 +24,7 @@ from ..case import BondedPair, ParameterError
 
 __all__ = ["LOADS", "UNITS", "MISSING", "Stiffness", "StiffnessMany", "register", "available", "reason_missing",
            "fe_stiffness", "fe_stiffness_moduli", "fe_stiffness_cases", "normalisation", "lateral_matrix",
-           "LoadUnavailable"]
+           "LoadUnavailable", "clear_caches"]
 
 #: every load of the stiffness set, in the order the atlas and the JSON list them.
 LOADS: tuple[str, ...] = ("normal", "torsion", "bending", "shear", "coupling")
@@ -149,6 +149,13 @@ def _checked(case: BondedPair, load: str) -> None:
 #: shear at all of them before the coupling at all of them (one case at a time for the full pair): keeping
 #: only the last solve redid every shear solve but the last one for the coupling.
 _LAST_SHEAR: dict = {}
+
+
+def clear_caches() -> None:
+    """Forget the kept shear solves (:data:`_LAST_SHEAR`, :data:`_LAST_SHEAR_SWEEP`): for a benchmark that
+    changes what their keys do not hold (a meshing option) between runs."""
+    _LAST_SHEAR.clear()
+    _LAST_SHEAR_SWEEP.clear()
 
 
 def _geometry(case: BondedPair) -> tuple:

@@ -9,8 +9,9 @@ The same graph is what ``tests/test_layers.py`` checks the package's layering on
 Parsing the package's ~80 modules took 0.8 s of every snakemake start (a no-op rerun's 4.4 s on the
 slower 2-core machine), so each module's imports are kept in a small JSON file,
 ``$BONDCONTACT_CACHE_DIR/codedeps.json`` (default ``$XDG_CACHE_HOME/bondcontact``, else
-``~/.cache/bondcontact``), keyed by a hash of the module's name and source and of this file's source: an
-edited module, or an edited parser, is parsed anew, so a stale entry is never used.  Set
+``~/.cache/bondcontact``), keyed by a hash of the module's name and source, of this file's source and of
+the package's list of module files: an edited module, an edited parser or a new module means a parse anew,
+so a stale entry is never used.  Set
 ``BONDCONTACT_CACHE_DIR`` to an empty string to switch the cache off; an unwritable folder only costs the
 parse.
 """

@@ -3,7 +3,8 @@
 Until f150375 the full-pair mesher (:func:`bondcontact.fem.mesh2d_pair.mesh_pair_model`) left gmsh's
 ``Mesh.LcIntegrationPrecision`` at its default, 1e-9, where the half model had used 1e-5 since d5ed62c
 (:data:`bondcontact.fem.mesh2d.LC_INTEGRATION_PRECISION`: 20,000-37,000 evaluations of the size law per mesh
-against about 2,000).  This alternates the two settings (``mesh2d_pair.LC_INTEGRATION_PRECISION``), with every
+against about 2,000).  This alternates the two settings (``mesh2d.LC_INTEGRATION_PRECISION``, which both 2D
+meshers read through :func:`bondcontact.fem.mesh2d.set_meshing_options`; only full pairs are meshed here), with every
 cache of assembled levels emptied before each run, and prints per geometry:
 
 - ``mesh``: CPU-s of one ``mesh_pair_model`` at each of ``--scales`` (median of ``--repeat``), and node counts;
@@ -37,7 +38,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GOTO
 from bondcontact.case import BondedPair
 from bondcontact.fem import axisymmetric as ax
 from bondcontact.fem import loads as L
-from bondcontact.fem import mesh2d_pair
+from bondcontact.fem import mesh2d, mesh2d_pair
 from bondcontact.fem.result import ConvergenceError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -95,7 +96,7 @@ def main(argv=None) -> None:
             for s in floats(args.scales):
                 row = []
                 for name, precision in SETTINGS.items():
-                    mesh2d_pair.LC_INTEGRATION_PRECISION = precision
+                    mesh2d.LC_INTEGRATION_PRECISION = precision
                     t, am = cpu(lambda: mesh2d_pair.mesh_pair_model(case, s), args.repeat)  # noqa: B023
                     totals[name]["mesh"] += t
                     row.append(f"{name} {t:.3f} s {am.counts['nodes']} nodes")
@@ -103,7 +104,7 @@ def main(argv=None) -> None:
             for load in LOADS:
                 got = {}
                 for name, precision in SETTINGS.items():
-                    mesh2d_pair.LC_INTEGRATION_PRECISION = precision
+                    mesh2d.LC_INTEGRATION_PRECISION = precision
                     got[name] = cpu(lambda: solve(case, load, args.rtol), args.repeat)  # noqa: B023
                     totals[name]["solve"] += got[name][0]
                 (t0, (v0, e0)), (t1, (v1, e1)) = got.values()
@@ -111,7 +112,7 @@ def main(argv=None) -> None:
                 worst = max(worst, ratio)
                 print(f"  solve {load:<8} {t0:.3f} -> {t1:.3f} CPU-s (x{t0 / t1:.2f}); {v0:.7g} (est {e0:.2g}) -> "
                       f"{v1:.7g} (est {e1:.2g}), ratio {ratio:.2f}", flush=True)
-    mesh2d_pair.LC_INTEGRATION_PRECISION = SETTINGS["after (1e-5)"]
+    mesh2d.LC_INTEGRATION_PRECISION = SETTINGS["after (1e-5)"]
     (b, a) = totals.values()
     print(f"\nall geometries: meshing {b['mesh']:.2f} -> {a['mesh']:.2f} CPU-s (x{b['mesh'] / a['mesh']:.2f}); "
           f"single solves at rtol {args.rtol:g} {b['solve']:.2f} -> {a['solve']:.2f} CPU-s "
@@ -133,13 +134,13 @@ def job(args) -> None:
     times, last = {name: [] for name in SETTINGS}, {}
     for _ in range(args.repeat):
         for name, precision in SETTINGS.items():
-            mesh2d_pair.LC_INTEGRATION_PRECISION = precision
+            mesh2d.LC_INTEGRATION_PRECISION = precision
             clear()
             t = time.process_time()
             last[name] = solve_job(run, grid)
             times[name].append(time.process_time() - t)
             print(f"  {name}: {times[name][-1]:.1f} CPU-s", flush=True)
-    mesh2d_pair.LC_INTEGRATION_PRECISION = SETTINGS["after (1e-5)"]
+    mesh2d.LC_INTEGRATION_PRECISION = SETTINGS["after (1e-5)"]
     old, new = last.values()
     worst = 0.0
     for s in ("kn", "kt", "kb", "ks"):

@@ -11,8 +11,8 @@ def test_atlas_cost_takes_a_batchs_own_solve_time_where_the_sampled_benchmark_mi
     from bondcontact.studies.atlas import grid_from_config
     from bondcontact.studies.atlas_cost import cost_rows
 
-    grid = grid_from_config({"build": True, "rtol": 1e-3, "loads": ["normal"], "check_points": 0, "check_seed": 0, "bond_radius_ratios": [0.1, 0.5],
-                             "modulus_ratios": [1.0], "gap_ratios": [0.01, 0.1], "poisson": [0.25],
+    grid = grid_from_config({"build": True, "rtol": 1e-3, "loads": ["normal"], "check_points": 0, "check_seed": 0,
+                             "bond_radius_ratios": [0.1, 0.5], "modulus_ratios": [1.0], "gap_ratios": [0.01, 0.1], "poisson": [0.25],
                              "poisson_pairs": [], "radius_ratios": [1]})
     batches = [xr.Dataset({"cpu_time": (("bond_radius_ratio",), np.array([10.0, 20.0]))},
                           coords={"bond_radius_ratio": [0.1, 0.5], "modulus_ratio": [1.0], "gap_ratio": [g],

@@ -144,4 +144,3 @@ def test_the_full_pair_is_split_where_both_spheres_call_the_layer_thin():
 def test_column_edges_equidistribute_the_least_size():
     r_k = column_edges(1.0, [("0.1 + 0.0*y", lambda r: 0.0 * r), ("0.2 + 0.0*y", lambda r: 0.0 * r)])
     assert len(r_k) == 11 and np.allclose(np.diff(r_k), 0.1)
-

@@ -71,7 +71,7 @@ from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
-           "straighten_degenerate",
+           "straighten_degenerate", "set_meshing_options",
            "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
            "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry", "layer_columns", "layer_rows",
            "column_edges"]
@@ -90,6 +90,18 @@ MAX_MESH_SCALE = PARAMETERS["mesh_scale"].hi
 #: mesher (mesh2d_pair) uses it too since f150375 (before, gmsh's 1e-9 made its meshes 2-3x dearer:
 #: benchmarks/bench_pair_mesh.py).
 LC_INTEGRATION_PRECISION = 1e-5
+
+
+def set_meshing_options(gmsh, element_order: int) -> None:
+    """The 2D meshers' gmsh options, beside the size law's (:func:`~bondcontact.fem.sizing.set_background`):
+    the half model's and the full pair's (:mod:`bondcontact.fem.mesh2d_pair`) in one place, so that they
+    cannot drift apart (until f150375 the full pair lacked the curve tolerance)."""
+    for name, value in (("Mesh.LcIntegrationPrecision", LC_INTEGRATION_PRECISION),
+                        ("Mesh.Algorithm", 6),  # Frontal-Delaunay
+                        ("Mesh.ElementOrder", element_order),
+                        ("Mesh.SecondOrderLinear", 0),  # mid-nodes on the arcs
+                        ("Mesh.HighOrderOptimize", 0)):
+        gmsh.option.setNumber(name, value)
 
 
 #: gmsh's CAD kernels that can build the meridian: its built-in one ("geo") and OpenCASCADE ("occ").
@@ -339,11 +351,7 @@ def mesh_half_model(
 
             split_at = {} if columns is None else {"layer_split": r1}  # only MeshSizes has a structured layer
             set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y", **split_at))
-            gmsh.option.setNumber("Mesh.LcIntegrationPrecision", LC_INTEGRATION_PRECISION)
-            gmsh.option.setNumber("Mesh.Algorithm", 6)  # Frontal-Delaunay
-            gmsh.option.setNumber("Mesh.ElementOrder", element_order)
-            gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)  # mid-nodes on the arcs
-            gmsh.option.setNumber("Mesh.HighOrderOptimize", 0)
+            set_meshing_options(gmsh, element_order)
             gmsh.model.mesh.generate(2)
             straightened = straighten_inverted(gmsh, [sphere, bond, *inner]) if element_order == 2 else 0
             mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)

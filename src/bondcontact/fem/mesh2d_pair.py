@@ -46,8 +46,8 @@ import time
 import numpy as np
 
 from ..case import BondedPair, ParameterError, check
-from .mesh2d import (LC_INTEGRATION_PRECISION, MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes,
-                     cad_kernel, check_kernel, column_edges, layer_rows, size_law, straighten_degenerate,
+from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, cad_kernel, check_kernel,
+                     column_edges, layer_rows, set_meshing_options, size_law, straighten_degenerate,
                      straighten_inverted, to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets
 from .sizing import Geometry as _Geometry
@@ -204,14 +204,9 @@ def mesh_pair_model(
             for (dim, name), tags in groups.items():
                 gmsh.model.addPhysicalGroup(dim, tags, name=name)
 
-            # the half model's meshing options (mesh2d.mesh_half_model), with the per-sphere size law
+            # the half model's meshing options, with the per-sphere size law
             set_background(gmsh, pair_size(case, sizes, mesh_scale, grade_loaded_edge, layer_split=r1))
-            for name, value in (("Mesh.MeshSizeExtendFromBoundary", 0), ("Mesh.MeshSizeFromPoints", 0),
-                                ("Mesh.MeshSizeFromCurvature", 0), ("Mesh.Algorithm", 6),
-                                ("Mesh.LcIntegrationPrecision", LC_INTEGRATION_PRECISION),
-                                ("Mesh.ElementOrder", element_order), ("Mesh.SecondOrderLinear", 0),
-                                ("Mesh.HighOrderOptimize", 0)):
-                gmsh.option.setNumber(name, value)
+            set_meshing_options(gmsh, element_order)
             gmsh.model.mesh.generate(2)
             surfaces = [sphere_i, sphere_j, bond, *inner]
             straightened = straighten_inverted(gmsh, surfaces) if element_order == 2 else 0

@@ -145,7 +145,7 @@ def test_the_shear_memo_does_not_serve_one_switch_setting_to_the_other(monkeypat
     assert len(calls) == 2
 
 
-@pytest.mark.parametrize("load", ["torsion", "bending"])
+@pytest.mark.parametrize("load", ["torsion", "bending", "shear"])
 def test_a_full_pair_sweep_on_reduced_levels_agrees_with_single_solves(monkeypatch, load):
     # The full pair's lateral sweep (three materials, six Lame parts) with the basis on every level: within
     # the larger estimate of each case's single solve, and some level reduced.
@@ -182,4 +182,43 @@ def test_the_full_pairs_reduced_normal_force_is_within_its_certificate():
         if level.reduced.last == "reduced":
             checked += 1
             assert 0.0 <= got / want - 1 <= level.reduced.last_bound * (1 + 1e-6) + 1e-12
+    assert checked >= 5
+
+
+@pytest.mark.parametrize("load", ["bending", "shear"])
+def test_the_full_pairs_reduced_lateral_values_are_within_their_certificate(load):
+    # A full-pair sweep solves only the relative motions (fem.fourier_pair.sweep_motions) and, on a reduced
+    # level, reads the stiffness as the relative motion's energy and the shear's coupling M_i from the 2 x 2
+    # work-conjugate forms of the relative translation and rotation (fem.fourier_pair.sweep_values): Galerkin
+    # forms, whose errors are at most bound * E_a for the energy and bound * sqrt(E_u E_v) for a cross form
+    # (|e_u^T K e_v| <= ||e_u|| ||e_v||, each ||e||^2 <= bound * E).  Against exact solves on the same level,
+    # with a loose tolerance (1e-3) so that most cases are reduced; the other section's reaction (the check)
+    # is linear in the error and is not held to it.
+    from bondcontact.fem import fourier_pair as fp
+    from bondcontact.fem.mesh2d import MeshSizes
+
+    pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
+    z = fp.centres(pair)
+    level, exact = (fp._SharedLevel(pair, load, 0.5, 2, "free", MeshSizes()) for _ in range(2))
+    level.reduced = reduced.ReducedBasis(level.solver, level.stiffness.pattern, level.stiffness.parts,
+                                         reduced.trace_constant(*fourier.lame_matrices("mode1")), 1e-3)
+    motions = list(fp.sweep_motions(load, level.problem).values())
+    Ti = np.linalg.inv(np.column_stack([*motions, *fp.rigid_motions(z).values()])) if load == "shear" else None
+    checked = 0
+    for case in _cases():
+        case = replace(case, partner_radius_ratio=2.0, partner_modulus_ratio=0.5, partner_poisson=case.poisson)
+        F = level.forces(case)
+        got = fp.sweep_values(load, level.problem, F, z, galerkin=True)
+        want = fp.sweep_values(load, level.problem, exact.forces(case), z, galerkin=False)
+        if level.reduced.last != "reduced":
+            assert got[:2] == pytest.approx(want[:2], rel=1e-9)  # factorised: the exact solve's forces
+            continue
+        checked += 1
+        bound = level.reduced.last_bound * (1 + 1e-6) + 1e-12
+        assert 0.0 <= got[0] / want[0] - 1 <= bound
+        if load == "shear":
+            E = np.diag(np.column_stack(motions).T @ exact.forces(case))
+            allowed = bound * (abs(Ti[0, 1]) * E[0] + abs(Ti[1, 1]) * np.sqrt(E[0] * E[1]))
+            assert abs(got[2] - want[2]) <= allowed * (1 + 1e-6)
+            assert abs(got[2] - want[2]) > 0.0  # a reduced solve, not the exact one
     assert checked >= 5

@@ -75,8 +75,8 @@ from .reduced import for_sweep, reduced_info, sweep_order
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["PROBLEMS", "MOTIONS", "centres", "problem_of", "constraints", "section_forces", "relative_motion",
-           "stiffness_of", "lateral_summary", "pair_lateral", "solve_mesh", "solve_level", "solve", "solve_cases",
-           "coupling_of"]
+           "stiffness_of", "rigid_motions", "sweep_motions", "sweep_values", "lateral_summary", "pair_lateral",
+           "solve_mesh", "solve_level", "solve", "solve_cases", "coupling_of"]
 
 #: The problems on the full pair: torsion (mode 0), rigid sections (mode 1, the lateral matrix) and
 #: frictionless sections in bending (mode 1, U_z prescribed).
@@ -164,6 +164,52 @@ def stiffness_of(load: str, problem: str, f: np.ndarray, d: float) -> tuple[floa
     return float(0.5 * (M_j - M_i)), float(M_j + 0.5 * d * Q_j)  # clamped bending: translations held
 
 
+def rigid_motions(z: tuple[float, float]) -> dict[str, np.ndarray]:
+    """The pair's rigid lateral motions over ``MOTIONS["lateral"]`` (``z`` the centres' heights): the common
+    translation and the rotation about the origin, the null vectors of the rigid-section matrix."""
+    return {"translation": np.array([1.0, 0.0, 1.0, 0.0]), "rotation": np.array([z[0], 1.0, z[1], 1.0])}
+
+
+def sweep_motions(load: str, problem: str) -> dict[str, np.ndarray]:
+    """The relative motions a sweep solves for ``load`` (coefficients over :data:`MOTIONS` of ``problem``).
+
+    Every force a sweep reads is one of these motions' (the rest of each problem's motions are rigid and carry
+    none), so it solves one motion where :func:`section_forces` solves two or four: torsion and bending the
+    relative rotation; shear the relative translation and, for the coupling, the relative rotation (with both,
+    every force of the relative translation is a Galerkin form: :func:`sweep_values`)."""
+    out = {"relative": relative_motion(load, problem)}
+    if problem == "lateral" and load == "shear":
+        out["rotation"] = relative_motion("bending", problem)
+    return out
+
+
+def sweep_values(load: str, problem: str, F: np.ndarray, z: tuple[float, float],
+                 galerkin: bool) -> tuple[float, float, float]:
+    r"""``(stiffness, check, coupling_i)`` of ``load`` from the reactions ``F`` of :func:`sweep_motions`.
+
+    ``F[m, s]`` is the force conjugate to motion m of :data:`MOTIONS` for the solved motion s; ``coupling_i``
+    is NaN but for shear.  On an exactly solved level these are :func:`stiffness_of`'s reactions.  On a level
+    solved in a reduced basis (``galerkin``: :mod:`bondcontact.fem.reduced`) one section's reaction is linear
+    in the solution's error, but the work-conjugate forms :math:`W^T F` of the solved motions are Galerkin
+    forms, quadratic in it (the free part of every solved motion is in the basis): the stiffness is the
+    energy :math:`w^T F w`, the check stays the other section's reaction, and the coupling :math:`M_i` is read
+    from the 2 x 2 forms of the relative translation and rotation with the rigid motions as null vectors (as
+    :func:`lateral_summary` builds its matrix)."""
+    motions = sweep_motions(load, problem)
+    f = F[:, 0]
+    value, check = stiffness_of(load, problem, f, z[1] - z[0])
+    coupling = float("nan")
+    if not galerkin:
+        return value, check, float(f[1]) if len(motions) == 2 else coupling
+    W = np.column_stack(list(motions.values()))
+    forms = W.T @ F
+    value = float(forms[0, 0])
+    if len(motions) == 2:
+        Ti = np.linalg.inv(np.column_stack([*motions.values(), *rigid_motions(z).values()]))
+        coupling = float((Ti[:2].T @ (0.5 * (forms + forms.T))[:, 0])[1])
+    return value, check, coupling
+
+
 def lateral_summary(lateral: np.ndarray, z: tuple[float, float], bending_free: np.ndarray | None = None) -> dict:
     r"""The pair's 4 x 4 lateral matrix with its units, ks, kb, the couplings and the rigid-body check.
 
@@ -175,7 +221,7 @@ def lateral_summary(lateral: np.ndarray, z: tuple[float, float], bending_free: n
     d = z_j - z_i
     G = np.asarray(lateral, dtype=float)
     u, v = np.array([-0.5, 0.0, 0.5, 0.0]), np.array([0.0, -0.5, 0.0, 0.5])
-    modes = {"translation": np.array([1.0, 0.0, 1.0, 0.0]), "rotation": np.array([z_i, 1.0, z_j, 1.0])}
+    modes = rigid_motions(z)
     f_s = G @ u
     ks = float(f_s[2])
     if bending_free is None:
@@ -184,8 +230,7 @@ def lateral_summary(lateral: np.ndarray, z: tuple[float, float], bending_free: n
         kb = float(0.5 * (bending_free[1, 1] - bending_free[1, 0]))
         k_sv = float(v @ f_s)
         k = np.array([[u @ f_s, k_sv], [k_sv, kb + k_sv**2 / (u @ f_s)]])
-        T = np.column_stack([u, v, modes["translation"], modes["rotation"]])
-        Ti = np.linalg.inv(T)
+        Ti = np.linalg.inv(np.column_stack([u, v, *modes.values()]))
         K = Ti[:2].T @ k @ Ti[:2]
     # measured on the rigid-section solves (the free matrix has the null vectors by construction)
     residual = rigid_body_residual(G, modes)
@@ -238,6 +283,8 @@ def solve_level(case: BondedPair, load: str, mesh_scale: float = 1.0, element_or
                   check_value=out["check_stiffness"], min_scaled_jacobian=am.min_scaled_jacobian,
                   t_mesh_s=am.meshing_time_s, t_assemble_s=out["t_assemble"], t_solve_s=out["t_solve"],
                   info={"section_forces": {p: G.tolist() for p, G in out["forces"].items()}, **am.counts})
+    if load == "shear":
+        level.info["coupling_i"] = float((np.array(out["forces"]["lateral"]) @ relative_motion(load, "lateral"))[1])
     return (level, out) if return_fields else level
 
 
@@ -269,8 +316,9 @@ def solve(case: BondedPair, load: str, rtol: float = 1e-3, max_dofs: int = 2 * A
 
 class _SharedLevel:
     """One full-pair mesh level of ``load`` for a geometry: the mesh, its stiffness per material and Lame part
-    (:func:`bondcontact.fem.fourier_moduli.assemble_parts`), the load's problem's constraints and one Cholesky
-    solver (symbolic part made once, the numbers refactorised per case)."""
+    (:func:`bondcontact.fem.fourier_moduli.assemble_parts`), the load's problem's constraints, the lifts of
+    its :func:`sweep_motions` and one Cholesky solver (symbolic part made once, the numbers refactorised per
+    case)."""
 
     def __init__(self, case: BondedPair, load: str, mesh_scale: float, element_order: int, loaded_section: str,
                  sizes: MeshSizes):
@@ -284,19 +332,21 @@ class _SharedLevel:
                                         "torsion" if load == "torsion" else "bending", element_order)
         self.constraints = constraints(self.stiffness.basis, self.problem)
         self.solver = Constrained(self.stiffness.pattern, self.constraints.D)
+        self.lifts = [sum(c * self.constraints.motions[m] for c, m in zip(w, MOTIONS[self.problem]))
+                      for w in sweep_motions(load, self.problem).values()]
         self.reduced = None  # a sweep's ReducedBasis (bondcontact.fem.reduced), set by solve_cases
 
     def forces(self, case: BondedPair) -> np.ndarray:
-        """:func:`section_forces` of the problem at ``case``'s moduli and Poisson ratios."""
+        """``F[m, s]``: the force conjugate to motion m of :data:`MOTIONS` for the solved motion s of
+        :func:`sweep_motions`, at ``case``'s moduli and Poisson ratios."""
         mats = materials(case)
         moduli, poissons = {n: E for n, (E, _) in mats.items()}, {n: nu for n, (_, nu) in mats.items()}
-        names = MOTIONS[self.problem]
-        motions = [self.constraints.motions[n] for n in names]
         if self.reduced is not None:
-            solved = self.reduced.solve_many(self.stiffness.coefficients(moduli, poissons), motions)
+            solved = self.reduced.solve_many(self.stiffness.coefficients(moduli, poissons), self.lifts)
         else:
-            solved = self.solver.solve_many(self.stiffness.data(moduli, poissons), motions)
-        return np.array([[self.constraints.motions[m] @ reaction for _, reaction in solved] for m in names])
+            solved = self.solver.solve_many(self.stiffness.data(moduli, poissons), self.lifts)
+        return np.array([[self.constraints.motions[m] @ reaction for _, reaction in solved]
+                         for m in MOTIONS[self.problem]])
 
 
 def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "free", element_order: int = 2,
@@ -332,14 +382,15 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
         out = {}
         for n, k in enumerate(active):
             t1 = time.perf_counter()
-            G = level.forces(cases[k])
-            value, check_value = stiffness_of(load, level.problem, G @ relative_motion(load, level.problem),
-                                              z_j - z_i)
+            F = level.forces(cases[k])
+            value, check_value, coupling = sweep_values(load, level.problem, F, (z_i, z_j),
+                                                        galerkin=level.reduced is not None)
             out[k] = Level(mesh_scale=s, element_order=element_order, ndofs=int(level.stiffness.pattern.n),
                            value=value, check_value=check_value, min_scaled_jacobian=level.am.min_scaled_jacobian,
                            t_mesh_s=0.0 if n else t_mesh, t_assemble_s=0.0 if n else t_assemble,
                            t_solve_s=time.perf_counter() - t1,
-                           info={"section_forces": {level.problem: G.tolist()}, **level.am.counts,
+                           info={"section_forces": {f"{level.problem} (relative motions)": F.tolist()},
+                                 **({"coupling_i": coupling} if load == "shear" else {}), **level.am.counts,
                                  "reused": n > 0, **reduced_info(level.reduced)})
         return out
 
@@ -350,7 +401,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
 
 
 def coupling_of(result) -> float:
-    """The coupling (N) of a full-pair shear result from its finest level's rigid-section forces: ``M_i`` of
-    the relative translation, :func:`lateral_summary`'s ``coupling`` (the same forces, the same operations)."""
-    G = np.array(result.levels[-1]["info"]["section_forces"]["lateral"])
-    return float((G @ relative_motion("shear", "lateral"))[1])
+    """The coupling (N) of a full-pair shear result, its finest level's ``M_i`` of the relative translation:
+    :func:`lateral_summary`'s ``coupling`` (a single solve: the same forces, the same operations), or
+    :func:`sweep_values`'s (a sweep)."""
+    return float(result.levels[-1]["info"]["coupling_i"])

@@ -208,7 +208,7 @@ class Constrained:
         self.indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
         self.factorisation = "cholmod" if FACTORISATION == "cholmod" and self.size >= CHOLMOD_MIN_DOFS else "qdldl"
         self._factor = None
-        self._upper_ij = None  # CHOLMOD: the upper triangle's row and column indices (cvxopt matrices)
+        self._upper = None  # CHOLMOD: the free block's upper triangle (a cvxopt spmatrix, numbers replaced)
         self._block = None  # the free block's sparsity for CG, and its entries' positions in K's data
         self.last = ""
         self.iterations: list[int] = []  # CG steps of each preconditioned solve
@@ -259,11 +259,18 @@ class Constrained:
     def _factorise_cholmod(self, values: np.ndarray) -> None:
         from cvxopt import cholmod, matrix, spmatrix
 
-        if self._upper_ij is None:
-            # the free block's upper triangle in CSC: row indices and each entry's column
-            self._upper_ij = (matrix(self.indices.astype(np.int64)),
-                              matrix(np.repeat(np.arange(self.size, dtype=np.int64), np.diff(self.indptr))))
-        A = spmatrix(matrix(values), *self._upper_ij, (self.size, self.size))
+        if self._upper is None:
+            # the free block's upper triangle in CSC, built once from triplets (its entries' order checked, as
+            # cvxopt stores them), its numbers replaced in place at each refactorisation: building it again
+            # from triplets cost half a numeric factorisation (0.096 against 0.178 s at 65k unknowns)
+            columns = np.repeat(np.arange(self.size, dtype=np.int64), np.diff(self.indptr))
+            A = spmatrix(matrix(np.arange(1.0, values.size + 1.0)), matrix(self.indices.astype(np.int64)),
+                         matrix(columns), (self.size, self.size))
+            if not np.array_equal(np.asarray(A.V).ravel(), np.arange(1.0, values.size + 1.0)):
+                raise SolverError("CHOLMOD: cvxopt reordered the free block's entries")
+            self._upper = A
+        A = self._upper
+        A.V = matrix(values)
         cholmod.options["supernodal"] = 2  # CHOLMOD chooses (supernodal on the levels that matter)
         if self._factor is None:
             self._factor = cholmod.symbolic(A, uplo="U")

@@ -68,7 +68,7 @@ def main() -> None:
                 line += (f" (unconverged: {int((~np.isfinite(a)).sum())} case by case, "
                          f"{int((~np.isfinite(b)).sum())} reduced)")
         print(line)
-    print("goal (issue 14): the default atlas grid in <= 3600 CPU-s on 2 cores; see README 'Stiffness atlas'")
+    print("goal (issue 14): the default atlas grid in <= 3600 CPU-s on 2 cores; see docs/atlas.md")
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@
 # model; its interpolation error is measured, not assumed: 16 check points at Rj/Ri drawn in (1, 4), each with
 # its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points). The packaged run (rebuilt at 1dc7a8e):
 # 4,085 CPU-s of batches, the factor within 1.0 / 1.9 / 1.6 / 1.3 % (normal, torsion, bending, shear) on those
-# points (README).
+# points (docs/atlas.md).
 atlas:
   build: true
   rtol: 1.0e-3

@@ -75,7 +75,7 @@ accuracy:                  # the speed-accuracy study (issue 4): error against c
   solid3d_p2_scales: [2.0, 1.414, 1.0, 0.707]
   paper_recipe: [axisymmetric]   # the 3D paper mesh is about a million dofs: benchmarks/bench_solid3d.py
 
-stiffness:                 # the bond's full stiffness (README: Bond stiffness): kn, kt, kb, ks, coupling
+stiffness:                 # the bond's full stiffness (docs/bond-stiffness.md): kn, kt, kb, ks, coupling
   bond_radius_ratios: [0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]   # the paper's grid (Fig. 12)
   modulus_ratios: [0.2, 1.0, 2.0, 5.0]
   loaded_section: [free, clamped]
@@ -90,7 +90,7 @@ stiffness:                 # the bond's full stiffness (README: Bond stiffness):
       # (torsion -3.4e-4, +9.2e-5, +6.1e-5): the ladder 2.25-1.0 is not in its asymptotic range, so one finer
       - {bond_radius_ratio: 1.0, mesh_scale: 0.667}   # levels 1.5, 1.0, 0.667
 
-extremes:                  # the FE model at its extremes (README: Limits and extremes)
+extremes:                  # the FE model at its extremes (docs/limits-and-extremes.md)
   groups: [single, thin_layer, equator, wide_gap, closed_form, refused]
 
 unequal:                   # unequal pairs (issue 12): particle i of case/ bonded to a partner j
@@ -105,7 +105,7 @@ plot:
   dpi: 300
   formats: [pdf, png]
 
-# The stiffness atlas (issue 14; README, "Stiffness atlas"): not part of `make reproduce`; `make atlas` sets
+# The stiffness atlas (issue 14; docs/atlas.md): not part of `make reproduce`; `make atlas` sets
 # build: true. Rb/min(Ri, Rj) denser at the small end and next to 1 (where a stiff bond reaching the
 # equator stiffens steeply); Ep/Eb and Lc/Ri log-spaced. 17 x 9 x 7 x 9 = 9639 equal-pair cases per load.
 atlas:

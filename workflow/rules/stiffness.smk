@@ -1,4 +1,4 @@
-# The bond's full stiffness (README: Bond stiffness): one FE batch per Ep/Eb (all Rb/Rp, both section
+# The bond's full stiffness (docs/bond-stiffness.md): one FE batch per Ep/Eb (all Rb/Rp, both section
 # conditions, the four loads), the dataset, the 3D cross-check table, the table of FE over each DEM code's
 # formula, and one figure per load (all four from one job). Helpers: stiffness_batch_files(), stiffness_figure_files(),
 # code_of(), figure_files() in common.smk.

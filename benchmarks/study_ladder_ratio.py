@@ -26,6 +26,7 @@ import functools
 import json
 import os
 import time
+from pathlib import Path
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GOTO_NUM_THREADS"):
     os.environ.setdefault(_var, "1")  # one BLAS thread, as in an atlas batch
@@ -69,7 +70,7 @@ def main(argv=None) -> None:
     ap.add_argument("--out", default=None, help="JSON lines of every value")
     args = ap.parse_args(argv)
     ratios = [float(r) for r in args.ratios.split(",")]
-    sink = open(args.out, "a") if args.out else None
+    sink = Path(args.out) if args.out else None
     cpu = {r: 0.0 for r in ratios}
     checked, failed, worst = ({r: 0 for r in ratios}, {r: 0 for r in ratios}, {r: (0.0, "") for r in ratios})
     for rho in (float(x) for x in args.radius_ratios.split(",")):
@@ -89,13 +90,13 @@ def main(argv=None) -> None:
                         checked[r] += 1
                         failed[r] += q > 1.0
                         if q > worst[r][0]:
-                            worst[r] = (q, f"{case.label()}, {load}: error {abs(a[0] / b[0] - 1):.2e}, estimate "
-                                           f"{a[1]:.2e}")
+                            where = f"{case.label()}, {load}: error {abs(a[0] / b[0] - 1):.2e}, estimate {a[1]:.2e}"
+                            worst[r] = (q, where)
                     if sink:
-                        sink.write(json.dumps({"radius_ratio": rho, "bond_radius_ratio": lam, "gap_ratio": gap,
-                                               "load": load, "ratio": r, "cpu_s": t, "values": got,
-                                               "reference": ref}) + "\n")
-                        sink.flush()
+                        with sink.open("a") as f:
+                            f.write(json.dumps({"radius_ratio": rho, "bond_radius_ratio": lam, "gap_ratio": gap,
+                                                "load": load, "ratio": r, "cpu_s": t, "values": got,
+                                                "reference": ref}) + "\n")
                 print(f"Rj/Ri {rho:g} Rb/Ri {lam:g} Lc/Ri {gap:g} {load}: done", flush=True)
     print("ratio  CPU-s  cases  estimates failed  worst |v/v_ref - 1|/(est + est_ref)")
     for r in ratios:

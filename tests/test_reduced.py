@@ -199,7 +199,7 @@ def test_the_full_pairs_reduced_lateral_values_are_within_their_certificate(load
 
     pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
     z = fp.centres(pair)
-    level, exact = (fp._SharedLevel(pair, load, 0.5, 2, "free", MeshSizes()) for _ in range(2))
+    level, exact = (fp._SharedLevel(pair, load, 1.0, 2, "free", MeshSizes()) for _ in range(2))
     level.reduced = reduced.ReducedBasis(level.solver, level.stiffness.pattern, level.stiffness.parts,
                                          reduced.trace_constant(*fourier.lame_matrices("mode1")), 1e-3)
     motions = list(fp.sweep_motions(load, level.problem).values())

@@ -86,10 +86,11 @@ def time_level(load: str, mesh_scale: float, repeat: int) -> None:
     residual = {name: np.linalg.norm(A @ x - b) / np.linalg.norm(b) for name, x in answers.items()}
     med = {name: {k: statistics.median(v) for k, v in t.items()} for name, t in times.items()}
     q, c_ = med["qdldl"], med["cholmod"]
-    print(f"{load} level, mesh scale {mesh_scale:g}: {size} unknowns, {A.nnz} nonzeros; CPU-s, median of {repeat}: "
-          f"first factorisation qdldl {q['first']:.4f} cholmod {c_['first']:.4f} (x{q['first'] / c_['first']:.1f}); "
-          f"refactorisation qdldl {q['again']:.4f} cholmod {c_['again']:.4f} (x{q['again'] / c_['again']:.1f}); "
-          f"solve qdldl {q['solve']:.4f} cholmod {c_['solve']:.4f} (x{q['solve'] / c_['solve']:.1f}); "
+    print(f"{load} level, mesh scale {mesh_scale:g}: {size} unknowns, {A.nnz} nonzeros ({s.keep.size} in the upper "
+          f"triangle, linalg.CHOLMOD_MIN_NONZEROS's count); CPU-ms, median of {repeat}: "
+          f"first factorisation qdldl {1e3 * q['first']:.3f} cholmod {1e3 * c_['first']:.3f} (x{q['first'] / c_['first']:.1f}); "
+          f"refactorisation qdldl {1e3 * q['again']:.3f} cholmod {1e3 * c_['again']:.3f} (x{q['again'] / c_['again']:.1f}); "
+          f"solve qdldl {1e3 * q['solve']:.3f} cholmod {1e3 * c_['solve']:.3f} (x{q['solve'] / c_['solve']:.1f}); "
           f"residual of a random right-hand side qdldl {residual['qdldl']:.0e}, cholmod {residual['cholmod']:.0e}",
           flush=True)
 

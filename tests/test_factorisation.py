@@ -24,7 +24,7 @@ needs_cvxopt = pytest.mark.skipif(importlib.util.find_spec("cvxopt") is None,
 
 @pytest.fixture(scope="module")
 def bending_level():
-    """A bending level of about 12k unknowns (above CHOLMOD_MIN_DOFS) at Rb/Rp 0.3, Lc/Rp 0.05."""
+    """A bending level of about 12k unknowns (above CHOLMOD_MIN_NONZEROS) at Rb/Rp 0.3, Lc/Rp 0.05."""
     case = BondedPair(0.3, 1.0, gap_ratio=0.05)
     am = mesh_half_model(case, 0.5, 2, MeshSizes(), grade_loaded_edge=False)
     stiffness = fourier_moduli.assemble_parts(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond},
@@ -49,7 +49,7 @@ def test_cholmod_and_qdldl_give_the_same_forces(bending_level):
     out = {}
     for name in ("qdldl", "cholmod"):
         solver = linalg.Constrained(stiffness.pattern, c.D)
-        assert solver.size >= linalg.CHOLMOD_MIN_DOFS
+        assert solver.keep.size >= linalg.CHOLMOD_MIN_NONZEROS
         solver.factorisation = name
         out[name] = forces(solver, stiffness, c, case)
     scale = np.abs(out["qdldl"]).max()
@@ -72,14 +72,18 @@ def test_a_cholmod_refactorisation_is_a_fresh_factorisation(bending_level):
 
 
 def test_small_systems_take_qdldl(bending_level, monkeypatch):
-    # Below CHOLMOD_MIN_DOFS QDLDL is as fast or faster (bench_factorisation.py), so it is used whatever is chosen.
+    # Below CHOLMOD_MIN_NONZEROS (the free block's upper triangle) QDLDL is as fast (bench_factorisation.py), so
+    # it is used whatever is chosen.
     _, stiffness, c = bending_level
     monkeypatch.setattr(linalg, "FACTORISATION", "cholmod")
-    assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "cholmod"
-    monkeypatch.setattr(linalg, "CHOLMOD_MIN_DOFS", stiffness.pattern.n + 1)
+    solver = linalg.Constrained(stiffness.pattern, c.D)
+    assert solver.factorisation == "cholmod"
+    monkeypatch.setattr(linalg, "CHOLMOD_MIN_NONZEROS", solver.keep.size + 1)
     assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "qdldl"
+    monkeypatch.setattr(linalg, "CHOLMOD_MIN_NONZEROS", solver.keep.size)
+    assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "cholmod"
     monkeypatch.setattr(linalg, "FACTORISATION", "qdldl")
-    monkeypatch.setattr(linalg, "CHOLMOD_MIN_DOFS", 0)
+    monkeypatch.setattr(linalg, "CHOLMOD_MIN_NONZEROS", 0)
     assert linalg.Constrained(stiffness.pattern, c.D).factorisation == "qdldl"
 
 
@@ -154,3 +158,29 @@ def test_the_spread_bound_of_two_lame_combinations():
     lam = [axisymmetric.lame(1.0, nu) for nu in (0.4, 0.25)]
     assert axisymmetric.spread(c, a) == pytest.approx(lam[0][0] / lam[1][0] / (lam[0][1] / lam[1][1]))
     assert axisymmetric.spread(st.coefficients({"sphere": 1.0, "bond": 1.0}, {"sphere": 0.0, "bond": 0.25}), a) is None
+
+
+def test_the_stacked_parts_combine_and_multiply_as_the_parts_one_by_one(bending_level):
+    # Parts stores a level's Lame parts as the rows of one array, so that a stiffness is one matrix-vector
+    # product (combine) and the reduced basis's products with every part reuse one CSR matrix (times).  Both
+    # must be the part-by-part sums and products: combine to round-off (each entry a dot product of six terms,
+    # which BLAS may order and fuse otherwise: both differ from the exact sum by at most gamma_6 sum |c p| <
+    # 3.1 eps sum |c p|, Higham's bound, so by 6.2 eps from each other; 8 eps is asserted), times exactly
+    # (the same matrix-vector product).
+    _, stiffness, _ = bending_level
+    parts = stiffness.parts
+    assert isinstance(parts, linalg.Parts) and not parts.stack.flags.writeable
+    coefficients = {key: 1.0 + k for k, key in enumerate(parts)}
+    loop = np.zeros(stiffness.pattern.nnz)
+    for key, c in coefficients.items():
+        loop += c * parts[key]
+    scale = sum(c * np.abs(parts[key]) for key, c in coefficients.items())
+    assert np.all(np.abs(parts.combine(coefficients) - loop) <= 8 * np.finfo(float).eps * scale)
+    first = next(iter(parts))
+    np.testing.assert_array_equal(parts.combine({first: 2.0}), 2.0 * parts[first])  # a missing key counts 0
+    with pytest.raises(KeyError):
+        parts.combine({("nowhere", "mu"): 1.0})
+    X = np.random.default_rng(1).random((stiffness.pattern.n, 2))
+    products = parts.times(stiffness.pattern, X)
+    for key in parts:
+        np.testing.assert_array_equal(products[key], stiffness.pattern.matrix(np.array(parts[key])) @ X)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import BondedPair, check
-from .linalg import Constrained, Pattern
+from .linalg import Constrained, Parts, Pattern
 from .mesh2d import MAX_MESH_SCALE, AxisymmetricMesh, MeshSizes, mesh_half_model
 from .mesher import check_jacobians, intorder
 from .reduced import for_sweep, reduced_info, sweep_order
@@ -137,7 +137,7 @@ class Stiffness:
 
     basis: object  # None once the level is cached
     pattern: Pattern
-    parts: dict[tuple[str, str], np.ndarray]  # (subdomain, "lambda" or "mu") -> CSR data of the part
+    parts: Parts  # (subdomain, "lambda" or "mu") -> CSR data of the part
     poissons: dict[str, float]  # each subdomain's Poisson ratio when :meth:`data` is not given one
     min_jacobian: float
     t_assemble_s: float
@@ -153,11 +153,7 @@ class Stiffness:
 
     def data(self, moduli: dict[str, float], poissons: dict[str, float] | None = None) -> np.ndarray:
         """The data array of ``K`` at ``moduli`` (subdomain -> E) and ``poissons`` (default :attr:`poissons`)."""
-        out = np.zeros(self.pattern.nnz)
-        for key, c in self.coefficients(moduli, poissons).items():
-            if c != 0.0:
-                out += c * self.parts[key]
-        return out
+        return self.parts.combine(self.coefficients(moduli, poissons))
 
 
 def spread(new: dict, old: dict) -> float | None:
@@ -190,17 +186,15 @@ def assemble(mesh, poissons: dict[str, float], element_order: int = 2) -> Stiffn
     return Stiffness(basis, pattern, parts, dict(poissons), least, time.perf_counter() - t0)
 
 
-def lame_parts(pattern: Pattern, B: np.ndarray, W: np.ndarray, subdomains: dict, matrices) -> dict:
+def lame_parts(pattern: Pattern, B: np.ndarray, W: np.ndarray, subdomains: dict, matrices) -> Parts:
     """``(subdomain, "lambda" | "mu") -> data``: each subdomain's elements' quadrature of W B^T D B for each
     of ``matrices`` ``(D_lambda, D_mu)``, summed into ``pattern`` (read-only: shared by every solve)."""
-    parts = {}
+    parts = Parts([(name, part) for name in subdomains for part in ("lambda", "mu")], pattern.nnz)
     for name, elements in subdomains.items():
         for part, D in zip(("lambda", "mu"), matrices):
-            data = pattern.assemble(element_stiffness(B[elements], W[elements], D), elements) if D.any() \
-                else np.zeros(pattern.nnz)
-            data.setflags(write=False)
-            parts[(name, part)] = data
-    return parts
+            if D.any():
+                parts.set((name, part), pattern.assemble(element_stiffness(B[elements], W[elements], D), elements))
+    return parts.freeze()
 
 
 def assemble_matrix(mesh, materials: dict[str, tuple[float, float]], element_order: int = 2):

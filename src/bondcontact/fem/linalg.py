@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import math
 import resource
+from collections.abc import Hashable, Iterator, Mapping
 from contextlib import contextmanager
 
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["Pattern", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes",
+__all__ = ["Pattern", "Parts", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes",
            "solve_constrained", "solve_constrained_many", "single_threaded_blas", "peak_rss_mb"]
 
 #: 3D systems with fewer free unknowns than this are solved by a sparse Cholesky factorisation
@@ -54,9 +55,17 @@ def _factorisation() -> str:
 #: faster on bending levels of 46k-712k unknowns (0.105 against 0.357 s, 0.66 against 4.34 s, 7.1 against
 #: 54 s; benchmarks/bench_factorisation.py).
 FACTORISATION = _factorisation()
-#: ...on systems of at least this many unknowns; smaller ones take QDLDL, which is as fast or faster there
-#: (refactorisations at 2.4k, 3.6k and 8.3k unknowns: x0.9, x1.1 and x1.3 for CHOLMOD; 0.0019 s at 2.4k)
-CHOLMOD_MIN_DOFS = 5_000
+#: ...on free blocks whose upper triangle (what is factorised) has at least this many nonzeros; smaller ones
+#: take QDLDL, as fast there.  The count, not the unknowns: a mode-1 level has 3 components per node and 1.5
+#: times a normal level's nonzeros per row, a torsion level a third.  Since CHOLMOD refactorises in place
+#: (5944fe0) it is the faster from about 10k such nonzeros (bench_factorisation.py, medians of 7, one BLAS
+#: thread; CHOLMOD's speed-up on the first factorisation / a refactorisation / a solve): normal 405 unknowns
+#: (4.4k) x0.9 / x1.1 / x0.6, 1459 (16.5k) x1.0 / x1.4 / x0.8, 5075 (59k) x1.3 / x2.2 / x1.1; bending 610
+#: (9.7k) x0.9 / x1.3 / x0.8, 2196 (37k) x1.1 / x1.9 / x1.1, 4065 (69k) x1.4 / x2.4 / x1.2; torsion 1317 (7.9k)
+#: x1.0 / x0.9 / x0.6, 2489 (15k) x1.0 / x1.1 / x0.8.  The rule before, 5,000 unknowns (set before the in-place
+#: refactorisation), left the full pair's mode-1 levels of 4.9k unknowns (86k) to QDLDL at 12.5 ms a
+#: refactorisation against CHOLMOD's 5.1.
+CHOLMOD_MIN_NONZEROS = 10_000
 #: With QDLDL, :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix
 #: whose spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16, 8-19 CG steps
 #: measured; at 10, 11 steps at 99k unknowns took 1.35 s against 1.56 s for a refactorisation)...
@@ -121,6 +130,61 @@ class Pattern:
 
     def matrix(self, data: np.ndarray) -> sp.csr_matrix:
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+
+class Parts(Mapping):
+    """Data arrays of one :class:`Pattern`, by key, stored as the rows of one read-only array, so that a linear
+    combination of them (:meth:`combine`) is one matrix-vector product.
+
+    A stiffness on a mesh is a weighted sum of such parts (one per material and Lame constant), formed at every
+    modulus and Poisson ratio a sweep solves.  Summed part by part with numpy, six parts of 607k nonzeros took
+    15 ms; the product over their stack 2.0 ms, and 15 against 52 ms at 2.2M (one BLAS thread, medians of
+    15 on a machine loaded by another job).  Its rounding is BLAS's, the same for every solve that combines
+    the same parts with the same coefficients.
+    """
+
+    def __init__(self, keys, nnz: int):
+        self._index = {key: i for i, key in enumerate(keys)}
+        if len(self._index) != len(keys):
+            raise ValueError("Parts: the keys must be distinct")
+        self.stack = np.zeros((len(self._index), nnz))
+
+    def set(self, key: Hashable, data: np.ndarray) -> None:
+        """Fill the row of ``key`` (before the first :meth:`freeze`)."""
+        self.stack[self._index[key]] = data
+
+    def freeze(self) -> Parts:
+        self.stack.setflags(write=False)
+        return self
+
+    def __getitem__(self, key: Hashable) -> np.ndarray:
+        return self.stack[self._index[key]]
+
+    def __iter__(self) -> Iterator:
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+    def times(self, pattern: Pattern, X: np.ndarray) -> dict:
+        """``key -> K_key @ X`` for every part (``K_key`` the matrix of ``pattern`` with the part's data).
+
+        One CSR matrix whose ``data`` is set to each row in turn: built from a row directly, scipy would copy
+        it (a view of a much larger array is copied when a sparse matrix is made of it, ``_prune_array``).
+        """
+        M = pattern.matrix(np.zeros(pattern.nnz))
+        out = {}
+        for key, i in self._index.items():
+            M.data = self.stack[i]
+            out[key] = M @ X
+        return out
+
+    def combine(self, coefficients: Mapping) -> np.ndarray:
+        """``sum_k coefficients[k] * self[k]`` (keys not given count 0; a key that is not a part raises KeyError)."""
+        c = np.zeros(len(self._index))
+        for key, value in coefficients.items():
+            c[self._index[key]] = value
+        return c @ self.stack
 
 
 def _components(edofs: np.ndarray, n: int) -> int:
@@ -206,7 +270,8 @@ class Constrained:
         self.indices = new_index[pattern.indices[keep]].astype(np.int32)
         counts = np.bincount(new_index[row[keep]], minlength=self.size)
         self.indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
-        self.factorisation = "cholmod" if FACTORISATION == "cholmod" and self.size >= CHOLMOD_MIN_DOFS else "qdldl"
+        self.factorisation = ("cholmod" if FACTORISATION == "cholmod" and self.keep.size >= CHOLMOD_MIN_NONZEROS
+                              else "qdldl")
         self._factor = None
         self._upper = None  # CHOLMOD: the free block's upper triangle (a cvxopt spmatrix, numbers replaced)
         self._block = None  # the free block's sparsity for CG, and its entries' positions in K's data

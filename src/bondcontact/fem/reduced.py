@@ -176,10 +176,7 @@ class ReducedBasis:
 
     def solve_many(self, coefficients: dict, xs) -> list[tuple[np.ndarray, np.ndarray]]:
         """``[(x, K x)]`` for each prescribed ``x`` of ``xs`` at ``coefficients`` (``(material, part) -> value``)."""
-        data = np.zeros(self.pattern.nnz)
-        for key, value in coefficients.items():
-            if value != 0.0:
-                data += value * self.parts[key]
+        data = self.parts.combine(coefficients)
         K = self.pattern.matrix(data)
         xs = [np.asarray(x, dtype=float) for x in xs]
         if self.V.shape[1] and self.reference is not None:
@@ -242,11 +239,11 @@ class ReducedBasis:
         free = self.constrained.free
         padded = np.zeros((self.pattern.n, W.shape[1]))
         padded[free] = W
-        for key, part in self.parts.items():
-            KW = (self.pattern.matrix(part) @ padded)[free]
-            old = self.A[key]
-            top = np.hstack([old, self.V.T @ KW])
-            bottom = np.hstack([(self.V.T @ KW).T, W.T @ KW])
+        for key, KW in self.parts.times(self.pattern, padded).items():
+            KW = KW[free]
+            old, cross = self.A[key], self.V.T @ KW
+            top = np.hstack([old, cross])
+            bottom = np.hstack([cross.T, W.T @ KW])
             A = np.vstack([top, bottom])
             self.A[key] = 0.5 * (A + A.T)
         self.V = np.hstack([self.V, W])

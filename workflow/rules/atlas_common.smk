@@ -1,7 +1,8 @@
-# Helpers of workflow/rules/atlas.smk: the atlas grid of config atlas/ and its jobs (bondcontact.studies.atlas).
+# Helpers of workflow/rules/atlas.smk: the atlas grid of config atlas/ and its jobs (bondcontact.studies.atlas_grid,
+# which imports neither xarray nor pandas: this file is read at every Snakemake start).
 from pathlib import Path
 
-from bondcontact.studies.atlas import grid_from_config, jobs as atlas_grid_jobs
+from bondcontact.studies.atlas_grid import grid_from_config, jobs as atlas_grid_jobs
 
 ATLAS_GRID = grid_from_config(config["atlas"])
 ATLAS_JOBS = atlas_grid_jobs(ATLAS_GRID)

@@ -21,15 +21,15 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, fields
 
 import numpy as np
 import xarray as xr
 
 from ..fem import loads as loads_
-from ..case import BondedPair, ParameterError, check
+from ..case import BondedPair
 from ..fem.result import ConvergenceError
 from ..output.dataset import set_cf_attrs
+from .atlas_grid import AtlasGrid, Job, grid_from_config, job_key, jobs, unequal_pairs_supported
 
 __all__ = ["Job", "AtlasGrid", "grid_from_config", "jobs", "job_key", "solve_job", "merge", "check_points",
            "solve_points", "unequal_pairs_supported", "AXES", "VARIABLE_ATTRS", "SCALE"]
@@ -71,93 +71,6 @@ WALL_TIME_ATTRS = {"wall_time": ("wall time of each FE solve, all mesh levels, m
 #: the dimensional scale of every atlas case: the stiffness is linear in the moduli and the overlap, and its
 #: normalised value does not depend on these (they are recorded in each dataset's provenance)
 SCALE = {"particle_radius": 7.5e-3, "particle_modulus": 60e9, "overlap_ratio": 0.04}
-
-
-def unequal_pairs_supported() -> bool:
-    """True once the FE case takes a partner sphere of another size (issue 12)."""
-    return "partner_radius_ratio" in {f.name for f in fields(BondedPair)}
-
-
-@dataclass(frozen=True)
-class Job:
-    """One batch: a gap and a size ratio; all bond radii, moduli and Poisson pairs ``(nu_p, nu_b)`` of the grid."""
-
-    gap_ratio: float
-    poisson_pairs: tuple[tuple[float, float], ...]
-    radius_ratio: float = 1.0
-
-    def __post_init__(self) -> None:  # from a config or JSON: lists of lists
-        object.__setattr__(self, "poisson_pairs", tuple((float(p), float(b)) for p, b in self.poisson_pairs))
-
-
-@dataclass(frozen=True)
-class AtlasGrid:
-    bond_radius_ratios: tuple[float, ...]
-    modulus_ratios: tuple[float, ...]
-    gap_ratios: tuple[float, ...]
-    poisson_pairs: tuple[tuple[float, float], ...]
-    radius_ratios: tuple[float, ...]
-    loads: tuple[str, ...]
-    rtol: float
-
-    @property
-    def computed_loads(self) -> tuple[str, ...]:
-        return tuple(load for load in self.loads if load in loads_.available())
-
-    @property
-    def computed_radius_ratios(self) -> tuple[float, ...]:
-        return tuple(r for r in self.radius_ratios if r == 1.0 or unequal_pairs_supported())
-
-    @property
-    def cases(self) -> int:
-        """FE solves (cases x computed loads) of the grid."""
-        return (len(self.bond_radius_ratios) * len(self.modulus_ratios) * len(self.gap_ratios)
-                * len(self.poisson_pairs) * len(self.computed_radius_ratios) * len(self.computed_loads))
-
-
-def _sorted_unique(name: str, values: Sequence[float], parameter: str) -> tuple[float, ...]:
-    out = tuple(sorted(check(parameter, float(v)) for v in values))
-    if len(set(out)) != len(out) or not out:
-        raise ParameterError(f"config field atlas/{name}: needs distinct values, got {list(values)!r}")
-    return out
-
-
-def grid_from_config(atlas: Mapping) -> AtlasGrid:
-    """The grid of the config's ``atlas:`` section (its ranges are :data:`bondcontact.case.PARAMETERS`')."""
-    pairs = [(float(nu), float(nu)) for nu in atlas["poisson"]]
-    pairs += [(float(p), float(b)) for p, b in atlas.get("poisson_pairs", [])]
-    for p, b in pairs:
-        check("poisson", p), check("poisson_bond", b)
-    if len(set(pairs)) != len(pairs):
-        raise ParameterError(f"config field atlas/poisson_pairs repeats a pair: {pairs!r}")
-    unknown = [load for load in atlas["loads"] if load not in loads_.LOADS]
-    if unknown:
-        raise ParameterError(f"config field atlas/loads: unknown {unknown!r}; allowed {list(loads_.LOADS)}")
-    radius_ratios = _sorted_unique("radius_ratios", atlas["radius_ratios"], "radius_ratio")
-    return AtlasGrid(
-        bond_radius_ratios=_sorted_unique("bond_radius_ratios", atlas["bond_radius_ratios"], "bond_radius_ratio"),
-        modulus_ratios=_sorted_unique("modulus_ratios", atlas["modulus_ratios"], "modulus_ratio"),
-        gap_ratios=_sorted_unique("gap_ratios", atlas["gap_ratios"], "gap_ratio"),
-        poisson_pairs=tuple(pairs),
-        radius_ratios=radius_ratios,
-        loads=tuple(atlas["loads"]),
-        rtol=check("rtol", float(atlas["rtol"])),
-    )
-
-
-def job_key(job: Job) -> str:
-    """The job's name in file names: ``gap<g>_rr<r>`` (its Poisson pairs are its parameters: editing them reruns it)."""
-    return f"gap{job.gap_ratio:g}_rr{job.radius_ratio:g}"
-
-
-def jobs(grid: AtlasGrid) -> dict[str, Job]:
-    """Every job of the grid that the models can solve, by :func:`job_key`."""
-    out = {}
-    for rr in grid.computed_radius_ratios:
-        for g in grid.gap_ratios:
-            job = Job(g, grid.poisson_pairs, rr)
-            out[job_key(job)] = job
-    return out
 
 
 def _case(job: Job, bond_radius_ratio: float, modulus_ratio: float, pair: tuple[float, float]) -> BondedPair:

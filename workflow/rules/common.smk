@@ -6,6 +6,8 @@ from bondcontact.codedeps import module_files
 from bondcontact.config import check_values
 from bondcontact.fem.models import resolve_model
 
+# Snakemake's validate imports pandas (to test for a DataFrame), but so does Snakemake's own params check of
+# every job (persistence._serialize_param), even on a no-op: jsonschema called directly saved nothing (measured).
 validate(config, schema="../schemas/config.schema.yaml")
 check_values(config)  # NaN and infinities, which JSON Schema cannot express
 

@@ -190,6 +190,42 @@ def test_refine_accepts_when_both_hold_after_min_levels():
     assert len(refine(ladder, 1.0, 0.5, RTOL, min_levels=4).levels) == 4  # accepted at 3, but 4 asked for
 
 
+class ImbalancedLadder(FakeLadder):
+    """A :class:`FakeLadder` whose levels' check values are off by ``imbalance[k]`` (relative) at the k-th level."""
+
+    def __init__(self, f, imbalance, reduced=()):
+        super().__init__(f)
+        self.imbalance, self.reduced = list(imbalance), set(reduced)
+
+    def __call__(self, s: float) -> Level:
+        lv = super().__call__(s)
+        k = len(self.scales) - 1
+        info = {"solved_by": "reduced"} if k in self.reduced else {}
+        return Level(mesh_scale=s, element_order=2, ndofs=lv.ndofs, value=lv.value,
+                     check_value=lv.value * (1 + self.imbalance[k]), info=info)
+
+
+def test_the_estimate_adds_the_largest_imbalance_of_its_three_levels():
+    # f = 1 + 1e-4 s^2: Richardson's error 1.9e-5 at the third level (above).  Each level's two reactions
+    # disagree by imbalance[k] (the round-off floor): the error must be Richardson's plus the largest of the three
+    # levels' (0.5 here), so that at 9.9e-4 + 1.9e-5 > rtol it is not accepted and a fourth level is solved.
+    rich = estimate([1.0, 0.5, 0.25], [1 + 1e-4 * s**2 for s in (1.0, 0.5, 0.25)]).rel_error
+    for refiner in ("refine", "refine_many"):
+        ladder = ImbalancedLadder(lambda s: 1 + 1e-4 * s**2, [1e-9, 9.9e-4, 3e-9, 2e-9, 1e-9])
+        if refiner == "refine":
+            ref = refine(ladder, 1.0, 0.5, RTOL)
+        else:
+            ref = refine_many(lambda s, active: {k: ladder(s) for k in active}, ["a"], 1.0, 0.5, RTOL)["a"]
+        assert len(ref.levels) == 4, refiner
+        four = estimate([1.0, 0.5, 0.25, 0.125], [1 + 1e-4 * s**2 for s in (1.0, 0.5, 0.25, 0.125)]).rel_error
+        assert ref.estimate.rel_error == pytest.approx(four + 9.9e-4, rel=1e-12), refiner
+        assert rich + 9.9e-4 > RTOL
+    # a reduced level's check is linear in the basis's error (its value quadratic): its imbalance is not added
+    ladder = ImbalancedLadder(lambda s: 1 + 1e-4 * s**2, [1e-9, 9.9e-4, 3e-9], reduced={1})
+    ref = refine_many(lambda s, active: {k: ladder(s) for k in active}, ["a"], 1.0, 0.5, RTOL)["a"]
+    assert len(ref.levels) == 3 and ref.estimate.rel_error == pytest.approx(rich + 3e-9, rel=1e-12)
+
+
 def test_dof_budget_stops_before_a_level_predicted_to_exceed_it():
     # ndofs 100, 400, ... (x4 per level, as halving the mesh size of a 2D mesh does): after two levels the next is
     # predicted at 400^2 / 100 = 1600 dofs, which is what it would have.

@@ -18,7 +18,10 @@ the last difference.  The Grid Convergence Index (Roache 1998, safety factor
 ``rtol`` **and** the last refinement moved the value by at most ``rtol``.  The
 second condition guards against an order observed on pre-asymptotic levels
 (at Rb/Rp = 0.6, Ep/Eb = 1e-3 the orders of successive triples were 3.4, 1.1,
-1.7, 2.2, and the first claimed 7.3e-4 where the truth was 1.6e-3).  It stops
+1.7, 2.2, and the first claimed 7.3e-4 where the truth was 1.6e-3).  The estimated error is Richardson's
+plus the largest :func:`imbalance` of its three levels (their two reactions' disagreement: the round-off
+floor, which Richardson's differences cannot see once they are below it) and, in a sweep, the reduced basis's certified
+bound (:func:`with_reduced`).  It stops
 before a level predicted (:func:`predicted_dofs`) to exceed the
 :class:`Budget`'s dofs, or after its levels; :func:`conclude` then raises
 :class:`~bondcontact.fem.result.ConvergenceError` naming the case, the error
@@ -188,7 +191,8 @@ def refine(level_at: Callable[[float], Level], start: float, ratio: float, rtol:
             break
         levels.append(level_at(s))
         s *= ratio
-        est = estimate([lv.mesh_scale for lv in levels], [lv.value for lv in levels], safety)
+        est = with_imbalance(estimate([lv.mesh_scale for lv in levels], [lv.value for lv in levels], safety),
+                             levels)
         if len(levels) >= min_levels and est.accepts(rtol):
             break
     converged = len(levels) >= min_levels and est.accepts(rtol)
@@ -201,6 +205,27 @@ def with_reduced(est: Estimate, levels: Sequence[Level]) -> Estimate:
     bound as ``info["reduced_bound"]``: its value is the level's to within that, relative)."""
     bound = max((float(lv.info.get("reduced_bound", 0.0)) for lv in levels[-3:]), default=0.0)
     return replace(est, rel_error=est.rel_error + bound) if bound > 0.0 else est
+
+
+def imbalance(level: Level) -> float:
+    """``|value - check_value| / |value|`` of an exactly solved level: how far its two reactions, equal at
+    equilibrium, disagree (the linear solve's residual and the round-off of the reaction sums); 0 where the
+    level has no check value or was solved in a reduced basis (there the check is linear in the basis's error,
+    the value quadratic: its bound is :func:`with_reduced`'s)."""
+    check = float(level.check_value)
+    if not math.isfinite(check) or level.value == 0.0 or level.info.get("solved_by") == "reduced":
+        return 0.0
+    return abs(level.value - check) / abs(level.value)
+
+
+def with_imbalance(est: Estimate, levels: Sequence[Level]) -> Estimate:
+    """``est`` with the largest :func:`imbalance` of the three levels it rests on added to its ``rel_error``: the
+    round-off floor under the Richardson estimate, whose three values each carry their solve's round-off.
+    Where the value is small against the matrix's scale (a soft bond's torsion, Rb/Rp 0.045, Lc/Rp 0.3,
+    Ep/Eb 100, about 2e-3 of the normalisation) the levels' imbalances were 0.6-7e-8 while Richardson claimed
+    1-2e-8, and the values of two solvers' round-off (a6df8bb's and c11958d's) differed by up to 6.6e-8."""
+    off = max((imbalance(lv) for lv in levels[-3:]), default=0.0)
+    return replace(est, rel_error=est.rel_error + off) if off > 0.0 else est
 
 
 def refine_many(level_at_many: Callable[[float, list], dict], keys: Sequence, start: float, ratio: float,
@@ -250,8 +275,9 @@ def refine_many(level_at_many: Callable[[float, list], dict], keys: Sequence, st
         active = []
         for k in going:
             levels[k].append(solved[k])
-            est[k] = with_reduced(estimate([lv.mesh_scale for lv in levels[k]], [lv.value for lv in levels[k]],
-                                           safety), levels[k])
+            est[k] = with_imbalance(with_reduced(estimate([lv.mesh_scale for lv in levels[k]],
+                                                          [lv.value for lv in levels[k]], safety), levels[k]),
+                                    levels[k])
             if len(levels[k]) >= min_levels and est[k].accepts(rtol):
                 stop(k)
             else:

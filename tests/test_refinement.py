@@ -215,7 +215,7 @@ def test_the_estimate_adds_the_largest_imbalance_of_its_three_levels():
         if refiner == "refine":
             ref = refine(ladder, 1.0, 0.5, RTOL)
         else:
-            ref = refine_many(lambda s, active: {k: ladder(s) for k in active}, ["a"], 1.0, 0.5, RTOL)["a"]
+            ref = refine_many(lambda s, active, f=ladder: {k: f(s) for k in active}, ["a"], 1.0, 0.5, RTOL)["a"]
         assert len(ref.levels) == 4, refiner
         four = estimate([1.0, 0.5, 0.25, 0.125], [1 + 1e-4 * s**2 for s in (1.0, 0.5, 0.25, 0.125)]).rel_error
         assert ref.estimate.rel_error == pytest.approx(four + 9.9e-4, rel=1e-12), refiner

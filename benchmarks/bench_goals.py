@@ -59,13 +59,21 @@ def sweep(pair, ratios):
         return ax.solve_moduli(pair, ratios)
     return [ax.solve(Pair(pair.bond_radius_ratio, m)) for m in ratios]
 
-def chunk(cases):
+def chunk(cases, one_thread=False):
     clear()
     c = time.process_time()
+    if one_thread:  # as an atlas batch runs (Snakemake sets a job's BLAS threads to its threads, 1)
+        from bondcontact.fem.linalg import single_threaded_blas  # OpenBLAS's thread count, whichever package
+        with single_threaded_blas():
+            return chunk(cases)
     for lam, ratios, section in cases:
         for m in ratios:
             ax.solve(Pair(lam, m), loaded_section=section)
     return len(cases) * len(cases[0][1]), time.process_time() - c
+
+
+def chunk_one_thread(cases):
+    return chunk(cases, one_thread=True)
 
 ax.solve(Pair(0.5, 2.0))  # warm-up
 out = {}
@@ -94,6 +102,11 @@ with mp.get_context("fork").Pool(2) as pool:
     done = pool.map(chunk, chunks)
 out["throughput"] = {"cases": sum(d[0] for d in done), "wall": time.perf_counter() - t0,
                      "cpu_max": max(d[1] for d in done)}
+t0 = time.perf_counter()
+with mp.get_context("fork").Pool(2) as pool:
+    done = pool.map(chunk_one_thread, chunks)
+out["throughput_one_thread"] = {"cases": sum(d[0] for d in done), "wall": time.perf_counter() - t0,
+                                "cpu_max": max(d[1] for d in done)}
 print(json.dumps(out))
 """
 
@@ -165,8 +178,8 @@ def main(argv=None) -> None:
             s["cpu"] / s["costliest_single_cpu"], "x", "<= 1.5", s["cpu"] / s["costliest_single_cpu"] <= 1.5,
             of=lambda r: r["sweep"][k]["cpu"] / r["sweep"][k]["costliest_single_cpu"])
 
-    def rate(r, key):
-        return r["throughput"]["cases"] / r["throughput"][key]
+    def rate(r, key, run="throughput"):
+        return r[run]["cases"] / r[run][key]
 
     tp, tp_old = rate(new, "wall"), old and rate(old, "wall")
     add(f"throughput, {new['throughput']['cases']} mixed cases, 2 processes", tp_old, tp, "cases/s", ">= 20", tp >= 20,
@@ -174,6 +187,11 @@ def main(argv=None) -> None:
     tpc, tpc_old = rate(new, "cpu_max"), old and rate(old, "cpu_max")
     add("  the same, from CPU time (the busier process)", tpc_old, tpc, "cases/s", ">= 20", tpc >= 20,
         of=lambda r: rate(r, "cpu_max"))
+    # OpenBLAS's own threads in each of the 2 processes oversubscribe the 2 cores (CHOLMOD's supernodes and the
+    # stiffness's product are BLAS calls); an atlas batch runs with one BLAS thread
+    tp1, tp1_old = rate(new, "wall", "throughput_one_thread"), old and rate(old, "wall", "throughput_one_thread")
+    add("  the same, one BLAS thread per process", tp1_old, tp1, "cases/s", ">= 20", tp1 >= 20,
+        of=lambda r: rate(r, "wall", "throughput_one_thread"))
     h = help_time(5 if args.quick else 10)
     add("bondcontact --help, median wall", None, h, "s", "<= 0.3", h <= 0.3)
 

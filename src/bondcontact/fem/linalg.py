@@ -139,8 +139,8 @@ class Parts(Mapping):
     A stiffness on a mesh is a weighted sum of such parts (one per material and Lame constant), formed at every
     modulus and Poisson ratio a sweep solves.  Summed part by part with numpy, six parts of 607k nonzeros took
     15 ms; the product over their stack 2.0 ms, and 15 against 52 ms at 2.2M (one BLAS thread, medians of
-    15 on a machine loaded by another job).  Its rounding is BLAS's, the same for every solve that combines
-    the same parts with the same coefficients.
+    15 on a machine loaded by another job).  It runs on one BLAS thread (:func:`_numpy_single_threaded`).  Its
+    rounding is BLAS's, the same for every solve that combines the same parts with the same coefficients.
     """
 
     def __init__(self, keys, nnz: int):
@@ -184,7 +184,7 @@ class Parts(Mapping):
         c = np.zeros(len(self._index))
         for key, value in coefficients.items():
             c[self._index[key]] = value
-        return c @ self.stack
+        return _numpy_single_threaded(lambda: c @ self.stack)
 
 
 def _components(edofs: np.ndarray, n: int) -> int:
@@ -495,9 +495,39 @@ def _solve_amg(K, x, free, basis, length, tol: float) -> tuple[np.ndarray, dict]
     return out, _residual(K, x, out, free, info, tol)
 
 
+def _openblas_threads(libraries: tuple[str, ...]) -> list:
+    """``(set, get)`` of the thread count of each OpenBLAS among ``libraries`` (paths of loaded libraries)."""
+    import ctypes
+
+    out = []
+    for path in libraries:
+        lib = ctypes.CDLL(path)
+        for prefix in ("scipy_openblas_", "openblas_"):
+            for suffix in ("64_", ""):
+                get = getattr(lib, f"{prefix}get_num_threads{suffix}", None)
+                put = getattr(lib, f"{prefix}set_num_threads{suffix}", None)
+                if get is not None and put is not None:
+                    out.append((put, get))
+                    break
+            else:
+                continue
+            break
+    return out
+
+
+def _loaded_openblas() -> tuple[str, ...]:
+    """Paths of the OpenBLAS libraries this process has loaded (Linux's /proc; none elsewhere)."""
+    try:
+        with open("/proc/self/maps") as maps:
+            return tuple(sorted({line.split()[-1] for line in maps
+                                 if "openblas" in line.rsplit("/", 1)[-1].lower()}))
+    except OSError:
+        return ()
+
+
 @contextmanager
 def single_threaded_blas():
-    """Run OpenBLAS (numpy's and scipy's copies) on one thread inside the block, then restore.
+    """Run OpenBLAS (numpy's and scipy's copies, cvxopt's) on one thread inside the block, then restore.
 
     The solve's BLAS calls are vector inner products and small dense blocks,
     which gain nothing from threads; on a busy machine OpenBLAS's thread
@@ -505,32 +535,39 @@ def single_threaded_blas():
     3.8 s).  This does what ``threadpoolctl.threadpool_limits(1)`` does for
     OpenBLAS on Linux; elsewhere it does nothing.
     """
-    import ctypes
-
-    handles = []
-    try:
-        with open("/proc/self/maps") as maps:
-            paths = sorted({line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1].lower()})
-    except OSError:
-        paths = []
-    for path in paths:
-        lib = ctypes.CDLL(path)
-        for prefix in ("scipy_openblas_", "openblas_"):
-            for suffix in ("64_", ""):
-                get = getattr(lib, f"{prefix}get_num_threads{suffix}", None)
-                put = getattr(lib, f"{prefix}set_num_threads{suffix}", None)
-                if get is not None and put is not None:
-                    handles.append((put, get()))
-                    put(1)
-                    break
-            else:
-                continue
-            break
+    handles = [(put, get()) for put, get in _openblas_threads(_loaded_openblas())]
+    for put, _ in handles:
+        put(1)
     try:
         yield
     finally:
         for put, n in handles:
             put(n)
+
+
+_NUMPY_BLAS: list | None = None
+
+
+def _numpy_single_threaded(f):
+    """``f()`` with numpy's OpenBLAS on one thread (its libraries found once, as numpy loads them on import).
+
+    :meth:`Parts.combine` is one matrix-vector product, bound by memory: threads do not speed it up, and with
+    two processes on two cores their hand-offs slowed 40 single cases in two processes from 3.7 to 4.5 s
+    (alternated, 5 runs each, OpenBLAS's default threads).
+    """
+    global _NUMPY_BLAS
+    if _NUMPY_BLAS is None:
+        _NUMPY_BLAS = _openblas_threads(tuple(p for p in _loaded_openblas() if "scipy_openblas" in p))
+    handles = [(put, get()) for put, get in _NUMPY_BLAS]
+    for put, n in handles:
+        if n != 1:
+            put(1)
+    try:
+        return f()
+    finally:
+        for put, n in handles:
+            if n != 1:
+                put(n)
 
 
 def peak_rss_mb() -> float:

@@ -2,6 +2,7 @@
 
 import json
 import math
+import os
 import subprocess
 import sys
 
@@ -151,3 +152,18 @@ def test_a_reader_that_stops_early_ends_the_command_quietly():
     assert proc.wait(timeout=60) == 0, stderr
     assert json.loads(first)["case"]["bond_radius_ratio"] == 0.05
     assert "Traceback" not in stderr, stderr
+
+
+@pytest.mark.parametrize("preset, expected", [(None, "1"), ("3", "3")])
+def test_a_command_runs_openblas_on_one_thread_unless_told(preset, expected):
+    # The models' BLAS calls gain nothing from threads (cli.BLAS_THREADS): a command's own process, which has not
+    # imported numpy yet, sets OPENBLAS_NUM_THREADS=1 before it does, unless the environment already sets it.
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if preset is not None:
+        env["OPENBLAS_NUM_THREADS"] = preset
+    code = ("import os, contextlib, io; from bondcontact.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()): main(['analytical', '--bond-radius-ratio', '0.5', '--modulus-ratio', '2'])\n"
+            "print(os.environ['OPENBLAS_NUM_THREADS'])")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == expected

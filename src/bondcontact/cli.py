@@ -184,7 +184,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
 
 
+#: OpenBLAS's thread count for a command's process unless the environment sets one: the models' BLAS calls
+#: (CHOLMOD's supernodes, the stiffness's product, small dense blocks) gain nothing from threads and their
+#: hand-offs cost CPU (``solve`` over Rb/Rp 0.05, 0.6 x Ep/Eb 0.2, 2: 1.87 -> 1.34 CPU-s, wall 1.52 -> 1.47 s,
+#: medians of 4; OPENBLAS_NUM_THREADS=4 bondcontact ... gives the threads back).  OpenBLAS reads it when numpy
+#: loads it, so it is set only in a process that has not imported numpy yet (the command's own, not a caller's).
+BLAS_THREADS = "1"
+
+
 def _main(argv: Sequence[str] | None = None) -> int:
+    if "numpy" not in sys.modules:
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", BLAS_THREADS)
     parser = build_parser()
     args = parser.parse_args(argv)  # exits 2 with a message on bad options, before any work
     if args.command not in ("analytical", "solve"):  # dem-export, dem-check: one result each

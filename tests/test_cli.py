@@ -164,6 +164,7 @@ def test_a_command_runs_openblas_on_one_thread_unless_told(preset, expected):
     code = ("import os, contextlib, io; from bondcontact.cli import main\n"
             "with contextlib.redirect_stdout(io.StringIO()): main(['analytical', '--bond-radius-ratio', '0.5', '--modulus-ratio', '2'])\n"
             "print(os.environ['OPENBLAS_NUM_THREADS'])")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120,
+                         check=False)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == expected

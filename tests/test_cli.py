@@ -162,7 +162,8 @@ def test_a_command_runs_openblas_on_one_thread_unless_told(preset, expected):
     if preset is not None:
         env["OPENBLAS_NUM_THREADS"] = preset
     code = ("import os, contextlib, io; from bondcontact.cli import main\n"
-            "with contextlib.redirect_stdout(io.StringIO()): main(['analytical', '--bond-radius-ratio', '0.5', '--modulus-ratio', '2'])\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    main(['analytical', '--bond-radius-ratio', '0.5', '--modulus-ratio', '2'])\n"
             "print(os.environ['OPENBLAS_NUM_THREADS'])")
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120,
                          check=False)

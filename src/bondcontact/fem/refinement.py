@@ -18,12 +18,13 @@ the last difference.  The Grid Convergence Index (Roache 1998, safety factor
 ``rtol`` **and** the last refinement moved the value by at most ``rtol``.  The
 second condition guards against an order observed on pre-asymptotic levels
 (at Rb/Rp = 0.6, Ep/Eb = 1e-3 the orders of successive triples were 3.4, 1.1,
-1.7, 2.2, and the first claimed 7.3e-4 where the truth was 1.6e-3).  The estimated error is Richardson's
-plus the largest :func:`imbalance` of its three levels (their two reactions' disagreement: the round-off
-floor, which Richardson's differences cannot see once they are below it) and, in a sweep, the reduced basis's certified
-bound (:func:`with_reduced`).  It stops
-before a level predicted (:func:`predicted_dofs`) to exceed the
-:class:`Budget`'s dofs, or after its levels; :func:`conclude` then raises
+1.7, 2.2, and the first claimed 7.3e-4 where the truth was 1.6e-3).  The estimated
+error is Richardson's plus the largest :func:`imbalance` of its three levels
+(their two reactions' disagreement: the round-off floor, which Richardson's
+differences cannot see once they are below it) and, in a sweep, the reduced
+basis's certified bound (:func:`with_reduced`).  It stops before a level
+predicted (:func:`predicted_dofs`) to exceed the :class:`Budget`'s dofs, or
+after its levels; :func:`conclude` then raises
 :class:`~bondcontact.fem.result.ConvergenceError` naming the case, the error
 reached and the limit hit, unless the caller allows an unconverged answer.
 """

@@ -1,9 +1,7 @@
-"""Linear algebra of the models: sparsity patterns, constrained solves (direct or AMG-CG), BLAS threads.
+"""Linear algebra of the models: constrained solves (direct or AMG-CG) on the sparsity patterns of
+:mod:`bondcontact.fem.sparsity` (:class:`Pattern`, :class:`Parts`, re-exported here).
 
-Nothing here knows the geometry.  :class:`Pattern` is the CSR sparsity of a
-mesh's stiffness, built once, into which element matrices are summed by one
-``bincount``, so that matrices of several materials on one mesh share it and
-a weighted sum of them is a sum of data arrays.  :class:`Constrained` solves
+Nothing here knows the geometry.  :class:`Constrained` solves
 ``K x = 0`` on the free dofs of a pattern with the prescribed ones given (the
 reduction to the free dofs is an index array made once per pattern and set of
 prescribed dofs), by a sparse Cholesky factorisation whose symbolic part is reused (:data:`FACTORISATION`:
@@ -12,18 +10,20 @@ is the 3D model's: up to :data:`DIRECT_MAX_DOFS` free dofs by one :class:`Constr
 prescribed motion, and otherwise by conjugate gradients preconditioned with smoothed-aggregation AMG whose
 near-nullspace is the six rigid-body modes (:func:`rigid_body_modes`), one solve per motion; it checks the
 residual.
-:func:`peak_rss_mb` reads the process's memory high-water mark.
+:func:`peak_rss_mb` reads the process's memory high-water mark; :func:`single_threaded_blas` is
+:mod:`bondcontact.fem.blas`'s.
 """
 
 from __future__ import annotations
 
 import math
 import resource
-from collections.abc import Hashable, Iterator, Mapping
-from contextlib import contextmanager
 
 import numpy as np
 import scipy.sparse as sp
+
+from .blas import single_threaded_blas
+from .sparsity import Parts, Pattern
 
 __all__ = ["Pattern", "Parts", "Constrained", "FACTORISATION", "DIRECT_MAX_DOFS", "SolverError", "rigid_body_modes",
            "solve_constrained", "solve_constrained_many", "single_threaded_blas", "peak_rss_mb"]
@@ -55,16 +55,10 @@ def _factorisation() -> str:
 #: faster on bending levels of 46k-712k unknowns (0.105 against 0.357 s, 0.66 against 4.34 s, 7.1 against
 #: 54 s; benchmarks/bench_factorisation.py).
 FACTORISATION = _factorisation()
-#: ...on free blocks whose upper triangle (what is factorised) has at least this many nonzeros; smaller ones
-#: take QDLDL, as fast there.  The count, not the unknowns: a mode-1 level has 3 components per node and 1.5
-#: times a normal level's nonzeros per row, a torsion level a third.  Since CHOLMOD refactorises in place
-#: (5944fe0) it is the faster from about 10k such nonzeros (bench_factorisation.py, medians of 7, one BLAS
-#: thread; CHOLMOD's speed-up on the first factorisation / a refactorisation / a solve): normal 405 unknowns
-#: (4.4k) x0.9 / x1.1 / x0.6, 1459 (16.5k) x1.0 / x1.4 / x0.8, 5075 (59k) x1.3 / x2.2 / x1.1; bending 610
-#: (9.7k) x0.9 / x1.3 / x0.8, 2196 (37k) x1.1 / x1.9 / x1.1, 4065 (69k) x1.4 / x2.4 / x1.2; torsion 1317 (7.9k)
-#: x1.0 / x0.9 / x0.6, 2489 (15k) x1.0 / x1.1 / x0.8.  The rule before, 5,000 unknowns (set before the in-place
-#: refactorisation), left the full pair's mode-1 levels of 4.9k unknowns (86k) to QDLDL at 12.5 ms a
-#: refactorisation against CHOLMOD's 5.1.
+#: ...on free blocks with at least this many nonzeros in their upper triangle (the count, not the unknowns: a
+#: mode-1 level has 1.5 times a normal level's per row); smaller ones take QDLDL, as fast there.  Since CHOLMOD
+#: refactorises in place (5944fe0) it is the faster from about 10k (bench_factorisation.py, one BLAS thread:
+#: its refactorisation x1.4 at 16.5k, x2.2 at 59k; first factorisation x1.0-1.3; docs/finite-elements.md).
 CHOLMOD_MIN_NONZEROS = 10_000
 #: With QDLDL, :meth:`Constrained.solve_many` reuses the last factorisation as a CG preconditioner for a matrix
 #: whose spectral spread against it is at most this (neighbouring Ep/Eb of the atlas grid: 3.16, 8-19 CG steps
@@ -89,154 +83,6 @@ PCG_RTOL = 1e-14
 
 class SolverError(RuntimeError):
     """The linear solver's result does not satisfy the equations to the tolerance asked for."""
-
-
-class Pattern:
-    """The CSR sparsity of a matrix assembled from element matrices with the dofs ``element_dofs`` (nloc, nel).
-
-    Vector elements whose ``k`` components sit on consecutive dofs (local ``i k + c``, global ``k s + c``, as
-    scikit-fem's ``ElementVector`` numbers them) get their pattern from the scalar one by arithmetic, which is
-    the same pattern at ``k^2`` times fewer searches (``tests/test_factorisation.py`` checks the two agree).
-    """
-
-    def __init__(self, element_dofs: np.ndarray, n: int):
-        edofs = np.asarray(element_dofs, dtype=np.int64)
-        nloc = edofs.shape[0]
-        self.n = n
-        self.nloc = nloc
-        k = _components(edofs, n)
-        if k == 1:
-            self.indptr, self.indices, self.positions = _scalar_pattern(edofs, n)
-        else:
-            self.indptr, self.indices, self.positions = _vector_pattern(edofs, n, k)
-
-    @classmethod
-    def from_matrix(cls, K) -> "Pattern":
-        """The sparsity of an assembled matrix; ``K`` is made canonical (sorted, summed) so its ``data`` fits."""
-        K.sum_duplicates()
-        out = cls.__new__(cls)
-        out.n, out.nloc, out.positions = K.shape[0], None, None
-        out.indices, out.indptr = K.indices.astype(np.int32), K.indptr.astype(np.int32)
-        return out
-
-    @property
-    def nnz(self) -> int:
-        return self.indices.size
-
-    def assemble(self, element_matrices: np.ndarray, elements: np.ndarray | None = None) -> np.ndarray:
-        """The data array of the sum of ``element_matrices`` (m, nloc, nloc) of ``elements`` (default all)."""
-        pos = self.positions if elements is None else self.positions[elements]
-        return np.bincount(pos.ravel(), weights=np.reshape(element_matrices, -1), minlength=self.nnz)
-
-    def matrix(self, data: np.ndarray) -> sp.csr_matrix:
-        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
-
-
-class Parts(Mapping):
-    """Data arrays of one :class:`Pattern`, by key, stored as the rows of one read-only array, so that a linear
-    combination of them (:meth:`combine`) is one matrix-vector product.
-
-    A stiffness on a mesh is a weighted sum of such parts (one per material and Lame constant), formed at every
-    modulus and Poisson ratio a sweep solves.  Summed part by part with numpy, six parts of 607k nonzeros took
-    15 ms; the product over their stack 2.0 ms, and 15 against 52 ms at 2.2M (one BLAS thread, medians of
-    15 on a machine loaded by another job).  It runs on one BLAS thread (:func:`_numpy_single_threaded`).  Its
-    rounding is BLAS's, the same for every solve that combines the same parts with the same coefficients.
-    """
-
-    def __init__(self, keys, nnz: int):
-        self._index = {key: i for i, key in enumerate(keys)}
-        if len(self._index) != len(keys):
-            raise ValueError("Parts: the keys must be distinct")
-        self.stack = np.zeros((len(self._index), nnz))
-
-    def set(self, key: Hashable, data: np.ndarray) -> None:
-        """Fill the row of ``key`` (before the first :meth:`freeze`)."""
-        self.stack[self._index[key]] = data
-
-    def freeze(self) -> Parts:
-        self.stack.setflags(write=False)
-        return self
-
-    def __getitem__(self, key: Hashable) -> np.ndarray:
-        return self.stack[self._index[key]]
-
-    def __iter__(self) -> Iterator:
-        return iter(self._index)
-
-    def __len__(self) -> int:
-        return len(self._index)
-
-    def times(self, pattern: Pattern, X: np.ndarray) -> dict:
-        """``key -> K_key @ X`` for every part (``K_key`` the matrix of ``pattern`` with the part's data).
-
-        One CSR matrix whose ``data`` is set to each row in turn: built from a row directly, scipy would copy
-        it (a view of a much larger array is copied when a sparse matrix is made of it, ``_prune_array``).
-        """
-        M = pattern.matrix(np.zeros(pattern.nnz))
-        out = {}
-        for key, i in self._index.items():
-            M.data = self.stack[i]
-            out[key] = M @ X
-        return out
-
-    def combine(self, coefficients: Mapping) -> np.ndarray:
-        """``sum_k coefficients[k] * self[k]`` (keys not given count 0; a key that is not a part raises KeyError)."""
-        c = np.zeros(len(self._index))
-        for key, value in coefficients.items():
-            c[self._index[key]] = value
-        return _numpy_single_threaded(lambda: c @ self.stack)
-
-
-def _components(edofs: np.ndarray, n: int) -> int:
-    """The number k (3 or 2) of components on consecutive dofs, local ``i k + c`` at global ``k s + c``; else 1."""
-    nloc = edofs.shape[0]
-    for k in (3, 2):
-        if nloc % k or n % k:
-            continue
-        blocks = edofs.reshape(nloc // k, k, -1)
-        if np.all(blocks[:, 0] % k == 0) and np.array_equal(blocks, blocks[:, :1] + np.arange(k)[None, :, None]):
-            return k
-    return 1
-
-
-def _scalar_pattern(edofs: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(indptr, indices, positions)``: the CSR pattern (sorted columns) and each element entry's position."""
-    nloc, nel = edofs.shape
-    rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
-    cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
-    csr = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
-    csr.sum_duplicates()  # sorted column indices in each row
-    # the position in the data array of each element-matrix entry, element by element (nel, nloc * nloc)
-    keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(csr.indptr)) * n + csr.indices
-    positions = np.searchsorted(keys, rows * n + cols).astype(np.int32).reshape(nel, nloc * nloc)
-    return csr.indptr.astype(np.int32), csr.indices.astype(np.int32), positions
-
-
-def _vector_pattern(edofs: np.ndarray, n: int, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`_scalar_pattern` of ``k`` components on consecutive dofs, from the pattern of the scalar dofs ``s``.
-
-    Row ``k s + a`` holds the columns ``k t + b`` of every ``t`` in scalar row ``s`` and every ``b``, sorted;
-    it starts at ``k^2 indptr_s[s] + a k len_s[s]``, and the entry ``(k s + a, k t + b)`` sits ``k (p_s - indptr_s[s])
-    + b`` further on, ``p_s`` the scalar entry's position.
-    """
-    nloc, nel = edofs.shape
-    m = nloc // k
-    iptr_s, ind_s, pos_s = _scalar_pattern(edofs[::k] // k, n // k)
-    iptr_s, ind_s = iptr_s.astype(np.int64), ind_s.astype(np.int64)
-    length = np.diff(iptr_s)
-    a = np.arange(k)
-    starts = (k * k * iptr_s[:-1, None] + a[None, :] * k * length[:, None]).ravel()  # row k s + a
-    indptr = np.concatenate([starts, [k * k * iptr_s[-1]]])
-    nnz = int(indptr[-1])
-    row = np.repeat(np.arange(n, dtype=np.int64), np.diff(indptr))
-    offset = np.arange(nnz, dtype=np.int64) - indptr[row]  # within the row: k (scalar offset) + b
-    scalar_row = row // k
-    indices = k * ind_s[iptr_s[scalar_row] + offset // k] + offset % k
-    s_of = (edofs[::k] // k).T  # (nel, m): each element's scalar dofs
-    rel = pos_s.reshape(nel, m, m).astype(np.int64) - iptr_s[s_of][:, :, None]  # rank of t in row s
-    base = (k * k * iptr_s[s_of])[:, :, None] + a[None, None, :] * k * length[s_of][:, :, None]  # (nel, m, k)
-    positions = (base[:, :, :, None, None] + k * rel[:, :, None, :, None] + a[None, None, None, None, :])
-    return indptr.astype(np.int32), indices.astype(np.int32), positions.reshape(nel, nloc * nloc).astype(np.int32)
 
 
 class Constrained:
@@ -493,81 +339,6 @@ def _solve_amg(K, x, free, basis, length, tol: float) -> tuple[np.ndarray, dict]
     out[free] = xa[free]
     info = {"method": "CG + smoothed-aggregation AMG", "iterations": len(res) - 1, "levels": len(ml.levels)}
     return out, _residual(K, x, out, free, info, tol)
-
-
-def _openblas_threads(libraries: tuple[str, ...]) -> list:
-    """``(set, get)`` of the thread count of each OpenBLAS among ``libraries`` (paths of loaded libraries)."""
-    import ctypes
-
-    out = []
-    for path in libraries:
-        lib = ctypes.CDLL(path)
-        for prefix in ("scipy_openblas_", "openblas_"):
-            for suffix in ("64_", ""):
-                get = getattr(lib, f"{prefix}get_num_threads{suffix}", None)
-                put = getattr(lib, f"{prefix}set_num_threads{suffix}", None)
-                if get is not None and put is not None:
-                    out.append((put, get))
-                    break
-            else:
-                continue
-            break
-    return out
-
-
-def _loaded_openblas() -> tuple[str, ...]:
-    """Paths of the OpenBLAS libraries this process has loaded (Linux's /proc; none elsewhere)."""
-    try:
-        with open("/proc/self/maps") as maps:
-            return tuple(sorted({line.split()[-1] for line in maps
-                                 if "openblas" in line.rsplit("/", 1)[-1].lower()}))
-    except OSError:
-        return ()
-
-
-@contextmanager
-def single_threaded_blas():
-    """Run OpenBLAS (numpy's and scipy's copies, cvxopt's) on one thread inside the block, then restore.
-
-    The solve's BLAS calls are vector inner products and small dense blocks,
-    which gain nothing from threads; on a busy machine OpenBLAS's thread
-    hand-offs made them 10-100 times slower (a 28k-dof solve: 9.5 s instead of
-    3.8 s).  This does what ``threadpoolctl.threadpool_limits(1)`` does for
-    OpenBLAS on Linux; elsewhere it does nothing.
-    """
-    handles = [(put, get()) for put, get in _openblas_threads(_loaded_openblas())]
-    for put, _ in handles:
-        put(1)
-    try:
-        yield
-    finally:
-        for put, n in handles:
-            put(n)
-
-
-_NUMPY_BLAS: list | None = None
-
-
-def _numpy_single_threaded(f):
-    """``f()`` with numpy's OpenBLAS on one thread (its libraries found once, as numpy loads them on import).
-
-    :meth:`Parts.combine` is one matrix-vector product, bound by memory: threads do not speed it up, and with
-    two processes on two cores their hand-offs slowed 40 single cases in two processes from 3.7 to 4.5 s
-    (alternated, 5 runs each, OpenBLAS's default threads).
-    """
-    global _NUMPY_BLAS
-    if _NUMPY_BLAS is None:
-        _NUMPY_BLAS = _openblas_threads(tuple(p for p in _loaded_openblas() if "scipy_openblas" in p))
-    handles = [(put, get()) for put, get in _NUMPY_BLAS]
-    for put, n in handles:
-        if n != 1:
-            put(1)
-    try:
-        return f()
-    finally:
-        for put, n in handles:
-            if n != 1:
-                put(n)
 
 
 def peak_rss_mb() -> float:

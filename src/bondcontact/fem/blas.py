@@ -45,6 +45,20 @@ def _loaded_openblas() -> tuple[str, ...]:
 
 
 @contextmanager
+def _one_thread(functions):
+    """Each OpenBLAS of ``functions`` (its ``(set, get)``) on one thread inside the block, then as it was."""
+    handles = [(put, get()) for put, get in functions]
+    for put, n in handles:
+        if n != 1:
+            put(1)
+    try:
+        yield
+    finally:
+        for put, n in handles:
+            if n != 1:
+                put(n)
+
+
 def single_threaded_blas():
     """Run OpenBLAS (numpy's and scipy's copies, cvxopt's) on one thread inside the block, then restore.
 
@@ -54,14 +68,7 @@ def single_threaded_blas():
     3.8 s).  This does what ``threadpoolctl.threadpool_limits(1)`` does for
     OpenBLAS on Linux; elsewhere it does nothing.
     """
-    handles = [(put, get()) for put, get in _openblas_threads(_loaded_openblas())]
-    for put, _ in handles:
-        put(1)
-    try:
-        yield
-    finally:
-        for put, n in handles:
-            put(n)
+    return _one_thread(_openblas_threads(_loaded_openblas()))
 
 
 _NUMPY_BLAS: list | None = None
@@ -70,20 +77,12 @@ _NUMPY_BLAS: list | None = None
 def numpy_one_thread(f):
     """``f()`` with numpy's OpenBLAS on one thread (its libraries found once, as numpy loads them on import).
 
-    `linalg.Parts.combine` is one matrix-vector product, bound by memory: threads do not speed it up, and with
-    two processes on two cores their hand-offs slowed 40 single cases in two processes from 3.7 to 4.5 s
-    (alternated, 5 runs each, OpenBLAS's default threads).
+    :meth:`bondcontact.fem.sparsity.Parts.combine` is one matrix-vector product, bound by memory: threads do not
+    speed it up, and with two processes on two cores their hand-offs slowed 40 single cases in two processes
+    from 3.7 to 4.5 s (alternated, 5 runs each, OpenBLAS's default threads).
     """
     global _NUMPY_BLAS
     if _NUMPY_BLAS is None:
         _NUMPY_BLAS = _openblas_threads(tuple(p for p in _loaded_openblas() if "scipy_openblas" in p))
-    handles = [(put, get()) for put, get in _NUMPY_BLAS]
-    for put, n in handles:
-        if n != 1:
-            put(1)
-    try:
+    with _one_thread(_NUMPY_BLAS):
         return f()
-    finally:
-        for put, n in handles:
-            if n != 1:
-                put(n)

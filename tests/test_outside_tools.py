@@ -83,13 +83,54 @@ def geophysical_variables_found_once():
         CFBaseCheck._find_geophysical_vars = original
 
 
-def cf_failures(path: Path, test: str) -> tuple[list[str], dict]:
-    """High- and medium-priority failures of ``test`` (e.g. "cf:1.10") on ``path``, and the checks that crashed."""
+#: compliance-checker 6.1.0's functions of a dataset alone (``cf/util.py``) that its checks call again and again
+#: on one dataset: ``get_auxiliary_coordinate_variables`` 4,037 times on the smoke run's 18 files, 6.3 s of 16.4
+#: (cProfile); computed once (:func:`dataset_lookups_computed_once`), the 18 files took 5.4 s instead of 12.9
+CF_UTIL_FUNCTIONS_OF_A_DATASET = ("get_auxiliary_coordinate_variables", "get_axis_variables", "get_time_variables",
+                                  "get_longitude_variables", "get_latitude_variables")
+
+
+@contextlib.contextmanager
+def dataset_lookups_computed_once():
+    """Within this block each of :data:`CF_UTIL_FUNCTIONS_OF_A_DATASET` is computed once per dataset (opened
+    read-only, so its answer cannot change) and each call gets a copy of the list, so a caller that changes
+    it changes nothing else. The module's own calls go through its globals, so they are covered too. With and
+    without it the smoke run's 18 files gave the same failures and crashes (none) when it was written."""
+    import compliance_checker.cf.util as cfutil
+
+    originals = {name: getattr(cfutil, name) for name in CF_UTIL_FUNCTIONS_OF_A_DATASET}
+
+    def once(function):
+        found: dict = {}
+
+        def lookup(nc):
+            if id(nc) not in found:
+                found[id(nc)] = (nc, function(nc))  # nc kept: its id cannot be reused
+            return list(found[id(nc)][1])
+
+        return lookup
+
+    for name, function in originals.items():
+        setattr(cfutil, name, once(function))
+    try:
+        yield
+    finally:
+        for name, function in originals.items():
+            setattr(cfutil, name, function)
+
+
+def cf_failures(path: Path, test: str, fast: bool = True) -> tuple[list[str], dict]:
+    """High- and medium-priority failures of ``test`` (e.g. "cf:1.10") on ``path``, and the checks that crashed
+    (``fast``: with the checker's repeated lookups computed once, :func:`geophysical_variables_found_once` and
+    :func:`dataset_lookups_computed_once`)."""
     from compliance_checker.suite import CheckSuite
 
     suite = CheckSuite()
     suite.load_all_available_checkers()
-    with warnings.catch_warnings(), geophysical_variables_found_once():
+    speed_ups = (geophysical_variables_found_once(), dataset_lookups_computed_once()) if fast else ()
+    with warnings.catch_warnings(), contextlib.ExitStack() as stack:
+        for block in speed_ups:
+            stack.enter_context(block)
         warnings.simplefilter("ignore")
         dataset = suite.load_dataset(str(path))
         groups, errors = suite.run_all(dataset, [test], skip_checks=[])[test]

@@ -55,6 +55,15 @@ def packaged_atlas(load: str) -> Path:
 #: variable of each load in the atlas
 SYMBOL = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
 
+#: the loads whose spline is only continuous at Ep = Eb, because their closed-form reference switches there
+#: between its soft- and stiff-bond terms and its slope jumps, so the residual's does too: the normal load's
+#: (``closed_form.Terms.soft``, ``.stiff``).  The torsion's and bending's references change slope there as well
+#: (their rims, ``(1/beta - 1)_+`` to fitted powers 0.71 and 0.67, ``closed_form_lateral.rim``: a slope jump of
+#: about 1e-2 in ln k per ln(Ep/Eb) at Rb/Rp 0.35, 0.3 at 0.82, 2-3 at 1), but a break there measured worse on
+#: 40 fresh FE points (``benchmarks/study_fresh_points.py --seed 16 --kinked normal,torsion,bending``): torsion
+#: 0.080 -> 0.115 % max, 0.013 -> 0.028 % median; bending 0.53 -> 0.51 % max, 0.052 -> 0.049 % median
+KINKED_AT_EQUAL_MODULI = ("normal",)
+
 #: evaluator axis -> (atlas coordinate, option name, long name)
 AXES = (
     ("bond_radius_ratio", "bond_radius_ratio", "Rb/min(Ri, Rj)"),
@@ -224,11 +233,10 @@ class Atlas:
         valid = np.isfinite(y)
         y = fill_holes(np.where(valid, y, np.nan))
         nodes = transform(*coords)
-        # the normal load's reference switches between its soft- and stiff-bond terms at Ep = Eb (its slope in
-        # Ep/Eb jumps there: closed_form.Terms.soft, .stiff), and so does the residual: the spline is only
-        # continuous at that node
-        self._breaks = ({1: int(np.flatnonzero(coords[1] == 1.0)[0])} if load == "normal" and 1.0 in coords[1]
-                        else {})
+        # the reference's slope in Ep/Eb jumps at Ep = Eb (KINKED_AT_EQUAL_MODULI), and so does the residual:
+        # the spline is only continuous at that node
+        self._breaks = ({1: int(np.flatnonzero(coords[1] == 1.0)[0])}
+                        if load in KINKED_AT_EQUAL_MODULI and 1.0 in coords[1] else {})
         spline, _ = tensor_spline(nodes, y, breaks=self._breaks)
         self._spline = _Spline(spline, nodes, bad_cells(valid), source, dict(ds.attrs))
         self._pairs = self._pair_correction(ds, symbol, coords, nodes)

@@ -1,0 +1,89 @@
+"""The packaged atlas evaluators' error on fresh FE points: drawn like the check points, with a seed used for nothing else.
+
+The rule ``atlas_fit`` measures each evaluator on its atlas's check points (``atlas/check_points`` points,
+``check_seed``: 24 points for the lateral atlas, seed 14).  That sample is small, and a choice made after seeing
+it (as the normal load's break at Ep = Eb was: docs/atlas.md) is measured again here on points it did not see.
+This draws ``--n`` points with ``--seed`` by the same rule (:func:`bondcontact.studies.atlas.check_points`:
+off every grid line, one in four with an independent nu_b), solves them by FE at the atlas's rtol, and prints
+each load's largest and median relative error of the packaged evaluator (the default ``--method atlas``)
+beside issue 14's goal, and where the largest sits.  ``--kinked`` measures the evaluator with its spline broken
+at Ep = Eb for other loads than :data:`bondcontact.surrogate.evaluator.KINKED_AT_EQUAL_MODULI`.
+
+    .venv/bin/python benchmarks/study_fresh_points.py                          # lateral atlas, 40 points: ~1 min
+    .venv/bin/python benchmarks/study_fresh_points.py --points p.nc            # reuse (or first save) the FE points
+    .venv/bin/python benchmarks/study_fresh_points.py --kinked normal,torsion,bending --points p.nc
+
+Measured 2026-12-18 (lateral atlas, seed 16, 40 points; the packaged evaluators): max / median
+torsion 0.080 / 0.013 %, bending 0.53 / 0.052 %, shear and coupling 0.58 / 0.038 % -- on the 24 check points
+0.105 / 0.51 / 0.37 %.  With breaks for torsion and bending too: torsion 0.115 / 0.028 %, bending 0.51 / 0.049 %.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from importlib.resources import files
+from pathlib import Path
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GOTO_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # one BLAS thread, as in an atlas batch
+
+import xarray as xr
+import yaml
+
+from bondcontact.studies.atlas import check_points, grid_from_config, solve_points
+from bondcontact.studies.atlas_fit import evaluator_errors
+from bondcontact.surrogate import evaluator
+
+REPO = Path(__file__).resolve().parents[1]
+#: the atlas config overlay -> the packaged atlas it built
+PACKAGED = {"config/atlas-lateral.yaml": "stiffness_atlas_lateral.nc", "config/atlas-normal.yaml": "stiffness_atlas.nc"}
+GOAL = 0.005  # issue 14: the evaluator within 0.5 % inside the domain
+
+
+def atlas_config(overlay: str) -> dict:
+    base = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["atlas"]
+    return {**base, **yaml.safe_load((REPO / overlay).read_text())["atlas"]}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", default="config/atlas-lateral.yaml", choices=sorted(PACKAGED))
+    ap.add_argument("--seed", type=int, default=16, help="not the atlas config's check_seed")
+    ap.add_argument("--n", type=int, default=40)
+    ap.add_argument("--points", default=None, help="netCDF of the FE points: read if it exists, else written")
+    ap.add_argument("--kinked", default=None, help="loads whose spline breaks at Ep = Eb (default: the evaluator's)")
+    args = ap.parse_args(argv)
+    config = atlas_config(args.config)
+    if args.seed == config["check_seed"]:
+        ap.error(f"--seed {args.seed} is the atlas's own check_seed: those points are the check points")
+    if args.kinked is not None:
+        evaluator.KINKED_AT_EQUAL_MODULI = tuple(filter(None, args.kinked.split(",")))
+    grid = grid_from_config(config)
+    if args.points and Path(args.points).exists():
+        with xr.open_dataset(args.points) as ds:
+            points = ds.load()
+        if points.sizes["point"] != args.n or int(points.attrs.get("seed", -1)) != args.seed:
+            sys.exit(f"{args.points} holds {points.sizes['point']} points of seed {points.attrs.get('seed')}, "
+                     f"not {args.n} of seed {args.seed}")
+    else:
+        points = solve_points(check_points(grid, args.n, args.seed), grid, log=sys.stderr)
+        points.attrs["seed"] = args.seed
+        if args.points:
+            points.to_netcdf(args.points)
+    path = str(files("bondcontact.surrogate") / "data" / PACKAGED[args.config])
+    with xr.open_dataset(path) as ds:
+        atlas = ds.load()
+    print(f"{args.config}: {args.n} fresh FE points (seed {args.seed}), the packaged evaluators "
+          f"(breaks at Ep = Eb: {', '.join(evaluator.KINKED_AT_EQUAL_MODULI) or 'none'})")
+    print(f"{'load':9s} {'max %':>7s} {'goal %':>7s} {'median %':>9s} {'refused':>7s}  worst at")
+    for load in [name for name in config["loads"] if name in evaluator.SYMBOL]:
+        e = evaluator_errors(path, points, atlas, None, load)["check_points"]
+        worst = ", ".join(f"{k} {v:g}" for k, v in e["worst_at"].items())
+        print(f"{load:9s} {100 * e['max_abs_rel_error']:7.3f} {100 * GOAL:7.1f} {100 * e['median_abs_rel_error']:9.4f} "
+              f"{e['refused']:7d}  {worst}")
+
+
+if __name__ == "__main__":
+    main()

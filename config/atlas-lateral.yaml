@@ -2,7 +2,7 @@
 # (src/bondcontact/surrogate/data/stiffness_atlas_lateral.nc) and the lateral closed forms' fit: an overlay on
 # config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-lateral.yaml
-# 17 x 9 x 7 x 7 = 7497 cases per load and 24 check points: the default grid's (and the normal atlas's)
+# 17 x 9 x 7 x 7 = 7497 cases per load and 100 check points: the default grid's (and the normal atlas's)
 # 17 Rb/Rp, nine Ep/Eb and seven gaps, nu = nu_b = 0.1, 0.25, 0.4 and the default grid's four pairs with
 # nu_b != nu_p (the evaluator's nu_b - nu_p terms). Fewer Poisson ratios than the normal load's
 # (config/atlas-normal.yaml) because bending costs ~5x the normal load (stiff bonds at small Rb/Rp need
@@ -18,5 +18,7 @@ atlas:
   poisson: [0.1, 0.25, 0.4]
   poisson_pairs: [[0.2, 0.3], [0.3, 0.2], [0.25, 0.4], [0.25, 0.1]]
   radius_ratios: [1]
-  check_points: 24
+  # 100, not 24 as before: the largest error of 24 points fell short of what 40 fresh points found (shear 0.37 %
+  # against 0.58 %: benchmarks/study_fresh_points.py), and it is the error `--method atlas` reports
+  check_points: 100
   check_seed: 14

@@ -66,7 +66,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians
+from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians, with_names
 from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
@@ -489,5 +489,5 @@ def to_skfem(gmsh, groups, order, scale):
                 raise MeshError(f"boundary '{name}': {exc}") from None
         boundaries[name] = np.sort(np.concatenate(found)).astype(np.int32)
     subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
-    mesh = mesh.with_boundaries(boundaries).with_subdomains(subdomains)
+    mesh = with_names(mesh, boundaries, subdomains)
     return mesh, quality

@@ -49,7 +49,7 @@ from ..case import BondedPair, ParameterError, check
 from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, cad_kernel, check_kernel,
                      column_edges, layer_rows, set_meshing_options, size_law, straighten_degenerate,
                      straighten_inverted, to_skfem)
-from .mesher import MeshError, gmsh_session, match_facets
+from .mesher import MeshError, gmsh_session, match_facets, with_names
 from .sizing import Geometry as _Geometry
 from .sizing import set_background
 
@@ -283,8 +283,8 @@ def mirror_half_mesh(am: AxisymmetricMesh) -> AxisymmetricMesh:
         upper, lower = _MIRROR_NAMES[name]
         subdomains.setdefault(upper, []).append(elements)
         subdomains.setdefault(lower, []).append(elements + nt)
-    mesh = mesh.with_boundaries({k: np.unique(np.concatenate(v)).astype(np.int32) for k, v in boundaries.items()})
-    mesh = mesh.with_subdomains({k: np.sort(np.concatenate(v)).astype(np.int32) for k, v in subdomains.items()})
+    mesh = with_names(mesh, {k: np.unique(np.concatenate(v)).astype(np.int32) for k, v in boundaries.items()},
+                      {k: np.sort(np.concatenate(v)).astype(np.int32) for k, v in subdomains.items()})
     counts = {"elements": int(mesh.t.shape[1]), "nodes": int(mesh.doflocs.shape[1]),
               "straightened": 2 * am.counts.get("straightened", 0),
               "cusp_straightened": 2 * am.counts.get("cusp_straightened", 0)}

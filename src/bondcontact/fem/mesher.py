@@ -16,7 +16,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "intorder", "min_jacobians",
+__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "intorder", "min_jacobians",
            "check_jacobians"]
 
 
@@ -86,6 +86,30 @@ def match_facets(facets: np.ndarray, nodes: np.ndarray, nvertices: int) -> np.nd
     if not np.array_equal(kf[found], kn):
         raise MeshError(f"{int(np.count_nonzero(kf[found] != kn))} boundary element(s) do not match the mesh's facets")
     return found
+
+
+#: What scikit-fem builds lazily from a mesh's elements alone and keeps on the mesh: its facets, their elements and
+#: the dofs of its own element (which its isoparametric mapping reads).  ``with_boundaries`` and
+#: ``with_subdomains`` copy a mesh by ``dataclasses.replace``, which carries none of it, so the named copy built
+#: the facets and the dofs a second time: 4.3 ms of a 2D level of 1.2k elements (cProfile, one case: 2 of 14 ms).
+TOPOLOGY_CACHES = ("_facets", "_t2f", "_f2t", "_dofs")
+
+
+def with_names(mesh, boundaries: dict | None = None, subdomains: dict | None = None):
+    """``mesh`` with named ``boundaries`` and ``subdomains`` (scikit-fem's ``with_boundaries``, ``with_subdomains``),
+    keeping the :data:`TOPOLOGY_CACHES` that ``mesh`` has built: the copy has the same element and node arrays
+    (checked), so the same facets and dofs (``tests/test_mesh_topology.py``)."""
+    out = mesh
+    if boundaries is not None:
+        out = out.with_boundaries(boundaries)
+    if subdomains is not None:
+        out = out.with_subdomains(subdomains)
+    if out is not mesh and out.t is mesh.t and out.doflocs is mesh.doflocs and out.elem is mesh.elem:
+        built = vars(mesh)
+        for name in TOPOLOGY_CACHES:
+            if name in built and name not in vars(out):
+                setattr(out, name, built[name])
+    return out
 
 
 def intorder(element_order: int) -> int:

@@ -1,0 +1,63 @@
+"""A named mesh keeps the topology its unnamed original built (``mesher.with_names``), and it is its own.
+
+scikit-fem builds a mesh's facets and its element's dofs lazily and keeps them on the mesh; the copies that
+``with_boundaries`` / ``with_subdomains`` return do not carry them, so the 2D meshers pass them on.  These
+checks hold the passed-on arrays to a fresh build from the named mesh's own elements, and a solve with them
+to the same solve without them, bit for bit.
+"""
+
+import numpy as np
+import pytest
+
+from bondcontact.case import BondedPair
+from bondcontact.fem import axisymmetric, mesher
+from bondcontact.fem.mesh2d import mesh_half_model
+from bondcontact.fem.mesh2d_pair import mesh_pair_model
+
+
+def _fresh_topology(mesh):
+    from skfem.assembly import Dofs
+
+    facets, t2f = mesh.build_entities(mesh.t, mesh.elem.refdom.facets)
+    return facets, t2f, mesh.build_inverse(mesh.t, t2f), Dofs(mesh, mesh.elem()).element_dofs
+
+
+@pytest.mark.parametrize("build", [
+    lambda: mesh_half_model(BondedPair(0.6, 2.0), 1.0, 2).mesh,
+    lambda: mesh_half_model(BondedPair(1.0, 2.0), 1.0, 2).mesh,
+    lambda: mesh_pair_model(BondedPair(0.3, 2.0), 1.0, 2).mesh,
+], ids=["half", "half-full-bond", "pair"])
+def test_the_named_mesh_has_its_own_facets_and_dofs(build):
+    mesh = build()
+    assert mesh.boundaries and mesh.subdomains
+    passed_on = {name for name in mesher.TOPOLOGY_CACHES if name in vars(mesh)}
+    assert {"_facets", "_t2f", "_dofs"} <= passed_on  # built on the unnamed mesh (to match gmsh's boundaries)
+    facets, t2f, f2t, element_dofs = _fresh_topology(mesh)
+    np.testing.assert_array_equal(mesh.facets, facets)
+    np.testing.assert_array_equal(mesh.t2f, t2f)
+    np.testing.assert_array_equal(mesh.f2t, f2t)
+    np.testing.assert_array_equal(mesh.dofs.element_dofs, element_dofs)
+
+
+def test_a_copy_with_other_nodes_is_not_given_the_topology():
+    from dataclasses import replace
+
+    mesh = mesh_half_model(BondedPair(0.6, 2.0), 1.0, 2).mesh
+    moved = replace(mesh, doflocs=mesh.doflocs * 1.5)
+    named = mesher.with_names(moved, {"all": np.arange(3)})
+    assert named.doflocs is not mesh.doflocs and "_dofs" not in vars(named)
+
+
+def test_a_solve_is_the_same_with_and_without_the_passed_on_topology(monkeypatch):
+    case = BondedPair(0.6, 2.0)
+    axisymmetric.LEVELS.clear()
+    shared = axisymmetric.solve(case, rtol=1e-2)
+    axisymmetric.LEVELS.clear()
+    monkeypatch.setattr(mesher, "TOPOLOGY_CACHES", ())
+    own = axisymmetric.solve(case, rtol=1e-2)
+    axisymmetric.LEVELS.clear()
+    def untimed(levels):  # every level record (Level.as_dict) but what it cost
+        return [{k: v for k, v in lv.items() if not k.startswith("t_") and k != "peak_rss_mb"} for lv in levels]
+
+    assert untimed(shared.levels) == untimed(own.levels) and len(shared.levels) >= 3
+    assert (shared.normal_force_N, shared.estimated_rel_error) == (own.normal_force_N, own.estimated_rel_error)

@@ -54,6 +54,9 @@ def main(argv=None) -> None:
     ap.add_argument("--n", type=int, default=40)
     ap.add_argument("--points", default=None, help="netCDF of the FE points: read if it exists, else written")
     ap.add_argument("--kinked", default=None, help="loads whose spline breaks at Ep = Eb (default: the evaluator's)")
+    ap.add_argument("--bond-radius-range", default=None, metavar="LO,HI",
+                    help="draw Rb/Rp log-uniformly in (LO, HI) only (default: the atlas's whole range)")
+    ap.add_argument("--atlas", default=None, help="measure this atlas dataset instead of the packaged one")
     args = ap.parse_args(argv)
     config = atlas_config(args.config)
     if args.seed == config["check_seed"]:
@@ -61,21 +64,31 @@ def main(argv=None) -> None:
     if args.kinked is not None:
         evaluator.KINKED_AT_EQUAL_MODULI = tuple(filter(None, args.kinked.split(",")))
     grid = grid_from_config(config)
+    sampled = grid
+    if args.bond_radius_range:
+        lo, hi = (float(x) for x in args.bond_radius_range.split(","))
+        if not grid.bond_radius_ratios[0] <= lo < hi <= grid.bond_radius_ratios[-1]:
+            ap.error(f"--bond-radius-range must lie in the atlas's [{grid.bond_radius_ratios[0]}, "
+                     f"{grid.bond_radius_ratios[-1]}]")
+        sampled = grid_from_config({**config, "bond_radius_ratios": [lo, hi]})
     if args.points and Path(args.points).exists():
         with xr.open_dataset(args.points) as ds:
             points = ds.load()
-        if points.sizes["point"] != args.n or int(points.attrs.get("seed", -1)) != args.seed:
+        if (points.sizes["point"] != args.n or int(points.attrs.get("seed", -1)) != args.seed
+                or points.attrs.get("bond_radius_range") != (args.bond_radius_range or "the atlas's")):
             sys.exit(f"{args.points} holds {points.sizes['point']} points of seed {points.attrs.get('seed')}, "
-                     f"not {args.n} of seed {args.seed}")
+                     f"(Rb/Rp range {points.attrs.get('bond_radius_range')}), not {args.n} of seed {args.seed}")
     else:
-        points = solve_points(check_points(grid, args.n, args.seed), grid, log=sys.stderr)
+        points = solve_points(check_points(sampled, args.n, args.seed), grid, log=sys.stderr)
         points.attrs["seed"] = args.seed
+        points.attrs["bond_radius_range"] = args.bond_radius_range or "the atlas's"
         if args.points:
             points.to_netcdf(args.points)
-    path = str(files("bondcontact.surrogate") / "data" / PACKAGED[args.config])
+    path = args.atlas or str(files("bondcontact.surrogate") / "data" / PACKAGED[args.config])
     with xr.open_dataset(path) as ds:
         atlas = ds.load()
-    print(f"{args.config}: {args.n} fresh FE points (seed {args.seed}), the packaged evaluators "
+    print(f"{args.config}: {args.n} fresh FE points (seed {args.seed}, Rb/Rp {args.bond_radius_range or 'anywhere'}), "
+          f"the evaluators of {'the packaged atlas' if args.atlas is None else args.atlas} "
           f"(breaks at Ep = Eb: {', '.join(evaluator.KINKED_AT_EQUAL_MODULI) or 'none'})")
     print(f"{'load':9s} {'max %':>7s} {'goal %':>7s} {'median %':>9s} {'refused':>7s}  worst at")
     for load in [name for name in config["loads"] if name in evaluator.SYMBOL]:

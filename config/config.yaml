@@ -107,12 +107,14 @@ plot:
 
 # The stiffness atlas (issue 14; docs/atlas.md): not part of `make reproduce`; `make atlas` sets
 # build: true. Rb/min(Ri, Rj) denser at the small end and next to 1 (where a stiff bond reaching the
-# equator stiffens steeply); Ep/Eb and Lc/Ri log-spaced. 17 x 9 x 7 x 9 = 9639 equal-pair cases per load.
+# equator stiffens steeply: 0.993, 0.9985, 0.9999 quarter the last cell, 0.98-1, in the evaluator's coordinate,
+# where it had erred by up to 12 %; docs/atlas.md); Ep/Eb and Lc/Ri log-spaced. 20 x 9 x 7 x 9 = 11340
+# equal-pair cases per load.
 atlas:
   build: false
   rtol: 1.0e-3
   loads: [normal, torsion, bending, shear, coupling]
-  bond_radius_ratios: [0.02, 0.03, 0.045, 0.065, 0.09, 0.12, 0.16, 0.21, 0.27, 0.35, 0.45, 0.57, 0.7, 0.82, 0.92, 0.98, 1.0]
+  bond_radius_ratios: [0.02, 0.03, 0.045, 0.065, 0.09, 0.12, 0.16, 0.21, 0.27, 0.35, 0.45, 0.57, 0.7, 0.82, 0.92, 0.98, 0.993, 0.9985, 0.9999, 1.0]
   modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 1.0, 3.16, 10.0, 31.6, 100.0]
   gap_ratios: [0.001, 0.00259, 0.00669, 0.0173, 0.0448, 0.116, 0.3]
   poisson: [0.1, 0.2, 0.25, 0.3, 0.4]            # particles and bond alike

@@ -29,6 +29,7 @@ from ..fem import loads as loads_
 from ..case import BondedPair
 from ..fem.result import ConvergenceError
 from ..output.dataset import set_cf_attrs
+from ..surrogate.evaluator import inverse_lam, transform
 from .atlas_grid import AtlasGrid, Job, grid_from_config, job_key, jobs, unequal_pairs_supported
 
 __all__ = ["Job", "AtlasGrid", "grid_from_config", "jobs", "job_key", "solve_job", "merge", "check_points",
@@ -218,7 +219,11 @@ def merge(batches: Sequence[xr.Dataset], grid: AtlasGrid) -> xr.Dataset:
 
 
 def check_points(grid: AtlasGrid, n: int, seed: int) -> list[dict]:
-    """``n`` points drawn uniformly in the grid's transformed box (logs of the ratios; Poisson ratios linear).
+    """``n`` points drawn uniformly in the grid's transformed box: the evaluator's coordinates
+    (:func:`bondcontact.surrogate.evaluator.transform`: ln Rb/Rp - (1 - Rb/Rp)^(1/4), the logs of the other
+    ratios, Poisson ratios linear), so that each cell of the grid gets points in proportion to its width
+    there.  (Drawn log-uniform in Rb/Rp, as until 2026-12-18, the last cell, 0.98-1, got 0.5 % of the points
+    against its 8 % of the evaluator's Rb/Rp axis, and the evaluator's largest errors sat there unseen.)
 
     Off the grid by construction on every axis with more than one node (a point drawn on a grid line is
     redrawn), for measuring the evaluator and the
@@ -238,8 +243,15 @@ def check_points(grid: AtlasGrid, n: int, seed: int) -> list[dict]:
     ratios = grid.computed_radius_ratios
     points: list[dict] = []
     drawn = 0
+    xi_lam = [float(transform(x, 1.0, 1.0, 0.0)[0]) for x in (grid.bond_radius_ratios[0], grid.bond_radius_ratios[-1])]
+
+    def draw(key, nodes):  # one uniform draw per axis, in the axes' order
+        if key == "bond_radius_ratio" and len(nodes) > 1:
+            return inverse_lam(rng.uniform(*xi_lam))
+        return float(np.exp(rng.uniform(np.log(nodes[0]), np.log(nodes[-1]))))
+
     while drawn < n:
-        p = {k: float(np.exp(rng.uniform(np.log(v[0]), np.log(v[-1])))) for k, v in bounds.items()}
+        p = {k: draw(k, v) for k, v in bounds.items()}
         p = {k: float(f"{x:.4g}") for k, x in p.items()}
         if any(x in bounds[k] for k, x in p.items() if len(bounds[k]) > 1):  # on a grid line: draw again
             continue

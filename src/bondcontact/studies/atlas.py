@@ -29,7 +29,7 @@ from ..fem import loads as loads_
 from ..case import BondedPair
 from ..fem.result import ConvergenceError
 from ..output.dataset import set_cf_attrs
-from ..surrogate.evaluator import inverse_lam, transform
+from ..surrogate.coordinates import inverse_lam, transform
 from .atlas_grid import AtlasGrid, Job, grid_from_config, job_key, jobs, unequal_pairs_supported
 
 __all__ = ["Job", "AtlasGrid", "grid_from_config", "jobs", "job_key", "solve_job", "merge", "check_points",
@@ -220,7 +220,7 @@ def merge(batches: Sequence[xr.Dataset], grid: AtlasGrid) -> xr.Dataset:
 
 def check_points(grid: AtlasGrid, n: int, seed: int) -> list[dict]:
     """``n`` points drawn uniformly in the grid's transformed box: the evaluator's coordinates
-    (:func:`bondcontact.surrogate.evaluator.transform`: ln Rb/Rp - (1 - Rb/Rp)^(1/4), the logs of the other
+    (:func:`bondcontact.surrogate.coordinates.transform`: ln Rb/Rp - (1 - Rb/Rp)^(1/4), the logs of the other
     ratios, Poisson ratios linear), so that each cell of the grid gets points in proportion to its width
     there.  (Drawn log-uniform in Rb/Rp, as until 2026-12-18, the last cell, 0.98-1, got 0.5 % of the points
     against its 8 % of the evaluator's Rb/Rp axis, and the evaluator's largest errors sat there unseen.)

@@ -123,3 +123,29 @@ def test_shear_cylinder_limit_against_the_fe_is_timoshenko_within_its_error():
     closed = float(cl.evaluate("shear", cl.START["shear"], 1.0, 1.0, 0.07, 0.25))
     assert 1.0 < fe / closed < 1.10
     assert np.isfinite(fe)
+
+
+def _slope_jump_at_equal_moduli(reference, lam, gap, nu, h=1e-4):
+    """The jump of d ln |k| / d ln(Ep/Eb) across Ep = Eb, by one-sided differences of step ``h`` (their error on a
+    smooth side is below 3e-4 on these references, measured)."""
+    def ln_k(beta):
+        return float(np.log(np.abs(reference(np.array([lam]), np.array([beta]), np.array([gap]), np.array([nu]),
+                                             np.array([nu]))[0])))  # the coupling is negative
+
+    return (ln_k(math.exp(h)) - ln_k(1.0)) / h - (ln_k(1.0) - ln_k(math.exp(-h))) / h
+
+
+@pytest.mark.parametrize("load", ["normal", "torsion", "bending", "shear", "coupling"])
+def test_the_evaluator_breaks_its_spline_where_the_reference_is_kinked(load):
+    # evaluator.KINKED_AT_EQUAL_MODULI says which references change slope at Ep = Eb: the listed ones by more
+    # than 0.01 at a wide bond (Rb/Rp 0.82: measured 0.02-0.3), the others by less than 1e-3 (shear: 2e-4 at
+    # most, from its rim's power above 1)
+    from bondcontact.surrogate import evaluator
+
+    reference, _ = evaluator._reference(None, load)
+    jumps = [abs(_slope_jump_at_equal_moduli(reference, 0.82, gap, nu)) for gap in (0.001, 0.0173, 0.3)
+             for nu in (0.1, 0.25, 0.4)]
+    if load in evaluator.KINKED_AT_EQUAL_MODULI:
+        assert min(jumps) > 0.01, jumps
+    else:
+        assert max(jumps) < 1e-3, jumps

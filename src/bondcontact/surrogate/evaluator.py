@@ -38,6 +38,7 @@ import numpy as np
 
 from ..case import ParameterError
 from .closed_form import skeleton
+from .coordinates import inverse_lam, transform
 
 __all__ = ["OutsideDomain", "Atlas", "load_atlas", "PACKAGED_ATLAS", "PACKAGED_LATERAL_ATLAS", "packaged_atlas"]
 
@@ -55,14 +56,18 @@ def packaged_atlas(load: str) -> Path:
 #: variable of each load in the atlas
 SYMBOL = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
 
-#: the loads whose spline is only continuous at Ep = Eb, because their closed-form reference switches there
-#: between its soft- and stiff-bond terms and its slope jumps, so the residual's does too: the normal load's
-#: (``closed_form.Terms.soft``, ``.stiff``).  The torsion's and bending's references change slope there as well
-#: (their rims, ``(1/beta - 1)_+`` to fitted powers 0.71 and 0.67, ``closed_form_lateral.rim``: a slope jump of
-#: about 1e-2 in ln k per ln(Ep/Eb) at Rb/Rp 0.35, 0.3 at 0.82, 2-3 at 1), but a break there measured worse on
-#: 40 fresh FE points (``benchmarks/study_fresh_points.py --seed 16 --kinked normal,torsion,bending``): torsion
-#: 0.080 -> 0.115 % max, 0.013 -> 0.028 % median; bending 0.53 -> 0.51 % max, 0.052 -> 0.049 % median
-KINKED_AT_EQUAL_MODULI = ("normal",)
+#: The loads whose spline is only continuous at Ep = Eb: their closed-form reference switches there between its
+#: soft- and stiff-bond terms and its slope in ln(Ep/Eb) jumps, so the residual's does too.  The normal load's
+#: (``closed_form.Terms.soft``, ``.stiff``: a jump of 0.03 at the median); the torsion's and bending's rims,
+#: ``(1/beta - 1)_+`` to fitted powers 0.71 and 0.67 (``closed_form_lateral.rim``: a jump of about 1e-2 at
+#: Rb/Rp 0.35, 0.3 at 0.82, 2-3 at 1).  The shear's rim power is above 1 (no jump), and the coupling is the
+#: shear's.  Measured (2026-12-18, the atlas on 20 Rb/Rp, against FE points off the grid, max / median): with
+#: the torsion's and bending's breaks, torsion 1.10 -> 0.44 % / 0.013 -> 0.020 % and bending 1.39 -> 0.63 % /
+#: 0.061 -> 0.049 % on the atlas's 100 check points, whose worst sit at Rb/Rp 0.96, Ep/Eb 0.63; on 40 fresh
+#: points (seed 16) torsion 0.06 -> 0.12 %, bending 0.56 -> 0.53 % (``benchmarks/study_fresh_points.py
+#: --kinked``).  On the earlier 17 Rb/Rp the 40 fresh points alone had not shown the gain (docs/atlas.md).
+#: ``tests/test_surrogate_lateral.py`` checks which references are kinked.
+KINKED_AT_EQUAL_MODULI = ("normal", "torsion", "bending")
 
 #: evaluator axis -> (atlas coordinate, option name, long name)
 AXES = (
@@ -90,17 +95,6 @@ class _Spline:
     bad_cell: np.ndarray  # bool, one per cell: some corner has no converged FE value
     source: str
     info: dict
-
-
-def transform(lam, mr, gap, nu):
-    lam = np.asarray(lam, dtype=float)
-    return np.log(lam) - np.maximum(1.0 - lam, 0.0) ** 0.25, np.log(mr), np.log(gap), np.asarray(nu, dtype=float)
-
-
-def inverse_lam(xi: float) -> float:
-    from scipy.optimize import brentq
-
-    return float(brentq(lambda lam: float(transform(lam, 1, 1, 0)[0]) - xi, 1e-12, 1.0))
 
 
 def fill_holes(y: np.ndarray) -> np.ndarray:

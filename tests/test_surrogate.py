@@ -413,6 +413,16 @@ def test_check_points_are_off_the_grid_and_reproducible():
     assert len(b) == 20 and all(p["radius_ratio"] == 1.0 for p in b)
 
 
+def test_check_points_fill_each_rb_cell_as_wide_as_the_evaluator_sees_it():
+    # Rb/Rp is drawn uniform in the evaluator's coordinate xi = ln(lam) - (1 - lam)^(1/4), so the last cell of
+    # the default grid, 0.98-1, holds 0.396 / 4.907 = 8.1 % of xi's range and so of the points; drawn
+    # log-uniform (as before) it held ln(1/0.98) / ln(50) = 0.52 %. 2000 points: 161 +- 12 expected
+    grid = atlas_study.grid_from_config({**GRID, "bond_radius_ratios": [0.02, 0.5, 0.98, 1.0], "radius_ratios": [1]})
+    lam = np.array([p["bond_radius_ratio"] for p in atlas_study.check_points(grid, 2000, 5)])
+    assert lam.min() >= 0.02 and lam.max() <= 1.0
+    assert 120 <= np.count_nonzero(lam > 0.98) <= 200
+
+
 @pytest.mark.parametrize("edit, message", [
     ({"bond_radius_ratios": [0.2, 0.2]}, "distinct"), ({"modulus_ratios": [0.0]}, "modulus_ratio"),
     ({"loads": ["normal", "twist"]}, "unknown"), ({"radius_ratios": [0.5]}, "radius_ratio"),

@@ -59,7 +59,7 @@ SYMBOL = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coup
 #: The loads whose spline is only continuous at Ep = Eb: their closed-form reference switches there between its
 #: soft- and stiff-bond terms and its slope in ln(Ep/Eb) jumps, so the residual's does too.  The normal load's
 #: (``closed_form.Terms.soft``, ``.stiff``: a jump of 0.03 at the median); the torsion's and bending's rims,
-#: ``(1/beta - 1)_+`` to fitted powers 0.71 and 0.67 (``closed_form_lateral.rim``: a jump of about 1e-2 at
+#: ``(1/beta - 1)_+`` to fitted powers 0.68 and 0.65 (``closed_form_lateral.rim``: a jump of about 1e-2 at
 #: Rb/Rp 0.35, 0.3 at 0.82, 2-3 at 1).  The shear's rim power is above 1 (no jump), and the coupling is the
 #: shear's.  Measured (2026-12-18, the atlas on 20 Rb/Rp, against FE points off the grid, max / median): with
 #: the torsion's and bending's breaks, torsion 1.10 -> 0.44 % / 0.013 -> 0.020 % and bending 1.39 -> 0.63 % /

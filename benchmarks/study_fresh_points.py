@@ -1,7 +1,7 @@
 """The packaged atlas evaluators' error on fresh FE points: drawn like the check points, with a seed used for nothing else.
 
 The rule ``atlas_fit`` measures each evaluator on its atlas's check points (``atlas/check_points`` points,
-``check_seed``: 24 points for the lateral atlas, seed 14).  That sample is small, and a choice made after seeing
+``check_seed``: 100 points for each packaged atlas, seed 14).  That sample is small, and a choice made after seeing
 it (as the normal load's break at Ep = Eb was: docs/atlas.md) is measured again here on points it did not see.
 This draws ``--n`` points with ``--seed`` by the same rule (:func:`bondcontact.studies.atlas.check_points`:
 off every grid line, one in four with an independent nu_b), solves them by FE at the atlas's rtol, and prints
@@ -13,9 +13,13 @@ at Ep = Eb for other loads than :data:`bondcontact.surrogate.evaluator.KINKED_AT
     .venv/bin/python benchmarks/study_fresh_points.py --points p.nc            # reuse (or first save) the FE points
     .venv/bin/python benchmarks/study_fresh_points.py --kinked normal,torsion,bending --points p.nc
 
-Measured 2026-12-18 (lateral atlas, seed 16, 40 points; the packaged evaluators): max / median
-torsion 0.080 / 0.013 %, bending 0.53 / 0.052 %, shear and coupling 0.58 / 0.038 % -- on the 24 check points
-0.105 / 0.51 / 0.37 %.  With breaks for torsion and bending too: torsion 0.115 / 0.028 %, bending 0.51 / 0.049 %.
+Measured 2026-12-18, max / median %, the evaluators packaged since 75e63de (20 Rb/Rp, torsion and bending
+broken at Ep = Eb): seed 16 (40 points) torsion 0.12 / 0.027, bending 0.53 / 0.045, shear 0.64 / 0.022; seed 20
+(60) normal 0.22 / 0.027, torsion 0.19 / 0.027, bending 0.59 / 0.034, shear 0.68 / 0.022; ``--bond-radius-range
+0.98,1``, seeds 18 / 19 (30 each): normal 0.22 / 0.25, torsion 0.16 / 1.49, bending 0.12 / 1.47, shear 0.16 /
+0.30.  The atlases packaged before (17 Rb/Rp) had reached 3.3 / 13 / 6.4 / 15 % on the last two (docs/atlas.md,
+"The last cell of Rb/Rp").  Seeds 16 and 18 were drawn log-uniform in Rb/Rp, before ``check_points`` drew in the
+evaluator's coordinate: run again, they draw other points (seeds 19 and 20 were drawn as now).
 """
 
 from __future__ import annotations

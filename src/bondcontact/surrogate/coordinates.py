@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["transform", "inverse_lam"]
+__all__ = ["inverse_lam", "transform"]
 
 
 def transform(lam, mr, gap, nu):

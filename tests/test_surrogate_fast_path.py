@@ -51,7 +51,11 @@ def test_the_lateral_loads_and_the_factors_arestacked():
     # else the comparisons below would compare the per-load path with itself
     lateral = tuple(load_atlas(None, load) for load in LOADS[1:])
     factors = tuple(load_factor(None, load) for load in LOADS)
+    # torsion's and bending's splines break at Ep = Eb, shear's and the coupling's do not
+    # (evaluator.KINKED_AT_EQUAL_MODULI): the four stack on their knots' union, two knots more along Ep/Eb
     assert stacked(lateral, "main").c.shape[-1] == 4 and stacked(lateral, "pairs").c.shape[-1] == 12
+    axis = 1  # Ep/Eb
+    assert len(stacked(lateral, "main").t[axis]) == len(lateral[0]._main_spline.t[axis]) + 2
     assert stacked(factors, "main").c.shape[-1] == 5
     assert stacked((load_atlas(None, "normal"),), "pairs").c.shape[-1] == 3  # one atlas's three pair corrections
     # the normal atlas has its own grid (and knots: the break at Ep = Eb): not stacked with the lateral loads
@@ -147,3 +151,27 @@ def test_stiffness_is_the_per_load_product_and_the_single_pair_answer():
         for load in LOADS[:4]:
             assert one[load]["value"] == pytest.approx(out[load]["value"][i], rel=RTOL)
         assert one["lateral_matrix"]["coupling"] == pytest.approx(out["lateral_matrix"]["coupling"][i], rel=RTOL)
+
+
+def test_a_spline_on_more_knots_is_the_same_spline():
+    # knot insertion (stacked._on_knots) rewrites a tensor spline on a superset of its knots, as the torsion's
+    # and bending's breaks need the shear's to be: the same values to round-off, here on a random 3D cubic
+    from scipy.interpolate import NdBSpline
+
+    from bondcontact.surrogate.stacked import _common_knots, _on_knots
+
+    rng = np.random.default_rng(7)
+    x = np.linspace(0.0, 8.0, 9)
+    smooth = np.concatenate([[x[0]] * 4, x[2:-2], [x[-1]] * 4])  # not-a-knot
+    broken = np.concatenate([[x[0]] * 4, x[2:3], [x[4]] * 3, x[6:7], [x[-1]] * 4])  # a triple knot at x[4]
+    other = np.concatenate([[0.0] * 4, [2.0, 5.0], [8.0] * 4])
+    a = NdBSpline((smooth, other, other), rng.normal(size=(9, 6, 6)), (3, 3, 3))
+    b = NdBSpline((broken, other, other), rng.normal(size=(9, 6, 6)), (3, 3, 3))
+    knots = _common_knots([a, b])
+    assert len(knots[0]) == len(smooth) + 2 and np.array_equal(knots[1], other)
+    pts = rng.uniform(0.0, 8.0, size=(500, 3))
+    for s in (a, b):
+        again = NdBSpline(knots, _on_knots(s, knots), s.k)
+        np.testing.assert_allclose(again(pts), s(pts), rtol=0, atol=1e-12 * np.max(np.abs(s.c)))
+    quadratic = NdBSpline((smooth, other, other), rng.normal(size=(9, 6, 7)), (3, 3, 2))
+    assert _common_knots([a, quadratic]) is None  # degrees differ: no common space

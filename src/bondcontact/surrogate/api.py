@@ -248,8 +248,9 @@ def _atlas(x: dict, atlas) -> dict:
 
     Normalised by the smaller sphere (the atlas's sphere i, Rj/Ri >= 1).  The coupling is the moment about the
     user's sphere i: where that is the larger, it is the moment about the other centre, -d ks - c_small
-    (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc).  The loads on one grid (the
-    lateral atlas's four, the factor's five) are evaluated together (:func:`~.stacked.evaluate_many`: each
+    (:mod:`bondcontact.fem.fourier_pair`: the two sum to -d ks, d = Ri + Rj + Lc).  The loads on one grid with
+    the same knots (the lateral atlas's torsion and bending, its shear and coupling, the factor's five) are
+    evaluated together (:func:`~.stacked.evaluate_many`: each
     load's own checks and values, the points and the splines' basis computed once)."""
     from .terms import Terms
     from .unequal import PACKAGED_UNEQUAL_ATLAS

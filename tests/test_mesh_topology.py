@@ -56,6 +56,7 @@ def test_a_solve_is_the_same_with_and_without_the_passed_on_topology(monkeypatch
     monkeypatch.setattr(mesher, "TOPOLOGY_CACHES", ())
     own = axisymmetric.solve(case, rtol=1e-2)
     axisymmetric.LEVELS.clear()
+
     def untimed(levels):  # every level record (Level.as_dict) but what it cost
         return [{k: v for k, v in lv.items() if not k.startswith("t_") and k != "peak_rss_mb"} for lv in levels]
 

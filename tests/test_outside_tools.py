@@ -95,7 +95,9 @@ def dataset_lookups_computed_once():
     """Within this block each of :data:`CF_UTIL_FUNCTIONS_OF_A_DATASET` is computed once per dataset (opened
     read-only, so its answer cannot change) and each call gets a copy of the list, so a caller that changes
     it changes nothing else. The module's own calls go through its globals, so they are covered too. With and
-    without it the smoke run's 18 files gave the same failures and crashes (none) when it was written."""
+    without it every check's result (name, score, weight, messages) was the same on the smoke run's 18 files and
+    on a copy of one stripped of its units, standard names and Conventions (3 failing checks), when it was
+    written."""
     import compliance_checker.cf.util as cfutil
 
     originals = {name: getattr(cfutil, name) for name in CF_UTIL_FUNCTIONS_OF_A_DATASET}

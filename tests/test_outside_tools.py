@@ -121,18 +121,15 @@ def dataset_lookups_computed_once():
             setattr(cfutil, name, function)
 
 
-def cf_failures(path: Path, test: str, fast: bool = True) -> tuple[list[str], dict]:
-    """High- and medium-priority failures of ``test`` (e.g. "cf:1.10") on ``path``, and the checks that crashed
-    (``fast``: with the checker's repeated lookups computed once, :func:`geophysical_variables_found_once` and
+def cf_failures(path: Path, test: str) -> tuple[list[str], dict]:
+    """High- and medium-priority failures of ``test`` (e.g. "cf:1.10") on ``path``, and the checks that crashed,
+    with the checker's repeated lookups computed once (:func:`geophysical_variables_found_once`,
     :func:`dataset_lookups_computed_once`)."""
     from compliance_checker.suite import CheckSuite
 
     suite = CheckSuite()
     suite.load_all_available_checkers()
-    speed_ups = (geophysical_variables_found_once(), dataset_lookups_computed_once()) if fast else ()
-    with warnings.catch_warnings(), contextlib.ExitStack() as stack:
-        for block in speed_ups:
-            stack.enter_context(block)
+    with warnings.catch_warnings(), geophysical_variables_found_once(), dataset_lookups_computed_once():
         warnings.simplefilter("ignore")
         dataset = suite.load_dataset(str(path))
         groups, errors = suite.run_all(dataset, [test], skip_checks=[])[test]

@@ -149,3 +149,35 @@ def test_the_evaluator_breaks_its_spline_where_the_reference_is_kinked(load):
         assert min(jumps) > 0.01, jumps
     else:
         assert max(jumps) < 1e-3, jumps
+
+
+def test_the_rim_power_floor_raises_the_lower_bound_and_the_start_only():
+    start, lower, upper = cl.bounds("torsion", 1.0)
+    i = cl.PARAMETER_NAMES["torsion"].index("rim_power")
+    assert lower[i] == 1.0 and start[i] == 1.0 and upper[i] == cl.UPPER["torsion"][i]
+    others = [j for j in range(len(start)) if j != i]
+    assert [start[j] for j in others] == [cl.START["torsion"][j] for j in others]
+    assert cl.bounds("torsion") == (cl.START["torsion"], cl.LOWER["torsion"], cl.UPPER["torsion"])
+    with pytest.raises(ValueError, match="rim_power_floor 3"):
+        cl.bounds("torsion", 3.0)  # above the power's upper bound 2
+
+
+def test_the_evaluators_reference_is_refitted_only_where_the_closed_form_is_cusped():
+    # studies.atlas_fit.fit_reference on a coarse part of the packaged lateral atlas (every second node of Rb/Rp,
+    # Ep/Eb and Lc/Rp, the equal Poisson pairs): a closed form whose rim power is at least the floor is the
+    # reference itself (None: no second fit); otherwise the refit's power sits at or above the floor
+    import xarray as xr
+
+    from bondcontact.studies.atlas_fit import fit_reference
+    from bondcontact.surrogate.evaluator import PACKAGED_LATERAL_ATLAS
+
+    with xr.open_dataset(PACKAGED_LATERAL_ATLAS) as ds:
+        equal = np.flatnonzero(ds.poisson.values == ds.poisson_bond.values)
+        part = ds.isel(bond_radius_ratio=slice(None, None, 2), modulus_ratio=slice(None, None, 2),
+                       gap_ratio=slice(None, None, 2), poisson_pair=equal).load()
+    floor = cl.REFERENCE_RIM_POWER_FLOOR
+    assert fit_reference(part, None, "torsion", {"constants": {"rim_power": floor}}) is None
+    rec = fit_reference(part, None, "torsion", {"constants": {"rim_power": 0.5}})
+    assert rec["constants"]["rim_power"] >= floor
+    assert "0.500 < 1" in rec["why"]
+

@@ -1,4 +1,5 @@
-"""Glue for rule atlas_fit: fit each load's closed form on part of the atlas; both surrogates' errors on unseen points."""
+"""Glue for rule atlas_fit: fit each load's closed form (and the evaluator's reference) on part of the atlas;
+both surrogates' errors on unseen points."""
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
@@ -9,7 +10,7 @@ import xarray as xr
 
 from bondcontact.output.dataset import write_csv, write_text
 from bondcontact.studies.atlas_fit import (SYMBOLS, error_rows, evaluator_errors, fit_constants, fit_lateral,
-                                           unequal_errors)
+                                           fit_reference, unequal_errors)
 from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate import closed_form_lateral as cl
 
@@ -19,11 +20,13 @@ params, fit = {}, None
 if "kn" in atlas:  # an atlas of the lateral loads alone (config/atlas-lateral.yaml) has no normal load to fit
     fit = fit_constants(atlas, points)
     params["normal"] = [fit["constants"][n] for n in cf.PARAMETER_NAMES]
-lateral = {}
+lateral, reference = {}, {}
 for load in cl.LOADS:
     if SYMBOLS[load] in atlas:
         lateral[load] = fit_lateral(atlas, points, load)
-        params[load] = [lateral[load]["constants"][n] for n in cl.PARAMETER_NAMES[load]]
+        if (ref := fit_reference(atlas, points, load, lateral[load])) is not None:
+            reference[load] = ref
+        params[load] = [(reference.get(load) or lateral[load])["constants"][n] for n in cl.PARAMETER_NAMES[load]]
 if "shear" in params:
     params["coupling"] = params["shear"]  # the coupling's reference: the statics times the shear's closed form
 evaluator = {load: evaluator_errors(snakemake.input.atlas, points, atlas, params=p, load=load)
@@ -33,7 +36,8 @@ provenance = {key: atlas.attrs.get(key, "") for key in ("git_commit", "git_dirty
                                                        "rtol")}
 if fit is not None:
     fit.pop("atlas")
-record = {"closed_form": fit, "closed_form_lateral": lateral, "evaluator": evaluator, "unequal": unequal,
+record = {"closed_form": fit, "closed_form_lateral": lateral, "evaluator_reference": reference,
+          "evaluator": evaluator, "unequal": unequal,
           "atlas": provenance,
           "made_by": f"snakemake rule {snakemake.rule} (workflow/scripts/atlas_fit.py) from {snakemake.input.atlas} "
                      f"and {snakemake.input.points}"}

@@ -17,8 +17,8 @@ import xarray as xr
 
 from ..surrogate import closed_form as cf
 
-__all__ = ["node_points", "split", "fit_constants", "fit_lateral", "evaluator_errors", "surrogate_errors",
-           "unequal_errors", "error_rows", "POINT_KEYS", "SYMBOLS"]
+__all__ = ["node_points", "split", "fit_constants", "fit_lateral", "fit_reference", "evaluator_errors",
+           "surrogate_errors", "unequal_errors", "error_rows", "POINT_KEYS", "SYMBOLS"]
 
 #: the atlas variable of each load
 SYMBOLS = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
@@ -113,10 +113,12 @@ def fit_constants(atlas: xr.Dataset, check: xr.Dataset | None) -> dict:
     }
 
 
-def fit_lateral(atlas: xr.Dataset, check: xr.Dataset | None, load: str, power: float = 4.0) -> dict:
+def fit_lateral(atlas: xr.Dataset, check: xr.Dataset | None, load: str, power: float = 4.0,
+                rim_power_floor: float | None = None) -> dict:
     """Fit the constants of ``load``'s closed form (:mod:`bondcontact.surrogate.closed_form_lateral`) on the
     ``fit`` set as :func:`fit_constants` does the normal one's (soft-l1 least squares of the log-ratios, then
-    the minimum of their ``power``-norm); errors on every set and on all unseen points together."""
+    the minimum of their ``power``-norm); errors on every set and on all unseen points together.
+    ``rim_power_floor``: the rim power at least this (:func:`~bondcontact.surrogate.closed_form_lateral.bounds`)."""
     from scipy.optimize import least_squares, minimize
 
     from ..surrogate import closed_form_lateral as cl
@@ -132,8 +134,8 @@ def fit_lateral(atlas: xr.Dataset, check: xr.Dataset | None, load: str, power: f
     def log_ratio(p):
         return np.log1p(rel(p, pts, k))
 
-    lo, hi = np.array(cl.LOWER[load]), np.array(cl.UPPER[load])
-    first = least_squares(log_ratio, np.array(cl.START[load]), bounds=(lo, hi), loss="soft_l1", f_scale=0.01,
+    start, lo, hi = map(np.array, cl.bounds(load, rim_power_floor))
+    first = least_squares(log_ratio, start, bounds=(lo, hi), loss="soft_l1", f_scale=0.01,
                           x_scale="jac")
 
     def norm(p):
@@ -154,6 +156,22 @@ def fit_lateral(atlas: xr.Dataset, check: xr.Dataset | None, load: str, power: f
                     "objective": f"mean(|ln(k/k_FE)|^{power:g})^(1/{power:g})", "objective_value": norm(params),
                     "points": int(len(k)), "split": "checkerboard of the equal-Poisson nodes: index sum even"},
             "errors": errors, "domain": domain_of(atlas)}
+
+
+def fit_reference(atlas: xr.Dataset, check: xr.Dataset | None, load: str, closed: dict) -> dict | None:
+    """The evaluator's own reference for ``load`` (``closed``: :func:`fit_lateral`'s record of its closed form):
+    None if the closed form's rim power is at least
+    :data:`~bondcontact.surrogate.closed_form_lateral.REFERENCE_RIM_POWER_FLOOR` (its reference is the closed
+    form), else the fit again with the power at least that, so that the reference has no cusp at Ep = Eb."""
+    from ..surrogate import closed_form_lateral as cl
+
+    floor = cl.REFERENCE_RIM_POWER_FLOOR
+    if closed["constants"]["rim_power"] >= floor:
+        return None
+    rec = fit_lateral(atlas, check, load, rim_power_floor=floor)
+    rec["why"] = (f"the closed form's rim power {closed['constants']['rim_power']:.3f} < {floor:g} cusps it at "
+                  f"Ep = Eb; the evaluator's reference is fitted with the rim power at least {floor:g}")
+    return rec
 
 
 def evaluator_errors(atlas_path, check: xr.Dataset | None, atlas: xr.Dataset, params=None,
@@ -224,13 +242,14 @@ def error_rows(errors: Mapping[str, Mapping], method: str) -> list[dict]:
     return rows
 
 
-def surrogate_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, params, load: str = "normal") -> dict:
-    """{label: (points, relative error)} of ``load``'s closed form (constants ``params``) and the evaluator on the
-    point sets neither saw."""
+def surrogate_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, params, load: str = "normal",
+                     reference=None) -> dict:
+    """{label: (points, relative error)} of ``load``'s closed form (constants ``params``) and the evaluator (its
+    reference's constants ``reference``, default ``params``) on the point sets neither saw."""
     from ..surrogate import closed_form_lateral as cl
     from ..surrogate.evaluator import Atlas
 
-    ev = Atlas(atlas_path, load=load, params=params)
+    ev = Atlas(atlas_path, load=load, params=params if reference is None else reference)
     out = {}
     for name, (p, v) in split(atlas, check, SYMBOLS[load]).items():
         if name == "fit" or not len(v):

@@ -71,7 +71,8 @@ import numpy as np
 from .confinement import confinement, shaped
 from .terms import Terms, edge
 
-__all__ = ["LOADS", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "PSI_VARIABLE", "START", "LOWER", "UPPER",
+__all__ = ["LOADS", "CONSTANTS_FILE", "constants", "reference_constants", "REFERENCE_RIM_POWER_FLOOR", "bounds",
+           "PARAMETER_NAMES", "PSI_VARIABLE", "START", "LOWER", "UPPER",
            "psi_n", "core_integral", "punch_compliance", "kappa", "flexure_compliance", "rim", "evaluate",
            "evaluate_block", "coupling", "neck"]
 
@@ -102,6 +103,30 @@ UPPER = {"torsion": [5.0, 5.0, 100.0, 1.0, 2.0], "bending": [5.0, 5.0, 5.0, 100.
          "shear": [5.0, 5.0, 2.0, 100.0, 1.0, 2.0]}
 
 
+#: The evaluator's reference (:func:`bondcontact.surrogate.evaluator.Atlas`) need not be the closed form: a rim
+#: power below 1 cusps :func:`rim` at Ep = Eb (its slope in ln(Ep/Eb) is infinite on the stiff side), and a
+#: spline cannot follow the residual of a cusp.  The rule atlas_fit fits the torsion's and bending's constants a
+#: second time with the rim power at least this (``evaluator_reference`` in :data:`CONSTANTS_FILE`) where the
+#: closed form's fitted power falls below it.  Measured (2026-12-18, the packaged lateral atlas, offline, max %
+#: of the evaluator, the closed form's power -> floored at 1): torsion 0.44 -> 0.17 on the 100 check points,
+#: 1.49 -> 0.53 on 30 FE points in Rb/Rp 0.98-1 (seed 19); bending 0.63 -> 0.63 and 1.47 -> 0.35; the
+#: closed forms' own unseen maxima would rise from 18 to 25 %, which is why the closed form keeps its power.
+REFERENCE_RIM_POWER_FLOOR = 1.0
+
+
+def bounds(load: str, rim_power_floor: float | None = None) -> tuple[list[float], list[float], list[float]]:
+    """``(start, lower, upper)`` of ``load``'s fit (:data:`START`, :data:`LOWER`, :data:`UPPER`), the rim power's
+    lower bound (and start, if below) raised to ``rim_power_floor`` if given."""
+    start, lower, upper = list(START[load]), list(LOWER[load]), list(UPPER[load])
+    if rim_power_floor is not None:
+        i = PARAMETER_NAMES[load].index("rim_power")
+        if not lower[i] <= rim_power_floor <= upper[i]:
+            raise ValueError(f"rim_power_floor {rim_power_floor} outside the rim power's bounds "
+                             f"[{lower[i]}, {upper[i]}]")
+        lower[i], start[i] = rim_power_floor, max(start[i], rim_power_floor)
+    return start, lower, upper
+
+
 @lru_cache(maxsize=1)
 def _record() -> dict:
     return json.loads(CONSTANTS_FILE.read_text())
@@ -112,6 +137,15 @@ def constants(load: str) -> list[float]:
     ``KeyError``/``OSError`` if none are packaged."""
     rec = _record()["closed_form_lateral"][load]["constants"]
     return [rec[n] for n in PARAMETER_NAMES[load]]
+
+
+def reference_constants(load: str) -> list[float]:
+    """The packaged constants of the evaluator's reference for ``load``: its ``evaluator_reference`` record's
+    (:data:`REFERENCE_RIM_POWER_FLOOR`) where there is one, else the closed form's (:func:`constants`)."""
+    rec = _record().get("evaluator_reference", {}).get(load)
+    if rec is None:
+        return constants(load)
+    return [rec["constants"][n] for n in PARAMETER_NAMES[load]]
 
 
 def psi_n(u, n_max: int = 3) -> list[np.ndarray]:

@@ -407,7 +407,9 @@ class _ClosedForm:
 def _reference(params, load: str = "normal"):
     """(function, name) of the evaluator's reference: the load's closed form with ``params`` (default: the
     packaged constants).  Normal load: the skeleton if no constants are given or packaged; torsion, bending,
-    shear: :mod:`~bondcontact.surrogate.closed_form_lateral` (its starting constants if none are packaged);
+    shear: :mod:`~bondcontact.surrogate.closed_form_lateral` with the packaged ``evaluator_reference``'s
+    constants where there are some (:data:`~.closed_form_lateral.REFERENCE_RIM_POWER_FLOOR`: no cusp at Ep = Eb),
+    else the closed form's (its starting constants if none are packaged);
     the coupling: the statics -(1 + g/2) times the shear's reference (``params``: the shear's constants)."""
     from . import closed_form as cf
     from . import closed_form_lateral as cl
@@ -416,7 +418,10 @@ def _reference(params, load: str = "normal"):
         which = "shear" if load == "coupling" else load
         if params is None:
             try:
-                params, name = cl.constants(which), f"closed form ({which})"
+                params = cl.reference_constants(which)
+                name = f"closed form ({which})" + (
+                    "" if params == cl.constants(which) else
+                    f", rim power at least {cl.REFERENCE_RIM_POWER_FLOOR:g} (evaluator_reference)")
             except (OSError, KeyError):
                 params, name = cl.START[which], f"closed form ({which}, starting constants: none packaged)"
         else:

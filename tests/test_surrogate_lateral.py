@@ -138,15 +138,16 @@ def _slope_jump_at_equal_moduli(reference, lam, gap, nu, h=1e-4):
 @pytest.mark.parametrize("load", ["normal", "torsion", "bending", "shear", "coupling"])
 def test_the_evaluator_breaks_its_spline_where_the_reference_is_kinked(load):
     # evaluator.KINKED_AT_EQUAL_MODULI says which references change slope at Ep = Eb: the listed ones by more
-    # than 0.01 at a wide bond (Rb/Rp 0.82: measured 0.02-0.3), the others by less than 1e-3 (shear: 2e-4 at
-    # most, from its rim's power above 1)
+    # than 5e-3 at a bond near the equator (Rb/Rp 0.98, measured 2026-12-18 on the packaged references: normal
+    # 0.034-0.041, torsion 0.016-0.019, bending 0.010-0.016; their rims' powers are at most 1, so the slope
+    # jumps), the others by less than 1e-3 (shear: 4.8e-4-6.7e-4, from its rim's power above 1: smooth)
     from bondcontact.surrogate import evaluator
 
     reference, _ = evaluator._reference(None, load)
-    jumps = [abs(_slope_jump_at_equal_moduli(reference, 0.82, gap, nu)) for gap in (0.001, 0.0173, 0.3)
+    jumps = [abs(_slope_jump_at_equal_moduli(reference, 0.98, gap, nu)) for gap in (0.001, 0.0173, 0.3)
              for nu in (0.1, 0.25, 0.4)]
     if load in evaluator.KINKED_AT_EQUAL_MODULI:
-        assert min(jumps) > 0.01, jumps
+        assert min(jumps) > 5e-3, jumps
     else:
         assert max(jumps) < 1e-3, jumps
 
@@ -181,3 +182,16 @@ def test_the_evaluators_reference_is_refitted_only_where_the_closed_form_is_cusp
     assert rec["constants"]["rim_power"] >= floor
     assert "0.500 < 1" in rec["why"]
 
+
+
+@pytest.mark.parametrize("load", cl.LOADS)
+def test_the_packaged_evaluator_reference_has_no_cusp(load):
+    # the packaged record (rule atlas_fit): a load whose closed form's rim power is below the floor has an
+    # evaluator_reference of its own, at or above it, and the packaged evaluator uses it
+    from bondcontact.surrogate import evaluator
+
+    closed = cl._record()["closed_form_lateral"][load]["constants"]["rim_power"]
+    reference = dict(zip(cl.PARAMETER_NAMES[load], cl.reference_constants(load)))
+    assert reference["rim_power"] >= cl.REFERENCE_RIM_POWER_FLOOR
+    assert (reference["rim_power"] == closed) == (closed >= cl.REFERENCE_RIM_POWER_FLOOR)
+    assert list(evaluator._reference(None, load)[0].p) == cl.reference_constants(load)

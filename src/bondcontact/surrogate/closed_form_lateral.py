@@ -107,10 +107,11 @@ UPPER = {"torsion": [5.0, 5.0, 100.0, 1.0, 2.0], "bending": [5.0, 5.0, 5.0, 100.
 #: power below 1 cusps :func:`rim` at Ep = Eb (its slope in ln(Ep/Eb) is infinite on the stiff side), and a
 #: spline cannot follow the residual of a cusp.  The rule atlas_fit fits the torsion's and bending's constants a
 #: second time with the rim power at least this (``evaluator_reference`` in :data:`CONSTANTS_FILE`) where the
-#: closed form's fitted power falls below it.  Measured (2026-12-18, the packaged lateral atlas, offline, max %
-#: of the evaluator, the closed form's power -> floored at 1): torsion 0.44 -> 0.17 on the 100 check points,
-#: 1.49 -> 0.53 on 30 FE points in Rb/Rp 0.98-1 (seed 19); bending 0.63 -> 0.63 and 1.47 -> 0.35; the
-#: closed forms' own unseen maxima would rise from 18 to 25 %, which is why the closed form keeps its power.
+#: closed form's fitted power falls below it.  Measured (2026-12-18, the packaged lateral atlas, max % of the
+#: evaluator, the closed form's power -> floored at 1): torsion 0.44 -> 0.17 on the 100 check points, 1.49 ->
+#: 0.53 on 30 FE points in Rb/Rp 0.98-1 (seed 19), 1.36 -> 0.34 on 30 more drawn after the choice (seed 21);
+#: bending 0.63 -> 0.63, 1.47 -> 0.35 and 1.09 -> 0.58.  Both powers went to the floor.  The closed forms' own
+#: unseen maxima would rise from 18 to 25 %, which is why the closed form keeps its power.
 REFERENCE_RIM_POWER_FLOOR = 1.0
 
 

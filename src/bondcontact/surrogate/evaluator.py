@@ -56,16 +56,16 @@ def packaged_atlas(load: str) -> Path:
 #: variable of each load in the atlas
 SYMBOL = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
 
-#: The loads whose spline is only continuous at Ep = Eb: their closed-form reference switches there between its
-#: soft- and stiff-bond terms and its slope in ln(Ep/Eb) jumps, so the residual's does too.  The normal load's
+#: The loads whose spline is only continuous at Ep = Eb: their reference switches there between its soft- and
+#: stiff-bond terms and its slope in ln(Ep/Eb) jumps, so the residual's does too.  The normal load's
 #: (``closed_form.Terms.soft``, ``.stiff``: a jump of 0.03 at the median); the torsion's and bending's rims,
-#: ``(1/beta - 1)_+`` to fitted powers 0.68 and 0.65 (``closed_form_lateral.rim``: a jump of about 1e-2 at
-#: Rb/Rp 0.35, 0.3 at 0.82, 2-3 at 1).  The shear's rim power is above 1 (no jump), and the coupling is the
-#: shear's.  Measured (2026-12-18, the atlas on 20 Rb/Rp, against FE points off the grid, max / median): with
-#: the torsion's and bending's breaks, torsion 1.10 -> 0.44 % / 0.013 -> 0.020 % and bending 1.39 -> 0.63 % /
-#: 0.061 -> 0.049 % on the atlas's 100 check points, whose worst sit at Rb/Rp 0.96, Ep/Eb 0.63; on 40 fresh
-#: points (seed 16) torsion 0.06 -> 0.12 %, bending 0.56 -> 0.53 % (``benchmarks/study_fresh_points.py
-#: --kinked``).  On the earlier 17 Rb/Rp the 40 fresh points alone had not shown the gain (docs/atlas.md).
+#: ``(1/beta - 1)_+`` to the power 1 in their references (``closed_form_lateral.REFERENCE_RIM_POWER_FLOOR``; the
+#: closed forms' own powers 0.68 and 0.65 cusp them): a jump of about 1e-3 at Rb/Rp 0.82, 0.01-0.02 at 0.98,
+#: 0.03-0.06 at 1.  The shear's rim power is above 1 (no jump), and the coupling is the shear's.  Measured
+#: (2026-12-18, the packaged lateral atlas with the power-1 references, max % against FE points off the grid,
+#: with the break -> without): torsion 0.17 -> 0.20 on the 100 check points, 0.19 -> 0.40, 0.53 -> 0.47 and
+#: 0.34 -> 0.47 on three samples of 30 in Rb/Rp 0.98-1 (seeds 18, 19, 21); bending 0.63 -> 1.18, 0.13 -> 0.19,
+#: 0.35 -> 0.36, 0.58 -> 0.57 (``benchmarks/study_fresh_points.py --kinked``; docs/atlas.md).
 #: ``tests/test_surrogate_lateral.py`` checks which references are kinked.
 KINKED_AT_EQUAL_MODULI = ("normal", "torsion", "bending")
 

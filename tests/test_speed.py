@@ -37,6 +37,33 @@ def test_fast_assembly_is_the_scikit_fem_form():
     assert abs(K - reference).max() <= 1e-13 * abs(reference).max()
 
 
+@pytest.mark.parametrize("lam", [0.6, 1.0])
+def test_the_lame_element_parts_are_the_strain_operators_quadrature(lam):
+    # assemble forms the element matrices from the scalar basis' operators (lame_element_parts), not from the
+    # vector basis' strains (element_stiffness of strain_operators, which the Fourier loads keep): the same
+    # parts to round-off, and the lazy basis numbers the dofs as scikit-fem's basis does.  lambda = 1 has the
+    # cusp's thin elements, whose large entries carry the largest round-off (1.4e-10 of the largest measured).
+    from skfem import Basis
+
+    mesh = mesh_half_model(BondedPair(lam, 2.0), 0.5).mesh
+    stiffness = ax.assemble(mesh, {"sphere": 0.25, "bond": 0.3})
+    basis = Basis(mesh, ax.element(2), intorder=ax.intorder(2))
+    np.testing.assert_array_equal(stiffness.basis.element_dofs, basis.element_dofs)
+    for name in ("loaded", "midplane", "axis"):
+        for component in ("u^1", "u^2"):
+            np.testing.assert_array_equal(stiffness.basis.get_dofs(name).all(component),
+                                          basis.get_dofs(name).all(component))
+    B, W = ax.strain_operators(basis)
+    subdomains = {name: mesh.subdomains[name] for name in ("sphere", "bond")}
+    reference = ax.lame_parts(stiffness.pattern, B, W, subdomains, ax.LAME_MATRICES)
+    for key in reference:
+        scale = np.abs(reference[key]).max()
+        assert np.abs(stiffness.parts[key] - reference[key]).max() <= 1e-9 * scale
+        # away from the cusp's few entries, round-off of a dozen operations
+        assert np.median(np.abs(stiffness.parts[key] - reference[key]) / scale) <= 1e-15
+    np.testing.assert_array_equal(ax.full_basis(stiffness.basis).element_dofs, basis.element_dofs)
+
+
 def test_a_moduli_sweep_reuses_levels_and_equals_single_solves():
     # Reuse must not change a bit: each modulus of the sweep gets the force, estimate and levels that a
     # solve in an empty cache gives; only the first modulus meshes and assembles.

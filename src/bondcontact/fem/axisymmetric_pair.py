@@ -29,7 +29,7 @@ import time
 import numpy as np
 
 from ..case import BondedPair
-from .axisymmetric import AssembledLevel, assemble
+from .axisymmetric import AssembledLevel, assemble, full_basis
 from .linalg import Constrained
 from .mesh2d import AxisymmetricMesh, MeshSizes
 from .mesh2d_pair import mesh_pair_model
@@ -118,13 +118,13 @@ def solve_mesh(mesh, materials: dict[str, tuple[float, float]], u_i: float, u_j:
     D, zi, zj = dirichlet(stiffness.basis, loaded_section)
     level = AssembledLevel(None, stiffness, Constrained(stiffness.pattern, D), zj, zi)
     force, check_force, x, t_sol = _forces(level, materials, u_i, u_j)
-    return force, check_force, stiffness.basis, x, stiffness.t_assemble_s, t_sol
+    return force, check_force, full_basis(stiffness.basis), x, stiffness.t_assemble_s, t_sol
 
 
 def level_of(case: BondedPair, am: AxisymmetricMesh, loaded_section: str = "free", return_fields: bool = False):
     """Solve the normal load of ``case`` on the full-pair mesh ``am`` (each section moved by h/2): a Level."""
     level = build_level(case, am.mesh_scale, am.element_order, loaded_section, am=am)
-    basis = level.stiffness.basis
+    basis = full_basis(level.stiffness.basis) if return_fields else None
     out, x = solve_assembled(level, False, case, am.mesh_scale, am.element_order)
     return (out, basis, x) if return_fields else out
 

@@ -62,3 +62,23 @@ def test_a_solve_is_the_same_with_and_without_the_passed_on_topology(monkeypatch
 
     assert untimed(shared.levels) == untimed(own.levels) and len(shared.levels) >= 3
     assert (shared.normal_force_N, shared.estimated_rel_error) == (own.normal_force_N, own.estimated_rel_error)
+
+
+@pytest.mark.parametrize("lam", [0.6, 1.0])
+def test_the_jacobian_check_is_scikit_fems_bit_for_bit(lam):
+    # min_jacobians sums a curved mesh's Jacobian node by node itself, as scikit-fem's isoparametric mapping does
+    # (the reference gradients evaluated once): the least determinants must be the mapping's exactly, on all
+    # elements and on a subset, lambda = 1's cusp (whose determinants at E are near round-off) included.
+    from skfem.mapping import MappingIsoparametric
+    from skfem.quadrature import get_quadrature
+
+    from bondcontact.fem.mesher import intorder, min_jacobians
+
+    mesh = mesh_half_model(BondedPair(lam, 2.0), 0.25).mesh
+    X, _ = get_quadrature(mesh.elem.refdom, intorder(2))
+    pts = np.hstack([mesh.elem.doflocs.T, X])
+    mapping = MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
+    for elements in (None, mesh.subdomains["bond"]):
+        J = [[np.atleast_2d(mapping.J(i, j, pts, tind=elements)) for j in range(2)] for i in range(2)]
+        np.testing.assert_array_equal(min_jacobians(mesh, intorder(2), elements),
+                                      (J[0][0] * J[1][1] - J[0][1] * J[1][0]).min(axis=1))

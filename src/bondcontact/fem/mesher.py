@@ -128,6 +128,8 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
 
     X, _ = get_quadrature(mesh.elem.refdom, intorder)
     pts = np.hstack([mesh.elem.doflocs.T, X])
+    if not mesh.affine and mesh.dim() == 2:
+        return _min_jacobians_isoparametric(mesh, pts, elements)
     # a fresh mapping, built as Mesh.mapping() builds it (that one is cached on the mesh, and moved nodes would
     # be checked with their old Jacobians)
     mapping = MappingAffine(mesh) if mesh.affine else MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
@@ -144,6 +146,28 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     else:
         det = (J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0])
                + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]))
+    return det.min(axis=1)
+
+
+def _min_jacobians_isoparametric(mesh, pts: np.ndarray, elements=None) -> np.ndarray:
+    """:func:`min_jacobians` of a curved 2D mesh, bit for bit: the Jacobian summed node by node as scikit-fem's
+    ``MappingIsoparametric._J`` sums it (the same products added in the same order), with the reference
+    gradients evaluated once instead of once per component and call (scikit-fem's check was 4-5 ms of a
+    case's 0.12 s, most of it re-evaluating them)."""
+    t = mesh.dofs.element_dofs
+    if elements is not None:
+        t = t[:, elements]
+    gelem = mesh.elem()
+    dphi = [gelem.lbasis(pts, itr)[1] for itr in range(t.shape[0])]
+    J = [[np.zeros((t.shape[1], pts.shape[1])) for _ in range(2)] for _ in range(2)]
+    for i in range(2):
+        p = mesh.doflocs[i]
+        for itr in range(t.shape[0]):
+            node = p[t[itr]][:, None]
+            for j in range(2):
+                J[i][j] += node * dphi[itr][j]
+    with np.errstate(all="ignore"):
+        det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
     return det.min(axis=1)
 
 

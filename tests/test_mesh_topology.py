@@ -82,3 +82,23 @@ def test_the_jacobian_check_is_scikit_fems_bit_for_bit(lam):
         J = [[np.atleast_2d(mapping.J(i, j, pts, tind=elements)) for j in range(2)] for i in range(2)]
         np.testing.assert_array_equal(min_jacobians(mesh, intorder(2), elements),
                                       (J[0][0] * J[1][1] - J[0][1] * J[1][0]).min(axis=1))
+
+
+@pytest.mark.parametrize("lam, gap, scale", [(0.6, 0.07, 0.5), (1.0, 0.001, 2.0)], ids=["plain", "straightened"])
+def test_the_quality_straightening_measured_is_the_one_to_skfem_measures(monkeypatch, lam, gap, scale):
+    # straighten_and_measure hands the least scaled Jacobian it measured to to_skfem, which then does not ask gmsh
+    # again; and to_skfem searches every boundary's facets at once.  Forcing the second measurement (as if the
+    # straightening's last pass had moved nodes) must give the same mesh and the same quality, here and where
+    # triangles were straightened (lambda = 1, Lc/Rp = 0.001 at mesh scale 2: two of them).
+    from bondcontact.fem import mesh2d
+
+    case = BondedPair(lam, 2.0, gap_ratio=gap)
+    reused = mesh_half_model(case, scale)
+    real = mesh2d.straighten_and_measure
+    monkeypatch.setattr(mesh2d, "straighten_and_measure", lambda *a, **k: (real(*a, **k)[0], None))
+    measured = mesh_half_model(case, scale)
+    assert reused.min_scaled_jacobian == measured.min_scaled_jacobian
+    assert reused.counts == measured.counts and (gap > 0.01 or reused.counts["straightened"] > 0)
+    np.testing.assert_array_equal(reused.mesh.doflocs, measured.mesh.doflocs)
+    for name, facets in measured.mesh.boundaries.items():
+        np.testing.assert_array_equal(reused.mesh.boundaries[name], facets)

@@ -71,6 +71,7 @@ from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
 __all__ = ["MeshSizes", "PAPER_SIZES", "AxisymmetricMesh", "mesh_half_model", "size_law", "straighten_inverted",
+           "straighten_and_measure",
            "straighten_degenerate", "set_meshing_options",
            "to_skfem", "MIN_GAP_RATIO", "KERNELS", "KERNEL", "check_kernel", "cad_kernel",
            "MIN_BOND_RADIUS_RATIO", "MAX_MESH_SCALE", "check_geometry", "layer_columns", "layer_rows",
@@ -353,8 +354,9 @@ def mesh_half_model(
             set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y", **split_at))
             set_meshing_options(gmsh, element_order)
             gmsh.model.mesh.generate(2)
-            straightened = straighten_inverted(gmsh, [sphere, bond, *inner]) if element_order == 2 else 0
-            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
+            straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner]) if element_order == 2
+                                     else (0, None))
+            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality)
         if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
             mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
@@ -393,17 +395,25 @@ def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
     moves by the sagitta (~1e-6 Rp) over that one edge. Meshes without an
     inverted element are not touched.
     """
+    return straighten_and_measure(gmsh, surfaces, passes)[0]
+
+
+def straighten_and_measure(gmsh, surfaces, passes: int = 3) -> tuple[int, float | None]:
+    """``(count, quality)``: :func:`straighten_inverted`, and the least scaled Jacobian of the surfaces' 6-node
+    triangles after it (None if its last pass still straightened some), which it has measured: what
+    :func:`to_skfem` would measure again."""
     count = 0
     for _ in range(passes):
-        bad = []
+        bad, least = [], math.inf
         for tag in surfaces:
             etags, enodes = gmsh.model.mesh.getElementsByType(9, tag)
             quality = np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ"))
             bad += [enodes.reshape(-1, 6)[i] for i in np.flatnonzero(quality <= 0.0)]
+            least = min(least, float(np.min(quality))) if quality.size else least
         if not bad:
-            break
+            return count, least
         count += make_affine(gmsh, bad)
-    return count
+    return count, None
 
 
 def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
@@ -439,8 +449,9 @@ def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
     return mesh, count
 
 
-def to_skfem(gmsh, groups, order, scale):
-    """Build a scikit-fem mesh from gmsh's arrays, with vertices numbered first."""
+def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
+    """``(mesh, quality)``: a scikit-fem mesh from gmsh's arrays, with vertices numbered first, and the least
+    scaled Jacobian of its triangles (gmsh's ``minSJ``; ``quality`` if it was measured already)."""
     from skfem import MeshTri1, MeshTri2
 
     tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
@@ -463,11 +474,15 @@ def to_skfem(gmsh, groups, order, scale):
             elem_tags.append(etags)
     cells = np.vstack(cells)
     names = np.concatenate(subdomain_of)
-    quality = float(np.min(gmsh.model.mesh.getElementQualities(np.concatenate(elem_tags), "minSJ")))
+    if quality is None:
+        quality = float(np.min(gmsh.model.mesh.getElementQualities(np.concatenate(elem_tags), "minSJ")))
 
-    vertex_tags = np.unique(cells[:, :3])
-    other_tags = np.setdiff1d(np.unique(cells), vertex_tags)
-    ordered = np.concatenate([vertex_tags, other_tags])
+    # the tags of the vertices, then of the other nodes, each ascending (np.unique's order, by a mask)
+    is_vertex, used = np.zeros(len(xy_of), dtype=bool), np.zeros(len(xy_of), dtype=bool)
+    is_vertex[cells[:, :3]] = True
+    used[cells] = True
+    vertex_tags = np.flatnonzero(is_vertex)
+    ordered = np.concatenate([vertex_tags, np.flatnonzero(used & ~is_vertex)])
     index_of[ordered] = np.arange(len(ordered))
     p = (xy_of[ordered] * scale).T
     t = index_of[cells].T
@@ -475,19 +490,24 @@ def to_skfem(gmsh, groups, order, scale):
     # sort_t=False: MeshTri1 would otherwise sort each element's vertices and lose the orientation
     mesh = cls(np.ascontiguousarray(p), np.ascontiguousarray(t), sort_t=False)
 
-    boundaries = {}
+    ends_of = {}
     for (dim, name), tags in groups.items():
-        if dim != 1:
-            continue
-        found = []
-        for tag in tags:
-            _, lnodes = gmsh.model.mesh.getElementsByType(line_type, tag)
-            ends = index_of[lnodes.reshape(-1, 1 + order)[:, :2].astype(np.int64)].T
+        if dim == 1:
+            lines = [gmsh.model.mesh.getElementsByType(line_type, tag)[1] for tag in tags]
+            ends_of[name] = np.hstack([index_of[ln.reshape(-1, 1 + order)[:, :2].astype(np.int64)].T for ln in lines])
+    # every boundary's facets in one search (the facets' keys sorted once); a boundary that does not match is
+    # named by searching them one by one
+    try:
+        found = match_facets(mesh.facets, np.hstack(list(ends_of.values())), len(vertex_tags))
+    except MeshError:
+        for name, ends in ends_of.items():
             try:
-                found.append(match_facets(mesh.facets, ends, len(vertex_tags)))
+                match_facets(mesh.facets, ends, len(vertex_tags))
             except MeshError as exc:
                 raise MeshError(f"boundary '{name}': {exc}") from None
-        boundaries[name] = np.sort(np.concatenate(found)).astype(np.int32)
+        raise
+    splits = np.cumsum([ends.shape[1] for ends in ends_of.values()])[:-1]
+    boundaries = {name: np.sort(part).astype(np.int32) for name, part in zip(ends_of, np.split(found, splits))}
     subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
     mesh = with_names(mesh, boundaries, subdomains)
     return mesh, quality

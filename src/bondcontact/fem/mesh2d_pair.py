@@ -48,7 +48,7 @@ import numpy as np
 from ..case import BondedPair, ParameterError, check
 from .mesh2d import (MIN_BOND_RADIUS_RATIO, MIN_GAP_RATIO, AxisymmetricMesh, MeshSizes, cad_kernel, check_kernel,
                      column_edges, layer_rows, set_meshing_options, size_law, straighten_degenerate,
-                     straighten_inverted, to_skfem)
+                     straighten_and_measure, to_skfem)
 from .mesher import MeshError, gmsh_session, match_facets, with_names
 from .sizing import Geometry as _Geometry
 from .sizing import set_background
@@ -209,8 +209,8 @@ def mesh_pair_model(
             set_meshing_options(gmsh, element_order)
             gmsh.model.mesh.generate(2)
             surfaces = [sphere_i, sphere_j, bond, *inner]
-            straightened = straighten_inverted(gmsh, surfaces) if element_order == 2 else 0
-            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius)
+            straightened, quality = straighten_and_measure(gmsh, surfaces) if element_order == 2 else (0, None)
+            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality)
         cusp = 0
         if element_order == 2 and (cusp_i or cusp_j):  # the half model's rule at a zero-angle cusp
             mesh, cusp = straighten_degenerate(mesh)

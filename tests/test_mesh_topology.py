@@ -102,3 +102,19 @@ def test_the_quality_straightening_measured_is_the_one_to_skfem_measures(monkeyp
     np.testing.assert_array_equal(reused.mesh.doflocs, measured.mesh.doflocs)
     for name, facets in measured.mesh.boundaries.items():
         np.testing.assert_array_equal(reused.mesh.boundaries[name], facets)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_the_triangle_facets_are_scikit_fems(order):
+    # to_skfem builds a mesh's facets itself (mesher.triangle_facets) and hands them to scikit-fem, which would
+    # otherwise build them by np.unique(axis=1): the same facets, element-to-facet map and dtypes, and so the
+    # same P2 dof numbering (the mid-edge nodes placed by it).
+    from skfem.assembly import Dofs
+
+    mesh = mesh_half_model(BondedPair(1.0, 2.0), 0.5, order).mesh
+    facets, t2f = mesh.build_entities(mesh.t, mesh.elem.refdom.facets)
+    ours = mesher.triangle_facets(mesh.t, mesh.nvertices)
+    for a, b in zip(ours, (facets, t2f)):
+        np.testing.assert_array_equal(a, b)
+        assert a.dtype == b.dtype
+    np.testing.assert_array_equal(mesh.dofs.element_dofs, Dofs(mesh, mesh.elem()).element_dofs)

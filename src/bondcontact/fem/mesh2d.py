@@ -66,7 +66,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians, with_names
+from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians, triangle_facets, with_names
 from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
@@ -486,9 +486,25 @@ def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
     index_of[ordered] = np.arange(len(ordered))
     p = (xy_of[ordered] * scale).T
     t = index_of[cells].T
+    nv = len(vertex_tags)
+    t3 = np.ascontiguousarray(t[:3], dtype=np.int32)
+    facets, t2f = triangle_facets(t3, nv)
+    if order == 2:
+        # what scikit-fem's MeshTri2 does to 6-node input (its nodes reordered as its P2 dofs: the vertices, then
+        # one per facet, each facet's mid-edge node, gmsh's and scikit-fem's edges in the same order), on the
+        # facets built here (its own build sorted the edges' columns, 3.4 ms of a 1.2k-element level)
+        if int(t.max()) + 1 != nv + facets.shape[1]:
+            raise MeshError(f"{int(t.max()) + 1 - nv} mid-edge nodes for {facets.shape[1]} edges: not a conforming mesh")
+        doflocs = np.zeros((2, nv + facets.shape[1]))
+        doflocs[:, :nv] = p[:, :nv]
+        doflocs[:, (nv + t2f).flatten("F")] = p[:, t[3:].flatten("F")]
+        p = doflocs
     cls = MeshTri1 if order == 1 else MeshTri2
     # sort_t=False: MeshTri1 would otherwise sort each element's vertices and lose the orientation
-    mesh = cls(np.ascontiguousarray(p), np.ascontiguousarray(t), sort_t=False)
+    mesh = cls(np.ascontiguousarray(p), t3, sort_t=False)
+    mesh._facets, mesh._t2f = facets, t2f
+    if order == 2 and not np.array_equal(mesh.dofs.element_dofs[3:], nv + t2f):
+        raise MeshError("scikit-fem numbers the P2 dofs otherwise than vertices, then one per facet")
 
     ends_of = {}
     for (dim, name), tags in groups.items():

@@ -16,7 +16,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "intorder", "min_jacobians",
+__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "triangle_facets",
+           "intorder", "min_jacobians",
            "check_jacobians"]
 
 
@@ -110,6 +111,19 @@ def with_names(mesh, boundaries: dict | None = None, subdomains: dict | None = N
             if name in built and name not in vars(out):
                 setattr(out, name, built[name])
     return out
+
+
+def triangle_facets(t: np.ndarray, nvertices: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(facets, t2f)`` of the triangles ``t`` (3, nel): scikit-fem's ``Mesh.build_entities`` for its triangle's
+    edges (0 1, 1 2, 0 2), the same arrays, each edge's sorted vertex pair found as one integer key instead of
+    as a column of a 2-row array (``np.unique(axis=1)``: 3.4 against 0.4 ms at 1.2k triangles;
+    ``tests/test_mesh_topology.py``)."""
+    indexing = np.hstack([t[[0, 1]], t[[1, 2]], t[[0, 2]]])
+    ends = np.sort(indexing, axis=0)
+    nv = np.int64(nvertices)
+    keys, t2f = np.unique(ends[0].astype(np.int64) * nv + ends[1], return_inverse=True)
+    facets = np.ascontiguousarray(np.vstack([keys // nv, keys % nv]).astype(t.dtype))
+    return facets, t2f.reshape(3, t.shape[1])
 
 
 def intorder(element_order: int) -> int:

@@ -126,16 +126,27 @@ def _components(edofs: np.ndarray, n: int) -> int:
 
 
 def _scalar_pattern(edofs: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(indptr, indices, positions)``: the CSR pattern (sorted columns) and each element entry's position."""
+    """``(indptr, indices, positions)``: the CSR pattern (sorted columns) and each element entry's position.
+
+    The element entries' keys ``row n + column`` sorted once: the distinct keys are the pattern in CSR order,
+    and each entry's position is the rank of its key among them (3.4 -> 2.5 ms at 2.6k dofs, 13.3 -> 10.1 ms at
+    9.3k, against a CSR matrix summed from the entries and searched for each; the same arrays,
+    ``tests/test_factorisation.py``).
+    """
     nloc, nel = edofs.shape
     rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
     cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
-    csr = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
-    csr.sum_duplicates()  # sorted column indices in each row
-    # the position in the data array of each element-matrix entry, element by element (nel, nloc * nloc)
-    keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(csr.indptr)) * n + csr.indices
-    positions = np.searchsorted(keys, rows * n + cols).astype(np.int32).reshape(nel, nloc * nloc)
-    return csr.indptr.astype(np.int32), csr.indices.astype(np.int32), positions
+    keys = rows * np.int64(n) + cols
+    order = np.argsort(keys)
+    ordered = keys[order]
+    first = np.empty(ordered.size, dtype=bool)
+    first[:1] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=first[1:])
+    distinct = ordered[first]
+    positions = np.empty(keys.size, dtype=np.int32)
+    positions[order] = np.cumsum(first) - 1
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(distinct // n, minlength=n))])
+    return indptr.astype(np.int32), (distinct % n).astype(np.int32), positions.reshape(nel, nloc * nloc)
 
 
 def _vector_pattern(edofs: np.ndarray, n: int, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -16,7 +16,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "intorder", "min_jacobians",
+__all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "triangle_facets",
+           "intorder", "min_jacobians",
            "check_jacobians"]
 
 
@@ -112,6 +113,19 @@ def with_names(mesh, boundaries: dict | None = None, subdomains: dict | None = N
     return out
 
 
+def triangle_facets(t: np.ndarray, nvertices: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(facets, t2f)`` of the triangles ``t`` (3, nel): scikit-fem's ``Mesh.build_entities`` for its triangle's
+    edges (0 1, 1 2, 0 2), the same arrays, each edge's sorted vertex pair found as one integer key instead of
+    as a column of a 2-row array (``np.unique(axis=1)``: 3.4 against 0.4 ms at 1.2k triangles;
+    ``tests/test_mesh_topology.py``)."""
+    indexing = np.hstack([t[[0, 1]], t[[1, 2]], t[[0, 2]]])
+    ends = np.sort(indexing, axis=0)
+    nv = np.int64(nvertices)
+    keys, t2f = np.unique(ends[0].astype(np.int64) * nv + ends[1], return_inverse=True)
+    facets = np.ascontiguousarray(np.vstack([keys // nv, keys % nv]).astype(t.dtype))
+    return facets, t2f.reshape(3, t.shape[1])
+
+
 def intorder(element_order: int) -> int:
     """The 2D models' quadrature degree: 2p + 1 integrates the 1/r-weighted hoop term of degree-p elements.
 
@@ -128,6 +142,8 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
 
     X, _ = get_quadrature(mesh.elem.refdom, intorder)
     pts = np.hstack([mesh.elem.doflocs.T, X])
+    if not mesh.affine and mesh.dim() == 2:
+        return _min_jacobians_isoparametric(mesh, pts, elements)
     # a fresh mapping, built as Mesh.mapping() builds it (that one is cached on the mesh, and moved nodes would
     # be checked with their old Jacobians)
     mapping = MappingAffine(mesh) if mesh.affine else MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
@@ -144,6 +160,28 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     else:
         det = (J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0])
                + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]))
+    return det.min(axis=1)
+
+
+def _min_jacobians_isoparametric(mesh, pts: np.ndarray, elements=None) -> np.ndarray:
+    """:func:`min_jacobians` of a curved 2D mesh, bit for bit: the Jacobian summed node by node as scikit-fem's
+    ``MappingIsoparametric._J`` sums it (the same products added in the same order), with the reference
+    gradients evaluated once instead of once per component and call (scikit-fem's check was 4-5 ms of a
+    case's 0.12 s, most of it re-evaluating them)."""
+    t = mesh.dofs.element_dofs
+    if elements is not None:
+        t = t[:, elements]
+    gelem = mesh.elem()
+    dphi = [gelem.lbasis(pts, itr)[1] for itr in range(t.shape[0])]
+    J = [[np.zeros((t.shape[1], pts.shape[1])) for _ in range(2)] for _ in range(2)]
+    for i in range(2):
+        p = mesh.doflocs[i]
+        for itr in range(t.shape[0]):
+            node = p[t[itr]][:, None]
+            for j in range(2):
+                J[i][j] += node * dphi[itr][j]
+    with np.errstate(all="ignore"):
+        det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
     return det.min(axis=1)
 
 

@@ -126,40 +126,55 @@ def _components(edofs: np.ndarray, n: int) -> int:
 
 
 def _scalar_pattern(edofs: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(indptr, indices, positions)``: the CSR pattern (sorted columns) and each element entry's position."""
+    """``(indptr, indices, positions)``: the CSR pattern (sorted columns) and each element entry's position.
+
+    The element entries' keys ``row n + column`` sorted once: the distinct keys are the pattern in CSR order,
+    and each entry's position is the rank of its key among them (3.4 -> 2.5 ms at 2.6k dofs, 13.3 -> 10.1 ms at
+    9.3k, against a CSR matrix summed from the entries and searched for each; the same arrays,
+    ``tests/test_factorisation.py``).
+    """
     nloc, nel = edofs.shape
     rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
     cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
-    csr = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
-    csr.sum_duplicates()  # sorted column indices in each row
-    # the position in the data array of each element-matrix entry, element by element (nel, nloc * nloc)
-    keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(csr.indptr)) * n + csr.indices
-    positions = np.searchsorted(keys, rows * n + cols).astype(np.int32).reshape(nel, nloc * nloc)
-    return csr.indptr.astype(np.int32), csr.indices.astype(np.int32), positions
+    keys = rows * np.int64(n) + cols
+    order = np.argsort(keys)
+    ordered = keys[order]
+    first = np.empty(ordered.size, dtype=bool)
+    first[:1] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=first[1:])
+    distinct = ordered[first]
+    positions = np.empty(keys.size, dtype=np.int32)
+    positions[order] = np.cumsum(first) - 1
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(distinct // n, minlength=n))])
+    return indptr.astype(np.int32), (distinct % n).astype(np.int32), positions.reshape(nel, nloc * nloc)
 
 
 def _vector_pattern(edofs: np.ndarray, n: int, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`_scalar_pattern` of ``k`` components on consecutive dofs, from the pattern of the scalar dofs ``s``.
 
-    Row ``k s + a`` holds the columns ``k t + b`` of every ``t`` in scalar row ``s`` and every ``b``, sorted;
-    it starts at ``k^2 indptr_s[s] + a k len_s[s]``, and the entry ``(k s + a, k t + b)`` sits ``k (p_s - indptr_s[s])
-    + b`` further on, ``p_s`` the scalar entry's position.
+    Row ``k s + a`` holds the columns ``k t + b`` of every ``t`` in scalar row ``s`` and every ``b``, sorted:
+    the scalar row's columns interleaved, the same for every ``a``; it starts at ``k^2 indptr_s[s] + a k
+    len_s[s]``, and the entry ``(k s + a, k t + b)`` sits ``k (p_s - indptr_s[s]) + b`` further on, ``p_s`` the
+    scalar entry's position.  In 32-bit integers while the nonzeros fit (a third less time than in 64 bits
+    with a gather per entry, 12.8 -> 9.3 ms at 5k unknowns; the same arrays, ``tests/test_factorisation.py``).
     """
     nloc, nel = edofs.shape
     m = nloc // k
-    iptr_s, ind_s, pos_s = _scalar_pattern(edofs[::k] // k, n // k)
-    iptr_s, ind_s = iptr_s.astype(np.int64), ind_s.astype(np.int64)
+    s_of = edofs[::k].T // k  # (nel, m): each element's scalar dofs
+    iptr_s, ind_s, pos_s = _scalar_pattern(np.ascontiguousarray(s_of.T), n // k)
     length = np.diff(iptr_s)
-    a = np.arange(k)
-    starts = (k * k * iptr_s[:-1, None] + a[None, :] * k * length[:, None]).ravel()  # row k s + a
-    indptr = np.concatenate([starts, [k * k * iptr_s[-1]]])
-    nnz = int(indptr[-1])
-    row = np.repeat(np.arange(n, dtype=np.int64), np.diff(indptr))
-    offset = np.arange(nnz, dtype=np.int64) - indptr[row]  # within the row: k (scalar offset) + b
-    scalar_row = row // k
-    indices = k * ind_s[iptr_s[scalar_row] + offset // k] + offset % k
-    s_of = (edofs[::k] // k).T  # (nel, m): each element's scalar dofs
-    rel = pos_s.reshape(nel, m, m).astype(np.int64) - iptr_s[s_of][:, :, None]  # rank of t in row s
-    base = (k * k * iptr_s[s_of])[:, :, None] + a[None, None, :] * k * length[s_of][:, :, None]  # (nel, m, k)
-    positions = (base[:, :, :, None, None] + k * rel[:, :, None, :, None] + a[None, None, None, None, :])
-    return indptr.astype(np.int32), indices.astype(np.int32), positions.reshape(nel, nloc * nloc).astype(np.int32)
+    nnz = k * k * int(iptr_s[-1])
+    it = np.int32 if nnz < 2**31 - 1 else np.int64
+    iptr_s, ind_s, length = iptr_s.astype(it), ind_s.astype(it), length.astype(it)
+    a = np.arange(k, dtype=it)
+    starts = (k * k * iptr_s[:-1, None] + a[None, :] * (k * length[:, None])).ravel()  # row k s + a
+    indptr = np.concatenate([starts, np.array([nnz], dtype=it)])
+    # the j-th entry of row k s + a is entry j + k indptr_s[s] of the scalar rows' interleaved columns
+    block = (k * ind_s[:, None] + a[None, :]).ravel()
+    shift = np.repeat((k * iptr_s[:-1, None] - starts.reshape(-1, k)).ravel(), np.repeat(k * length, k))
+    indices = block[np.arange(nnz, dtype=it) + shift]
+    rel = pos_s.reshape(nel, m, m) - iptr_s[s_of][:, :, None]  # rank of t in row s
+    base = (k * k * iptr_s[s_of])[:, :, None] + a[None, None, :] * (k * length[s_of])[:, :, None]  # (nel, m, k)
+    positions = base[:, :, :, None, None] + k * rel[:, :, None, :, None] + a[None, None, None, None, :]
+    return (indptr.astype(np.int32), indices.astype(np.int32),
+            positions.reshape(nel, nloc * nloc).astype(np.int32, copy=False))

@@ -239,9 +239,16 @@ def test_cg_on_a_neighbouring_moduli_factorisation_is_the_direct_solve(monkeypat
     assert level._class("shear")[1].last == "factorised"
 
 
+#: The full pair's coupling is read from its shear solves, which fem.loads keeps (the last shear sweep and the last
+#: geometry's single shear solves): right after the shear case, in one process, the coupling case's sweep and
+#: single solves are those solves. Split across two xdist workers each case solved them (13-14 s each, --durations).
+PAIR_SHEAR = pytest.mark.xdist_group("speed_pair_shear_solves")
+
+
 @pytest.mark.parametrize("model,load", [("half", "normal"), ("half", "bending"), ("pair", "normal"),
-                                        ("pair", "torsion"), ("pair", "bending"), ("pair", "shear"),
-                                        ("pair", "coupling")])
+                                        ("pair", "torsion"), ("pair", "bending"),
+                                        pytest.param("pair", "shear", marks=PAIR_SHEAR),
+                                        pytest.param("pair", "coupling", marks=PAIR_SHEAR)])
 def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load):
     # An atlas job solves every Poisson pair and modulus of a geometry on shared levels (fem.loads.
     # fe_stiffness_cases): one mesh, pattern and strain operators per level, the element matrices assembled

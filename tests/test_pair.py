@@ -77,10 +77,16 @@ def test_unequal_pair_solves_converge_with_every_material_in_place():
     assert stiff > soft
 
 
-def test_swapping_i_and_j_leaves_the_stiffness_unchanged():
+@pytest.fixture(scope="module")
+def unequal_solve():
+    """The unequal pair converged to 1e-3 (model auto: the axisymmetric full pair), for the next two tests."""
+    return solve_case(UNEQUAL, rtol=1e-3)
+
+
+def test_swapping_i_and_j_leaves_the_stiffness_unchanged(unequal_solve):
     # The same physical pair described from the other sphere (BondedPair.swapped): different meshes, one
     # stiffness, within the two estimates (measured 1e-5 apart, estimates ~2e-4).
-    a = solve_case(UNEQUAL, rtol=1e-3)
+    a = unequal_solve
     b = solve_case(UNEQUAL.swapped(), rtol=1e-3)
     assert a.model == b.model == "axisymmetric_pair"
     assert abs(b.stiffness_N_per_m / a.stiffness_N_per_m - 1) <= a.estimated_rel_error + b.estimated_rel_error
@@ -105,12 +111,13 @@ def test_an_almost_equal_pair_is_continuous_with_the_equal_pair(equal_pair_solve
     assert abs(small) <= 2 * abs(big) * 1e-2 + err_small + h.estimated_rel_error
 
 
-def test_3d_quarter_model_of_an_unequal_pair_agrees_within_its_estimate():
+def test_3d_quarter_model_of_an_unequal_pair_agrees_within_its_estimate(unequal_solve):
     # Symmetry planes x = 0 and y = 0 only, both spheres meshed (mesh3d.build_pair_mesh), 10-node tets on
     # mesh scales 2, 1.33, 0.89 (9k-52k dofs): the axisymmetric full pair (converged to 1e-3; its own estimate
     # is added) must lie within the 3D Richardson estimate of its finest level (measured: 3D off by 2.9e-3,
     # estimate 5.4e-3, observed order 2.1).
-    ref = full.solve(UNEQUAL, rtol=1e-3)
+    ref = unequal_solve  # full.solve(UNEQUAL, rtol=1e-3), which model "auto" picks for it
+    assert ref.model == "axisymmetric_pair"
     scales = (2.0, 2.0 / 1.5, 2.0 / 1.5**2)
     levels = [solid3d.solve_level_pair(UNEQUAL, s) for s in scales]
     est = estimate(scales, [lv.value for lv in levels])

@@ -12,22 +12,12 @@
   (14.7 s and 12.4 s set-up, ``--durations``).
 * ``schema_parsed_once``: Snakemake's ``validate`` parses the schema file anew on every call (pure-Python YAML,
   0.11 s of its 0.12 s); the config tests call it ~800 times on one unchanged file.
-* OpenBLAS runs on one thread in the test processes unless the environment says otherwise, as in a ``bondcontact``
-  command (``bondcontact.cli.BLAS_THREADS``) and a workflow job (Snakemake sets ``OPENBLAS_NUM_THREADS`` to the
-  job's threads, 1): two workers on two cores with OpenBLAS's default threads each ran four threads on two cores,
-  whose hand-offs only burned CPU. Set here, before any test module imports numpy (OpenBLAS reads it on load).
-  Two concurrent processes of the same FE solves (axisymmetric, Fourier, full pair, 3D): 11.7-12.8 -> 8.1-9.5
-  user-s each (three alternated runs). Results are the same to the bit but for the full pair's reduced-basis
-  sweeps, whose dense algebra OpenBLAS splits by threads: those moved by up to 8e-10 relative, round-off far
-  below the estimates the tests hold them to, and now what the workflow's jobs compute.
 """
 
 import copy
 import os
 
 import pytest
-
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 TESTS = os.path.dirname(os.path.abspath(__file__))

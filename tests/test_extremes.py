@@ -131,7 +131,7 @@ def test_only_the_triangles_gmsh_inverts_are_straightened(scale, monkeypatch):
     from bondcontact.fem import mesh2d
 
     inverted = []
-    real = mesh2d.straighten_inverted
+    real = mesh2d.straighten_and_measure  # what mesh_half_model calls (straighten_inverted's count and the quality)
 
     def counting(gmsh, surfaces, passes=3):
         for tag in surfaces:
@@ -139,8 +139,9 @@ def test_only_the_triangles_gmsh_inverts_are_straightened(scale, monkeypatch):
             inverted.append(int(np.sum(np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ")) <= 0.0)))
         return real(gmsh, surfaces, passes)
 
-    monkeypatch.setattr(mesh2d, "straighten_inverted", counting)
+    monkeypatch.setattr(mesh2d, "straighten_and_measure", counting)
     assert mesh_half_model(BondedPair(1.0, 2.0), scale).counts["straightened"] == sum(inverted)
+    assert inverted  # the mesher went through the counting wrapper
 
 
 #: Rb/Rp = 0.6, Ep/Eb = 1e-3: the force on mesh scales 2 ... 0.0625 (219,878 dofs) is 139078.9, 135668.0, 135349.0,

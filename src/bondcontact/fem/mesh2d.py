@@ -66,7 +66,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, intorder, match_facets, min_jacobians, triangle_facets, with_names
+from .mesher import MeshError, gmsh_session, intorder, min_jacobians, to_skfem
 from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
@@ -447,83 +447,3 @@ def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
         mesh = replace(mesh, doflocs=doflocs)
         count += bad.size
     return mesh, count
-
-
-def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
-    """``(mesh, quality)``: a scikit-fem mesh from gmsh's arrays, with vertices numbered first, and the least
-    scaled Jacobian of its triangles (gmsh's ``minSJ``; ``quality`` if it was measured already)."""
-    from skfem import MeshTri1, MeshTri2
-
-    tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
-    line_type = 1 if order == 1 else 8
-    node_tags, coords, _ = gmsh.model.mesh.getNodes()
-    # coordinates by node tag: gmsh's tags need not come sorted (the geo kernel numbers the node of a point
-    # that bounds no curve, such as a fillet arc's centre, last)
-    xy_of = np.zeros((int(node_tags.max()) + 1, 2))
-    xy_of[node_tags.astype(np.int64)] = coords.reshape(-1, 3)[:, :2]
-    index_of = np.zeros(len(xy_of), dtype=np.int64)
-
-    cells, subdomain_of, elem_tags = [], [], []
-    for (dim, name), tags in groups.items():
-        if dim != 2:
-            continue
-        for tag in tags:
-            etags, enodes = gmsh.model.mesh.getElementsByType(tri_type, tag)
-            cells.append(enodes.reshape(-1, 3 * order).astype(np.int64))
-            subdomain_of.append(np.full(len(etags), name, dtype=object))
-            elem_tags.append(etags)
-    cells = np.vstack(cells)
-    names = np.concatenate(subdomain_of)
-    if quality is None:
-        quality = float(np.min(gmsh.model.mesh.getElementQualities(np.concatenate(elem_tags), "minSJ")))
-
-    # the tags of the vertices, then of the other nodes, each ascending (np.unique's order, by a mask)
-    is_vertex, used = np.zeros(len(xy_of), dtype=bool), np.zeros(len(xy_of), dtype=bool)
-    is_vertex[cells[:, :3]] = True
-    used[cells] = True
-    vertex_tags = np.flatnonzero(is_vertex)
-    ordered = np.concatenate([vertex_tags, np.flatnonzero(used & ~is_vertex)])
-    index_of[ordered] = np.arange(len(ordered))
-    p = (xy_of[ordered] * scale).T
-    t = index_of[cells].T
-    nv = len(vertex_tags)
-    t3 = np.ascontiguousarray(t[:3], dtype=np.int32)
-    facets, t2f = triangle_facets(t3, nv)
-    if order == 2:
-        # what scikit-fem's MeshTri2 does to 6-node input (its nodes reordered as its P2 dofs: the vertices, then
-        # one per facet, each facet's mid-edge node, gmsh's and scikit-fem's edges in the same order), on the
-        # facets built here (its own build sorted the edges' columns, 3.4 ms of a 1.2k-element level)
-        if int(t.max()) + 1 != nv + facets.shape[1]:
-            raise MeshError(f"{int(t.max()) + 1 - nv} mid-edge nodes for {facets.shape[1]} edges: not a conforming mesh")
-        doflocs = np.zeros((2, nv + facets.shape[1]))
-        doflocs[:, :nv] = p[:, :nv]
-        doflocs[:, (nv + t2f).flatten("F")] = p[:, t[3:].flatten("F")]
-        p = doflocs
-    cls = MeshTri1 if order == 1 else MeshTri2
-    # sort_t=False: MeshTri1 would otherwise sort each element's vertices and lose the orientation
-    mesh = cls(np.ascontiguousarray(p), t3, sort_t=False)
-    mesh._facets, mesh._t2f = facets, t2f
-    if order == 2 and not np.array_equal(mesh.dofs.element_dofs[3:], nv + t2f):
-        raise MeshError("scikit-fem numbers the P2 dofs otherwise than vertices, then one per facet")
-
-    ends_of = {}
-    for (dim, name), tags in groups.items():
-        if dim == 1:
-            lines = [gmsh.model.mesh.getElementsByType(line_type, tag)[1] for tag in tags]
-            ends_of[name] = np.hstack([index_of[ln.reshape(-1, 1 + order)[:, :2].astype(np.int64)].T for ln in lines])
-    # every boundary's facets in one search (the facets' keys sorted once); a boundary that does not match is
-    # named by searching them one by one
-    try:
-        found = match_facets(mesh.facets, np.hstack(list(ends_of.values())), len(vertex_tags))
-    except MeshError:
-        for name, ends in ends_of.items():
-            try:
-                match_facets(mesh.facets, ends, len(vertex_tags))
-            except MeshError as exc:
-                raise MeshError(f"boundary '{name}': {exc}") from None
-        raise
-    splits = np.cumsum([ends.shape[1] for ends in ends_of.values()])[:-1]
-    boundaries = {name: np.sort(part).astype(np.int32) for name, part in zip(ends_of, np.split(found, splits))}
-    subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
-    mesh = with_names(mesh, boundaries, subdomains)
-    return mesh, quality

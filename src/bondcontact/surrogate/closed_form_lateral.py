@@ -102,28 +102,23 @@ LOWER = {"torsion": [0.05, -2.0, 0.0, 1e-4, 0.05], "bending": [0.05, -2.0, 0.0, 
 UPPER = {"torsion": [5.0, 5.0, 100.0, 1.0, 2.0], "bending": [5.0, 5.0, 5.0, 100.0, 1.0, 2.0],
          "shear": [5.0, 5.0, 2.0, 100.0, 1.0, 2.0]}
 
-
-#: The evaluator's reference (:func:`bondcontact.surrogate.evaluator.Atlas`) need not be the closed form: a rim
-#: power below 1 cusps :func:`rim` at Ep = Eb (its slope in ln(Ep/Eb) is infinite on the stiff side), and a
-#: spline cannot follow the residual of a cusp.  The rule atlas_fit fits the torsion's and bending's constants a
-#: second time with the rim power at least this (``evaluator_reference`` in :data:`CONSTANTS_FILE`) where the
-#: closed form's fitted power falls below it.  Measured (2026-12-18, the packaged lateral atlas, max % of the
-#: evaluator, the closed form's power -> floored at 1): torsion 0.44 -> 0.17 on the 100 check points, 1.49 ->
-#: 0.53 on 30 FE points in Rb/Rp 0.98-1 (seed 19), 1.36 -> 0.34 on 30 more drawn after the choice (seed 21);
-#: bending 0.63 -> 0.63, 1.47 -> 0.35 and 1.09 -> 0.58.  Both powers went to the floor.  The closed forms' own
-#: unseen maxima would rise from 18 to 25 %, which is why the closed form keeps its power.
+#: The evaluator's reference need not be the closed form: a rim power below 1 cusps :func:`rim` at Ep = Eb,
+#: and a spline cannot follow the residual of a cusp.  The rule atlas_fit refits a load whose closed form's
+#: power falls below this with the power at least this (``evaluator_reference`` in :data:`CONSTANTS_FILE`):
+#: evaluator max % (2026-12-18, docs/atlas.md) torsion 0.44 -> 0.17 on the 100 check points, 1.36 -> 0.34 on 30
+#: FE points in Rb/Rp 0.98-1 drawn after the choice; bending 0.63 -> 0.63, 1.09 -> 0.58.  The closed forms keep
+#: their powers: floored, their unseen maxima would rise from 18 to 25 %.
 REFERENCE_RIM_POWER_FLOOR = 1.0
+_RIM_POWER = {load: names.index("rim_power") for load, names in PARAMETER_NAMES.items()}
 
 
 def bounds(load: str, rim_power_floor: float | None = None) -> tuple[list[float], list[float], list[float]]:
     """``(start, lower, upper)`` of ``load``'s fit (:data:`START`, :data:`LOWER`, :data:`UPPER`), the rim power's
     lower bound (and start, if below) raised to ``rim_power_floor`` if given."""
-    start, lower, upper = list(START[load]), list(LOWER[load]), list(UPPER[load])
+    start, lower, upper, i = list(START[load]), list(LOWER[load]), list(UPPER[load]), _RIM_POWER[load]
+    if rim_power_floor is not None and not lower[i] <= rim_power_floor <= upper[i]:
+        raise ValueError(f"rim_power_floor {rim_power_floor} outside the rim power's bounds [{lower[i]}, {upper[i]}]")
     if rim_power_floor is not None:
-        i = PARAMETER_NAMES[load].index("rim_power")
-        if not lower[i] <= rim_power_floor <= upper[i]:
-            raise ValueError(f"rim_power_floor {rim_power_floor} outside the rim power's bounds "
-                             f"[{lower[i]}, {upper[i]}]")
         lower[i], start[i] = rim_power_floor, max(start[i], rim_power_floor)
     return start, lower, upper
 
@@ -144,9 +139,7 @@ def reference_constants(load: str) -> list[float]:
     """The packaged constants of the evaluator's reference for ``load``: its ``evaluator_reference`` record's
     (:data:`REFERENCE_RIM_POWER_FLOOR`) where there is one, else the closed form's (:func:`constants`)."""
     rec = _record().get("evaluator_reference", {}).get(load)
-    if rec is None:
-        return constants(load)
-    return [rec["constants"][n] for n in PARAMETER_NAMES[load]]
+    return constants(load) if rec is None else [rec["constants"][n] for n in PARAMETER_NAMES[load]]
 
 
 def psi_n(u, n_max: int = 3) -> list[np.ndarray]:

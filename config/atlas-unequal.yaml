@@ -14,11 +14,11 @@ atlas:
   build: true
   rtol: 1.0e-3
   loads: [normal, torsion, bending, shear, coupling]
-  bond_radius_ratios: [0.02, 0.09, 0.27, 0.45, 0.7, 0.92, 1.0]
-  modulus_ratios: [0.01, 0.1, 1.0, 10.0, 100.0]
-  gap_ratios: [0.001, 0.0173, 0.3]
+  bond_radius_ratios: [0.02, 0.045, 0.09, 0.16, 0.27, 0.45, 0.7, 0.92, 1.0]
+  modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 1.0, 3.16, 10.0, 31.6, 100.0]
+  gap_ratios: [0.001, 0.00416, 0.0173, 0.072, 0.3]
   poisson: [0.1, 0.25, 0.4]
   poisson_pairs: []
   radius_ratios: [1, 2, 4]
-  check_points: 16
-  check_seed: 14
+  check_points: 40
+  check_seed: 15

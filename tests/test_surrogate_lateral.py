@@ -183,7 +183,6 @@ def test_the_evaluators_reference_is_refitted_only_where_the_closed_form_is_cusp
     assert "0.500 < 1" in rec["why"]
 
 
-
 @pytest.mark.parametrize("load", cl.LOADS)
 def test_the_packaged_evaluator_reference_has_no_cusp(load):
     # the packaged record (rule atlas_fit): a load whose closed form's rim power is below the floor has an

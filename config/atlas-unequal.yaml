@@ -3,13 +3,14 @@
 # k(Rj/Ri)/k(1) that multiplies the dense equal-pair atlases (bondcontact.surrogate.unequal). An overlay on
 # config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-unequal.yaml
-# 7 x 5 x 3 x 3 x 3 = 945 cases per load: seven of the default grid's Rb/Rp, every other Ep/Eb (one per decade),
-# three gaps (its ends and middle), nu = nu_b = 0.1, 0.25, 0.4. Coarse because the factor is smooth (0.36-1.9
-# over this grid's FE; 0.9-1.3 on the trial geometry that chose the grid) and the full pair costs 2-3x the half
-# model; its interpolation error is measured, not assumed: 16 check points at Rj/Ri drawn in (1, 4), each with
-# its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points). The packaged run (rebuilt at 1dc7a8e):
-# 4,085 CPU-s of batches, the factor within 1.0 / 1.9 / 1.6 / 1.3 % (normal, torsion, bending, shear) on those
-# points (docs/atlas.md).
+# 9 x 9 x 5 x 3 x 3 = 3,645 cases per load: nine of the default grid's Rb/Rp, its nine Ep/Eb, five gaps (its
+# ends, middle and their geometric midpoints), nu = nu_b = 0.1, 0.25, 0.4. Coarser than the equal-pair atlases
+# because the full pair costs 2-3x the half model; its interpolation error is measured, not assumed: 40 check
+# points at Rj/Ri drawn in (1, 4), each with its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points),
+# seed 15 (seed 14's points chose this grid: without a node at 0.98, which made the cubic ring in 0.92-0.98).
+# The packaged run (3237032, 2026-12-18): 1,374 CPU-s of solves; the factor within 2.9 / 6.3 / 4.8 / 2.9 %
+# (normal, torsion, bending, shear) on those points, the largest at Rb/Ri 0.96, Ep/Eb 0.023, Rj/Ri 1.04, where
+# the packaged grid before was off by as much (docs/atlas.md).
 atlas:
   build: true
   rtol: 1.0e-3

@@ -5,12 +5,12 @@
 #   make atlas ATLAS_CONFIG=config/atlas-unequal.yaml
 # 9 x 9 x 5 x 3 x 3 = 3,645 cases per load: nine of the default grid's Rb/Rp, its nine Ep/Eb, five gaps (its
 # ends, middle and their geometric midpoints), nu = nu_b = 0.1, 0.25, 0.4. Coarser than the equal-pair atlases
-# because the full pair costs 2-3x the half model; its interpolation error is measured, not assumed: 40 check
-# points at Rj/Ri drawn in (1, 4), each with its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points),
-# seed 15 (seed 14's points chose this grid: without a node at 0.98, which made the cubic ring in 0.92-0.98).
-# The packaged run (3237032, 2026-12-18): 1,374 CPU-s of solves; the factor within 2.9 / 6.3 / 4.8 / 2.9 %
-# (normal, torsion, bending, shear) on those points, the largest at Rb/Ri 0.96, Ep/Eb 0.023, Rj/Ri 1.04, where
-# the packaged grid before was off by as much (docs/atlas.md).
+# because the full pair costs 2-3x the half model; the factor is interpolated relative to the pair's two halves
+# in series (bondcontact.surrogate.unequal.series_references), which carries its steep fall where a stiff bond
+# nearly reaches the smaller sphere's equator. Its interpolation error is measured, not assumed: 40 check points
+# at Rj/Ri drawn in (1, 4), each with its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points), seed 16:
+# seeds 14 and 15 chose the grid and the reference (seed 15's points found the factor alone 6.3 % off next to the
+# equator, 0.62 % relative to the series). FE solves of the packaged run (3237032, 2026-12-18): 1,374 CPU-s.
 atlas:
   build: true
   rtol: 1.0e-3
@@ -22,4 +22,4 @@ atlas:
   poisson_pairs: []
   radius_ratios: [1, 2, 4]
   check_points: 40
-  check_seed: 15
+  check_seed: 16

@@ -139,7 +139,7 @@ def test_stiffness_is_the_per_load_product_and_the_single_pair_answer():
     out = stiffness(**x)["stiffness"]
     power = {"normal": 1, "shear": 1, "coupling": 2, "torsion": 3, "bending": 3}
     expect = {load: load_atlas(None, load)(lam, mr, gap, nu, nub) * E * small ** power[load]
-              * load_factor(None, load)(lam, mr, gap, 0.5 * (nu + nub), r) for load in LOADS}
+              * load_factor(None, load)(lam, mr, gap, nu, r, nub) for load in LOADS}
     for load in LOADS[:4]:
         np.testing.assert_allclose(out[load]["value"], expect[load], rtol=RTOL, atol=0)
     # the coupling about the user's sphere i: the larger's is -d ks - c_small (the moments sum to -d ks)

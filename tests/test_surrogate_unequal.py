@@ -8,7 +8,7 @@ from bondcontact import stiffness
 from bondcontact.case import ParameterError
 from bondcontact.studies.atlas_fit import unequal_errors
 from bondcontact.surrogate.evaluator import OutsideDomain, transform
-from bondcontact.surrogate.unequal import RadiusFactor
+from bondcontact.surrogate.unequal import RadiusFactor, series_references
 
 SYMBOLS = {"normal": "kn", "torsion": "kt", "bending": "kb", "shear": "ks", "coupling": "ksb"}
 LAM = np.array([0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0])
@@ -31,12 +31,18 @@ def base(lam, mr, gap, nu, load):
     return scale * lam / (1 + mr * gap)
 
 
-def unequal_atlas():
+def factor(lam, mr, gap, nu, r, load="normal", reference="series"):
+    # the synthetic factor: exp(log_factor) relative to the reference, which the factor's spline then reproduces
+    ref = 1.0 if reference is None else series_references((load,), lam, mr, gap, nu, r)[load]
+    return np.exp(log_factor(lam, mr, gap, nu, r, load)) * ref
+
+
+def unequal_atlas(reference="series"):
     g = np.meshgrid(RR, LAM, MR, GAP, NU, indexing="ij")
     dims = ("radius_ratio", "bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair")
     data = {}
     for load, s in SYMBOLS.items():
-        data[s] = (dims, base(g[1], g[2], g[3], g[4], load) * np.exp(log_factor(g[1], g[2], g[3], g[4], g[0], load)))
+        data[s] = (dims, base(g[1], g[2], g[3], g[4], load) * factor(g[1], g[2], g[3], g[4], g[0], load, reference))
         data[f"{s}_estimated_rel_error"] = (dims, np.full(g[0].shape, np.nan if load == "coupling" else 1e-4))
     return xr.Dataset(data, coords={"radius_ratio": RR, "bond_radius_ratio": LAM, "modulus_ratio": MR, "gap_ratio": GAP,
                                     "poisson_pair": np.arange(3), "poisson": ("poisson_pair", NU),
@@ -57,13 +63,63 @@ def random_points(n, seed=2):
     return lam, mr, gap, rng.uniform(0.1, 0.4, n), np.exp(rng.uniform(0, np.log(4), n))
 
 
+@pytest.mark.parametrize("reference", ["series", None])
 @pytest.mark.parametrize("load", list(SYMBOLS))
-def test_factor_reproduces_its_space_and_is_one_at_equal_radii(load):
-    f = RadiusFactor(unequal_atlas(), load)
+def test_factor_reproduces_its_space_and_is_one_at_equal_radii(load, reference):
+    f = RadiusFactor(unequal_atlas(reference), load, reference)
     lam, mr, gap, nu, r = random_points(300)
     # exact reproduction (above), to round-off of the spline's solves
-    np.testing.assert_allclose(f(lam, mr, gap, nu, r), np.exp(log_factor(lam, mr, gap, nu, r, load)), rtol=1e-11)
+    np.testing.assert_allclose(f(lam, mr, gap, nu, r), factor(lam, mr, gap, nu, r, load, reference), rtol=1e-11)
     np.testing.assert_allclose(f(lam, mr, gap, nu, 1.0), 1.0, rtol=1e-12)  # F(1) = 1: the nodes' ratio at r = 1
+
+
+def kappa(load, lam, mr, gap, nu):
+    # the packaged equal-pair atlas, continued outside its box by its closed form's ratio (series_references)
+    from bondcontact.surrogate.evaluator import load_atlas
+
+    a = load_atlas(None, load)
+    lc, gc = np.clip(lam, *a.bounds["bond_radius_ratio"]), np.clip(gap, *a.bounds["gap_ratio"])
+    return a(lc, mr, gc, nu) * a.reference(lam, mr, gap, nu, nu) / a.reference(lc, mr, gc, nu, nu)
+
+
+@pytest.mark.parametrize("load", ["normal", "torsion", "bending", "shear"])
+def test_series_reference_is_the_two_halves_in_series(load):
+    # each half of an equal pair is twice its stiffness: the pair of radii Ri, Rj with one bond is the harmonic
+    # mean of the equal pairs of Ri and of Rj, the latter at its own ratios lam/r, g/r and scaled by r^p
+    p = {"normal": 1, "torsion": 3, "bending": 3, "shear": 1}[load]
+    lam, mr, gap, nu = np.array([0.05, 0.3, 0.96, 1.0]), np.array([0.02, 1.0, 0.03, 50.0]), \
+        np.array([0.002, 0.05, 0.035, 0.3]), np.array([0.12, 0.25, 0.2, 0.38])
+    r = np.array([3.9, 1.5, 1.04, 2.0])  # the first has lam/r and g/r outside the equal atlas's box
+    ki, kj = kappa(load, lam, mr, gap, nu), r**p * kappa(load, lam / r, mr, gap / r, nu)
+    got = series_references((load,), lam, mr, gap, nu, r)[load]
+    np.testing.assert_allclose(got, 2 / (1 / ki + 1 / kj) / ki, rtol=1e-12)
+    np.testing.assert_allclose(series_references((load,), lam, mr, gap, nu, 1.0)[load], 1.0, rtol=1e-13)
+    # the equal pair's own value, when given, is used as it is (what stiffness() passes)
+    own = series_references((load,), lam, mr, gap, nu, r, own={load: 2 * ki})[load]
+    np.testing.assert_allclose(own, 2 / (1 / (2 * ki) + 1 / kj) / (2 * ki), rtol=1e-12)
+    # several loads at once (stacked splines) give each load's own values; the coupling has no reference
+    many = series_references(("normal", "torsion", "bending", "shear", "coupling"), lam, mr, gap, nu, r)
+    np.testing.assert_allclose(many[load], got, rtol=1e-13)
+    assert np.all(many["coupling"] == 1.0)
+
+
+@pytest.mark.parametrize("load", ["normal", "torsion", "bending", "shear"])
+def test_series_reference_carries_most_of_the_packaged_fe_factor(load):
+    # the reason for the reference: at the packaged atlas's FE nodes the factor relative to the series varies
+    # far less than the factor alone (where a stiff bond nearly reaches the smaller sphere's equator the FE factor
+    # falls to 0.35-0.64 at Rj/Ri 2, and the series with it). Measured on the packaged nodes: max |ln F| 1.04 /
+    # 0.66 / 0.69 / 0.44, max |ln F/F_ref| 0.044 / 0.22 / 0.25 / 0.22 (normal / torsion / bending / shear); a
+    # reference that did not follow the larger sphere's ratio lam/r (F_ref = 1) fails the bound below
+    from bondcontact.surrogate.unequal import PACKAGED_UNEQUAL_ATLAS
+
+    ds = xr.open_dataset(PACKAGED_UNEQUAL_ATLAS)
+    ds = ds.isel(poisson_pair=np.flatnonzero(ds.poisson.values == ds.poisson_bond.values))
+    k = ds[SYMBOLS[load]].transpose("bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair", "radius_ratio")
+    F = (k / k.sel(radius_ratio=1.0)).values
+    g = np.meshgrid(ds.bond_radius_ratio.values, ds.modulus_ratio.values, ds.gap_ratio.values, ds.poisson.values,
+                    ds.radius_ratio.values, indexing="ij")
+    ref = series_references((load,), *g)[load]
+    assert np.nanmax(np.abs(np.log(F / ref))) < 0.5 * np.nanmax(np.abs(np.log(F)))
 
 
 def test_factor_refuses_outside_its_box_naming_the_parameter():
@@ -97,8 +153,9 @@ def test_stiffness_of_an_unequal_pair_is_the_equal_pair_times_the_factor(atlas_p
     one = stiffness(**pair(R, R), atlas=atlas_path)["stiffness"]
     two = stiffness(**pair(R, 2.5 * R), atlas=atlas_path)["stiffness"]
     for load in ("normal", "torsion", "bending", "shear"):
-        # the synthetic factor at Rb/Ri 0.3, Ep/Eb 2, Lc/Ri 0.01, nu 0.25, Rj/Ri 2.5 (the spline reproduces it)
-        expect = np.exp(log_factor(0.3, 2.0, 0.01, 0.25, 2.5, load))
+        # the synthetic factor at Rb/Ri 0.3, Ep/Eb 2, Lc/Ri 0.01, nu 0.25, Rj/Ri 2.5 (the spline reproduces it; its
+        # reference's kappa(lam) is the equal pair's value, the same atlas here)
+        expect = factor(0.3, 2.0, 0.01, 0.25, 2.5, load)
         assert two[load]["value"] == pytest.approx(one[load]["value"] * expect, rel=1e-10)
         # the error of a user-supplied atlas is not known here; the basis says so
         assert two[load]["estimated_rel_error"] is None and "not known here" in two[load]["estimated_rel_error_basis"]
@@ -141,7 +198,7 @@ def test_unequal_errors_measure_the_factor_on_twin_check_points(atlas_path):
         rows += [(lam[i], mr[i], gap[i], nu[i], r[i]), (lam[i], mr[i], gap[i], nu[i], 1.0)]
     rows[-1] = (lam[5], mr[5], 0.2, nu[5], 1.0)  # a twin that is not one
     cols = np.array(rows).T
-    kn = base(*cols[:4], "normal") * np.exp(log_factor(*cols, "normal"))
+    kn = base(*cols[:4], "normal") * factor(*cols, "normal")
     check = xr.Dataset({"kn": ("point", kn)}, coords={
         "bond_radius_ratio": ("point", cols[0]), "modulus_ratio": ("point", cols[1]), "gap_ratio": ("point", cols[2]),
         "poisson": ("point", cols[3]), "poisson_bond": ("point", cols[3]), "radius_ratio": ("point", cols[4])})

@@ -287,15 +287,18 @@ def unequal_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, load
     drawn, twins = drawn[same & (r[twins] == 1.0)], twins[same & (r[twins] == 1.0)]
     f = RadiusFactor(atlas_path, load)
     p = {k: check[k].values[drawn] for k in keys}
-    args = (p["bond_radius_ratio"], p["modulus_ratio"], p["gap_ratio"], 0.5 * (p["poisson"] + p["poisson_bond"]),
-            p["radius_ratio"])
+    # as stiffness() calls it: the spline at the mean Poisson ratio, the reference at the pair's two
+    args = (p["bond_radius_ratio"], p["modulus_ratio"], p["gap_ratio"], p["poisson"], p["radius_ratio"],
+            p["poisson_bond"])
     kr, k1 = check[symbol].values[drawn], check[symbol].values[twins]
-    ok = np.isfinite(kr) & np.isfinite(k1) & f.covers(*args)
+    ok = np.isfinite(kr) & np.isfinite(k1) & f.covers(*args[:3], 0.5 * (args[3] + args[5]), args[4])
     if not ok.any():
         return None
     pin = {k: v[ok] for k, v in p.items()}
     factor = f(*(a[ok] for a in args))
-    out = {"factor": {**cf.error_summary(factor / (kr[ok] / k1[ok]) - 1.0, pin), "refused": int((~ok).sum())}}
+    out = {"factor": {**cf.error_summary(factor / (kr[ok] / k1[ok]) - 1.0, pin), "refused": int((~ok).sum()),
+                      "reference": ("the two halves in series (surrogate.unequal.series_references)"
+                                    if f.reference == "series" and load != "coupling" else "none")}}
     try:
         ev = load_atlas(None, load)
     except OutsideDomain:

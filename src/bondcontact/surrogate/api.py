@@ -267,7 +267,7 @@ def _atlas(x: dict, atlas) -> dict:
         raise values["normal"]
     values.update(_equal_pair_values((*JSON_LOADS[1:], "coupling"), a[:5], atlas, evs, shared))
     if unequal:  # the factor only where the radii differ: an equal pair never meets its domain or holes
-        _times_factor(values, a, PACKAGED_UNEQUAL_ATLAS if atlas is None else atlas)
+        _times_factor(values, a, PACKAGED_UNEQUAL_ATLAS if atlas is None else atlas, own=atlas is None)
         if isinstance(values["normal"], OutsideDomain):
             raise values["normal"]
     out, scales = {}, {}
@@ -308,11 +308,14 @@ def _equal_pair_values(loads, a, atlas, evs: dict, shared: tuple) -> dict:
     return {load: out[load] for load in loads}
 
 
-def _times_factor(values: dict, a, path) -> None:
-    """Multiply ``values`` ({load: equal-pair value or refusal}) by the unequal-radius factor where Rj/Ri
-    (``a[5]``) > 1, at the pair's mean Poisson ratio; a load the factor refuses gets its OutsideDomain."""
+def _times_factor(values: dict, a, path, own: bool) -> None:
+    r"""Multiply ``values`` ({load: equal-pair value or refusal}) by the unequal-radius factor where Rj/Ri
+    (``a[5]``) > 1 (its spline at the pair's mean Poisson ratio, its reference at both:
+    :func:`~.unequal.series_references`, whose :math:`\kappa(\lambda)` is the equal pair's value in ``values``
+    if ``own``, i.e. if that is the packaged equal-pair atlas the reference stands on); a load the factor refuses
+    gets its OutsideDomain."""
     from .stacked import evaluate_many
-    from .unequal import load_factor
+    from .unequal import load_factor, series_references
 
     factors = {}
     for load, v in values.items():
@@ -322,7 +325,20 @@ def _times_factor(values: dict, a, path) -> None:
             except OutsideDomain as exc:
                 values[load] = exc
     m = a[5] > 1.0 + 1e-12
-    f = evaluate_many(factors, (a[0][m], a[1][m], a[2][m], 0.5 * (a[3][m] + a[4][m]), a[5][m]))
+    lam, mr, gap, nu, nub, r = (v[m] for v in a)
+    arrays = (lam, mr, gap, nu, r, nub)
+    refs = None
+    for load, f in factors.items():  # the references of the loads inside the factor's box, at once
+        try:
+            f._check_domain(arrays)
+        except OutsideDomain:
+            break
+    else:
+        series = [load for load, f in factors.items() if f.reference == "series"]
+        if series:
+            known = {load: np.asarray(values[load])[m] for load in series} if own else None
+            refs = series_references(series, lam, mr, gap, nu, r, nub, known)
+    f = evaluate_many(factors, arrays, refs)
     for load, v in f.items():
         if isinstance(v, OutsideDomain):
             values[load] = v

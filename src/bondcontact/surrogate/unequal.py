@@ -6,13 +6,31 @@ r"""Unequal radii in the atlas evaluator: the equal-pair atlas times a factor in
 with :math:`r = R_j/R_i \ge 1` (sphere i the smaller: every normalisation, :math:`\lambda = R_b/R_i`,
 :math:`g = L_c/R_i`, :math:`k/(E_i R_i^p)`, is the smaller sphere's), :math:`k_1` the dense equal-pair
 evaluator (:class:`bondcontact.surrogate.evaluator.Atlas`) and :math:`F` interpolated from an atlas holding
-several radius ratios (the packaged ``stiffness_atlas_unequal.nc``, ``config/atlas-unequal.yaml``): its
-nodes' FE ratio :math:`k(r)/k(1)`, both from the same run, interpolated as :math:`\ln F` by a tensor spline
-over :math:`(\xi(\lambda), \ln\beta, \ln g, \nu, \ln r)`, the evaluator's coordinates plus :math:`\ln r`.
-:math:`F(1) = 1` exactly.  The factor is smooth and close to one (0.9-1.3 over the packaged grid), so a coarse
-grid carries it; its error is measured on check points drawn in :math:`(1, r_{max})`, each with its twin at
-:math:`r = 1` (:func:`bondcontact.studies.atlas.check_points`), by ``atlas_fit``.  A pair with
-:math:`\nu_b \ne \nu_p` takes the factor at the mean Poisson ratio (the check points hold such pairs).
+several radius ratios (the packaged ``stiffness_atlas_unequal.nc``, ``config/atlas-unequal.yaml``).
+
+The factor is interpolated relative to a reference, the pair's two halves in series (:func:`series_references`):
+each half of an equal pair is twice its stiffness, so the pair of a sphere of radius :math:`R_i` and one of
+:math:`R_j` with the same bond is about the harmonic mean of the equal pair of :math:`R_i` and the equal pair
+of :math:`R_j` (whose own ratios are :math:`\lambda/r` and :math:`g/r`),
+
+.. math::  F_{ref} = \frac{2q}{1+q}, \qquad q = r^p\,\frac{\kappa(\lambda/r, \beta, g/r, \bar\nu)}
+           {\kappa(\lambda, \beta, g, \bar\nu)},
+
+with :math:`\kappa` the packaged equal-pair atlas of the load (outside its box, the value at the box's edge
+times the closed form's ratio) and :math:`p` the load's power of the radius in its normalisation (1 normal and
+shear, 3 torsion and bending).  The nodes' FE ratio :math:`k(r)/k(1)` (both from the same run) is interpolated
+as :math:`\ln(F/F_{ref})` by a tensor spline over :math:`(\xi(\lambda), \ln\beta, \ln g, \nu, \ln r)`, the
+evaluator's coordinates plus :math:`\ln r`.  The reference carries what a spline in :math:`\ln r` could not:
+where a stiff bond reaches nearly to the smaller sphere's equator, the larger sphere's own ratio
+:math:`\lambda/r` leaves the steep layer next to 1 within a few per cent of :math:`r = 1`, and :math:`F` falls
+steeply there (to 0.35 at :math:`\lambda = 1`, :math:`r = 2`); relative to the series, the nodes' factor lies
+within 0.96-1.04 (normal) and 0.89-1.28 (the lateral loads), against 0.35-1.47 and 0.50-1.86 alone.  On 40
+check points drawn near nothing it was chosen on the factor's largest error fell from 2.9-6.3 % to 0.4-0.9 %
+(docs/atlas.md, "The unequal-radius factor relative to two halves in series").  The coupling (a moment about
+sphere i's centre, not a series quantity) has no reference (:math:`F_{ref} = 1`).  :math:`F(1) = 1` exactly.
+Its error is measured on check points drawn in :math:`(1, r_{max})`, each with its twin at :math:`r = 1`
+(:func:`bondcontact.studies.atlas.check_points`), by ``atlas_fit``.  A pair with :math:`\nu_b \ne \nu_p` takes
+the factor at the mean Poisson ratio (the check points hold such pairs).
 
 For the coupling, the moment about sphere i's centre, swapping the spheres is not a symmetry: the moments
 about the two centres sum to :math:`-d\,k_s` (:mod:`bondcontact.fem.fourier_pair`), which
@@ -38,21 +56,88 @@ from .evaluator import (
     fill_holes,
     in_bad_cell,
     inverse_lam,
+    load_atlas,
     open_dataset,
     tensor_spline,
     transform,
 )
 
-__all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor"]
+__all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor", "series_references", "REFERENCES"]
 
 #: the coarse atlas of Rj/Ri = 1, 2, 4 shipped with the package (``make atlas ATLAS_CONFIG=config/atlas-unequal.yaml``)
 PACKAGED_UNEQUAL_ATLAS = Path(__file__).with_name("data") / "stiffness_atlas_unequal.nc"
 
 
-class RadiusFactor:
-    """:math:`F = k(R_j/R_i)/k(1)` of one load, interpolated from an atlas dataset with several radius ratios."""
+#: the power p of the radius in each load's normalisation k/(E R^p); the coupling has no reference
+POWER = {"normal": 1, "torsion": 3, "bending": 3, "shear": 1}
+#: the factor's references: the pair's two halves in series (the default), or none (F interpolated alone)
+REFERENCES = ("series", None)
 
-    def __init__(self, dataset, load: str = "normal"):
+
+#: the equal-pair atlases' axes a point is clipped along (the larger sphere's lam/r and g/r leave the box)
+_CLIPPED = ("bond_radius_ratio", "modulus_ratio", "gap_ratio")
+
+
+def _equal_pairs(loads, lam, mr, gap, nu, nub) -> dict:
+    """{load: the packaged equal-pair atlas of the load at (lam, mr, gap, nu, nub)}, the loads on one grid
+    stacked (:func:`~.stacked.evaluate_many`); outside the atlas's box the value at the box's nearest point
+    times the ratio of the load's closed form (the atlas's reference) at the point and there."""
+    from .stacked import evaluate_many
+
+    atlases = {load: load_atlas(None, load) for load in loads}
+    boxes: dict = {}
+    for load, atlas in atlases.items():  # one group per box (the packaged atlases share theirs)
+        boxes.setdefault(tuple(atlas.bounds[n] for n in _CLIPPED), []).append(load)
+    values, result = (lam, mr, gap), {}
+    for box, group in boxes.items():
+        inside = tuple(np.clip(v, *b) for v, b in zip(values, box))
+        k = evaluate_many({load: atlases[load] for load in group}, (*inside, nu, nub))
+        moved = np.flatnonzero(np.ravel(np.any([c != v for c, v in zip(inside, values)], axis=0)))
+        at = [np.ravel(v)[moved] for v in (*values, nu, nub)]
+        edge = [np.ravel(v)[moved] for v in (*inside, nu, nub)]
+        for load in group:
+            if isinstance(k[load], Exception):
+                raise k[load]
+            if moved.size:
+                ref = atlases[load].reference
+                k[load].reshape(-1)[moved] *= ref(*at) / ref(*edge)
+            result[load] = k[load]
+    return result
+
+
+def series_references(loads, lam, mr, gap, nu, r, nub=None, own: dict | None = None) -> dict:
+    r"""{load: :math:`F_{ref} = 2q/(1+q)`}, :math:`q = r^p\,\kappa(\lambda/r, \beta, g/r)/\kappa(\lambda, \beta, g)`,
+    the factor of the pair's two halves in series, each half an equal pair's (the module's docstring), with
+    :math:`\kappa` the packaged equal-pair atlas at the Poisson ratios (``nu``, ``nub``; ``nub`` default ``nu``);
+    1 for the coupling.  ``own``: {load: :math:`\kappa(\lambda, \beta, g)`} where already known (the equal pair's
+    value :func:`bondcontact.stiffness` multiplies)."""
+    nub = nu if nub is None else nub
+    lam, mr, gap, nu, nub, r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, mr, gap, nu, nub, r)))
+    out = {load: np.ones(lam.shape) for load in loads if load not in POWER}
+    series = [load for load in loads if load in POWER]
+    if not series:
+        return out
+    own = dict(own or {})
+    missing = [load for load in series if load not in own]
+    if missing:
+        own.update(_equal_pairs(missing, lam, mr, gap, nu, nub))
+    other = _equal_pairs(series, lam / r, mr, gap / r, nu, nub)
+    for load in series:
+        q = r ** POWER[load] * other[load] / own[load]
+        out[load] = 2.0 * q / (1.0 + q)
+    return out
+
+
+class RadiusFactor:
+    """:math:`F = k(R_j/R_i)/k(1)` of one load, interpolated from an atlas dataset with several radius ratios,
+    relative to ``reference`` (:data:`REFERENCES`: ``"series"``, :func:`series_references`, or None).
+
+    Called as ``(lam, mr, gap, nu, r)``, or ``(lam, mr, gap, nu_p, r, nu_b)``: the spline at the mean Poisson
+    ratio, the reference at the pair's own two."""
+
+    def __init__(self, dataset, load: str = "normal", reference: str | None = "series"):
+        if reference not in REFERENCES:
+            raise ValueError(f"reference = {reference!r}: one of {REFERENCES}")
         ds, source = open_dataset(dataset)
         symbol = SYMBOL[load]
         ratios = np.sort(ds.radius_ratio.values)
@@ -66,16 +151,26 @@ class RadiusFactor:
         k = sub[symbol].transpose("bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair",
                                   "radius_ratio").values
         one = int(np.flatnonzero(sub.radius_ratio.values == 1.0)[0])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            y = np.log(k / k[..., one:one + 1])
-        valid = np.isfinite(y)
         coords = [sub.bond_radius_ratio.values, sub.modulus_ratio.values, sub.gap_ratio.values, sub.poisson.values,
                   sub.radius_ratio.values]
-        self.load, self.source, self.dataset = load, source, ds
+        self.load, self.source, self.dataset, self.reference = load, source, ds, reference
+        with np.errstate(invalid="ignore", divide="ignore"):
+            g = np.meshgrid(*coords, indexing="ij")
+            y = np.log(k / k[..., one:one + 1] / self._reference((g[0], g[1], g[2], g[3], g[4])))
+        valid = np.isfinite(y)
         self.bounds = {name: (float(c.min()), float(c.max())) for name, c in
                        zip([a for a, _, _ in AXES] + ["radius_ratio"], coords)}
         self.nodes = (*transform(*coords[:4]), np.log(coords[4]))
-        self.spline, _ = tensor_spline(self.nodes, fill_holes(np.where(valid, y, np.nan)))
+        # ln(F/F_ref) is 0 at r = 1 (F = F_ref = 1 there): interpolated as ln r times a spline Z of y/ln r over the
+        # other radius nodes, one degree lower in ln r. With three radius nodes that is the same quadratic in ln r
+        # the plain interpolant of y is (the one with y(1) = 0 through the other two), on 2 instead of 3 B-spline
+        # terms along ln r: a third fewer terms per point to evaluate, scipy's cost
+        y = fill_holes(np.where(valid, y, np.nan))
+        rho = self.nodes[4][self.nodes[4] > 0]
+        if len(rho) != len(self.nodes[4]) - 1 or one != 0:
+            raise ValueError(f"the atlas ({source}) has Rj/Ri = {coords[4].tolist()}: 1 must be its smallest")
+        self.spline, _ = tensor_spline((*self.nodes[:4], rho), y[..., 1:] / rho,
+                                       max_degree=3)
         self.bad_cell = bad_cells(valid)
         errors = sub[f"{symbol}_estimated_rel_error"].transpose("bond_radius_ratio", "modulus_ratio", "gap_ratio",
                                                                 "poisson_pair", "radius_ratio").values
@@ -113,23 +208,30 @@ class RadiusFactor:
             ok &= (v >= lo * (1 - 1e-12)) & (v <= hi * (1 + 1e-12))
         return ok & ~self._hole(self._points(*arrays)).reshape(ok.shape)
 
-    def __call__(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, radius_ratio) -> np.ndarray:
-        """The factor k(Rj/Ri)/k(1) at the given points (they broadcast; ``poisson`` is the pair's mean)."""
-        lam, mr, gap, nu, r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                                    (bond_radius_ratio, modulus_ratio, gap_ratio, poisson,
-                                                     radius_ratio)))
-        a = (lam, mr, gap, nu, r)
+    def __call__(self, bond_radius_ratio, modulus_ratio, gap_ratio, poisson, radius_ratio,
+                 poisson_bond=None) -> np.ndarray:
+        """The factor k(Rj/Ri)/k(1) at the given points (they broadcast): the spline at the pair's mean Poisson
+        ratio, the reference at ``poisson`` and ``poisson_bond`` (default: ``poisson``, then the mean itself)."""
+        a = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                  (bond_radius_ratio, modulus_ratio, gap_ratio, poisson, radius_ratio,
+                                   poisson if poisson_bond is None else poisson_bond)))
         self._check_domain(a)
         x = self._at(a)
         self._check_holes(x)
         return self._finish(self.spline(x), x, a)
 
-    # the steps of __call__, shared with stacked.evaluate_many: a = the broadcast (lam, mr, gap, nu, r)
+    # the steps of __call__, shared with stacked.evaluate_many: a = the broadcast (lam, mr, gap, nu, r) or
+    # (lam, mr, gap, nu_p, r, nu_b), the spline at the mean Poisson ratio
+    @staticmethod
+    def _mean_poisson(a):
+        return a[3] if len(a) < 6 else 0.5 * (a[3] + a[5])
+
     def _check_domain(self, a) -> None:
-        self.check_domain(bond_radius_ratio=a[0], modulus_ratio=a[1], gap_ratio=a[2], poisson=a[3], radius_ratio=a[4])
+        self.check_domain(bond_radius_ratio=a[0], modulus_ratio=a[1], gap_ratio=a[2], poisson=self._mean_poisson(a),
+                          radius_ratio=a[4])
 
     def _at(self, a) -> np.ndarray:
-        return self._points(*a)
+        return self._points(a[0], a[1], a[2], self._mean_poisson(a), a[4])
 
     def _check_holes(self, x: np.ndarray, cells: tuple | None = None) -> None:
         hit = self._hole(x, cells)
@@ -141,8 +243,19 @@ class RadiusFactor:
             raise OutsideDomain(f"the unequal-radius atlas has no converged FE value at a corner of the cell holding "
                                 f"({point}) ({self.source}); use method='fe'")
 
+    def _reference(self, a, shared=None) -> np.ndarray:
+        """The reference at ``a`` (as :meth:`_finish` takes it); ``shared``: {load: reference} computed for
+        several factors at once (:func:`series_references`, as :func:`bondcontact.stiffness` does)."""
+        if self.reference is None:
+            return np.ones(np.broadcast(a[0], a[4]).shape)
+        if isinstance(shared, dict) and self.load in shared:
+            return shared[self.load]
+        nub = a[5] if len(a) > 5 else None
+        return series_references((self.load,), a[0], a[1], a[2], a[3], a[4], nub)[self.load]
+
     def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None, shared=None) -> np.ndarray:
-        return np.exp(y).reshape(a[0].shape)
+        """The factor from the spline Z's values ``y`` at the clipped points ``x``: exp(ln r Z) F_ref."""
+        return np.exp(x[:, 4] * y).reshape(a[0].shape) * self._reference(a, shared)
 
     @property
     def _nodes(self):
@@ -157,17 +270,17 @@ class RadiusFactor:
         return self.bad_cell
 
 
-_CACHE: dict[tuple[str, str], RadiusFactor] = {}
+_CACHE: dict[tuple, RadiusFactor] = {}
 
 
-def load_factor(path: str | Path | None = None, load: str = "normal") -> RadiusFactor:
+def load_factor(path: str | Path | None = None, load: str = "normal", reference: str | None = "series") -> RadiusFactor:
     """The :class:`RadiusFactor` of ``load`` in ``path`` (default: the packaged unequal-radius atlas), cached per
     process."""
     path = Path(path) if path is not None else PACKAGED_UNEQUAL_ATLAS
-    key = (str(path.resolve()), load)
+    key = (str(path.resolve()), load, reference)
     if key not in _CACHE:
         if not path.exists():
             raise OutsideDomain(f"no unequal-radius atlas at {path}: build one with `make atlas "
                                 "ATLAS_CONFIG=config/atlas-unequal.yaml` or use method='fe'")
-        _CACHE[key] = RadiusFactor(path, load)
+        _CACHE[key] = RadiusFactor(path, load, reference)
     return _CACHE[key]

@@ -24,4 +24,7 @@ atlas:
   # 100, not 24 as before: the largest error of 24 points fell short of what 40 fresh points found (shear 0.37 %
   # against 0.58 %: benchmarks/study_fresh_points.py), and it is the error `--method atlas` reports
   check_points: 100
+  # and 40 with Rb/Rp in 0.98-1: the errors there were up to 3x the box's (torsion 0.19-0.53 % on three samples
+  # of 30 against 0.17 % on the 100), and a bond there is given their largest (studies.atlas_strata)
+  check_points_near_equator: {from_bond_radius_ratio: 0.98, points: 40}
   check_seed: 14

@@ -22,4 +22,5 @@ atlas:
   poisson_pairs: []
   radius_ratios: [1, 2, 4]
   check_points: 40
+  check_points_near_equator: {from_bond_radius_ratio: 0.98, points: 0}   # the factor's error: one figure
   check_seed: 16

@@ -121,4 +121,5 @@ atlas:
   poisson_pairs: [[0.2, 0.3], [0.3, 0.2], [0.25, 0.4], [0.25, 0.1]]   # (nu_p, nu_b) with nu_b != nu_p
   radius_ratios: [1, 2, 4]                       # Rj/Ri; unequal pairs are solved once the FE model takes them
   check_points: 60                               # FE points off the grid: the evaluator's and closed form's test set
+  check_points_near_equator: {from_bond_radius_ratio: 0.98, points: 20}   # more there: a bond there is given their largest error
   check_seed: 14

@@ -94,6 +94,7 @@ atlas:                     # a few seconds: the atlas workflow end to end on 2 x
   poisson_pairs: []
   radius_ratios: [1, 2]
   check_points: 1
+  check_points_near_equator: {from_bond_radius_ratio: 0.98, points: 0}
   check_seed: 14
 
 plot:

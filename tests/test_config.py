@@ -26,7 +26,7 @@ pytestmark = pytest.mark.usefixtures("schema_parsed_once")
 
 #: schema fields that are not in PARAMETERS: counts and figure settings.
 NOT_PARAMETERS = {"analytical/bond_radius_ratio_grid/num", "plot/dpi", "nonlinear/max_cuts", "atlas/check_points",
-                  "atlas/check_seed"}
+                  "atlas/check_points_near_equator/points", "atlas/check_seed"}
 
 
 def schema_node(path: str) -> dict:

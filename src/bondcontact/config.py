@@ -69,6 +69,7 @@ CONFIG_PARAMETERS: dict[str, str] = {
     "stiffness/crosscheck_3d/cases/*/mesh_scale": "mesh_scale_3d",
     "atlas/rtol": "rtol",
     "atlas/bond_radius_ratios/*": "bond_radius_ratio",
+    "atlas/check_points_near_equator/from_bond_radius_ratio": "bond_radius_ratio",
     "atlas/modulus_ratios/*": "modulus_ratio",
     "atlas/gap_ratios/*": "gap_ratio",
     "atlas/poisson/*": "poisson",

@@ -92,7 +92,7 @@ rule atlas_cost:
 
 rule atlas_check_points:
     input:
-        code=code_of("studies.atlas", "fem.loads"),
+        code=code_of("studies.atlas_strata", "fem.loads"),
     output:
         points="results/atlas/check_points.nc",
     log:

@@ -644,7 +644,7 @@ properties:
     type: object
     additionalProperties: false
     required: [build, rtol, loads, bond_radius_ratios, modulus_ratios, gap_ratios, poisson, poisson_pairs,
-               radius_ratios, check_points, check_seed]
+               radius_ratios, check_points, check_points_near_equator, check_seed]
     properties:
       build:
         description: Include the atlas rules in the workflow (unit none, a switch); `make atlas` sets it.
@@ -732,6 +732,25 @@ properties:
         type: integer
         minimum: 1
         maximum: 100000
+      check_points_near_equator:
+        description: >-
+          More check points drawn with Rb/Rp from from_bond_radius_ratio to the grid's largest, where a stiff bond
+          reaching the equator changes the stiffness steeply; a bond there is given their largest error
+          (bondcontact.studies.atlas_strata).
+        type: object
+        additionalProperties: false
+        required: [from_bond_radius_ratio, points]
+        properties:
+          from_bond_radius_ratio:
+            description: Where the stratum begins, Rb/Rp, unit 1.
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+          points:
+            description: How many points it draws (0 none), unit 1.
+            type: integer
+            minimum: 0
+            maximum: 100000
       check_seed:
         description: Seed of the check points' random draw, unit 1.
         type: integer

@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 
 from ..surrogate import closed_form as cf
+from .atlas_strata import FROM_ATTR, near_equator, uniform_only
 
 __all__ = ["node_points", "split", "fit_constants", "fit_lateral", "fit_reference", "evaluator_errors",
            "surrogate_errors", "unequal_errors", "error_rows", "POINT_KEYS", "SYMBOLS"]
@@ -64,6 +65,7 @@ def split(atlas: xr.Dataset, check: xr.Dataset | None, symbol: str = "kn") -> di
     }
     out = {name: (_take(points, mask), values[mask]) for name, mask in sets.items()}
     if check is not None:
+        check = uniform_only(check)  # the near-equator stratum is measured on its own (evaluator_errors)
         cvals = check[symbol].values
         cok = np.isfinite(cvals) & (check.radius_ratio.values == 1.0)
         out["check_points"] = ({k: check[k].values[cok] for k in POINT_KEYS}, cvals[cok])
@@ -200,7 +202,27 @@ def evaluator_errors(atlas_path, check: xr.Dataset | None, atlas: xr.Dataset, pa
         p_in = {key: np.asarray(x)[inside] for key, x in p.items()}
         k = ev(*[p_in[key] for key in POINT_KEYS])
         out[label] = {**cf.error_summary(k / v[inside] - 1.0, p_in), "refused": int((~inside).sum())}
+    near = _near_equator_errors(ev, check, SYMBOLS[load]) if check is not None and FROM_ATTR in check.attrs else None
+    if near is not None:
+        out["check_points_near_equator"] = near
     return out
+
+
+def _near_equator_errors(ev, check: xr.Dataset, symbol: str) -> dict | None:
+    """The evaluator's error on the check points of every stratum with Rb/Rp from the near-equator stratum's
+    start (``atlas_strata``), the start recorded beside it."""
+    lo = float(check.attrs[FROM_ATTR])
+    near = near_equator(check, lo)
+    v = near[symbol].values
+    ok = np.isfinite(v) & (near.radius_ratio.values == 1.0)
+    p = {k: near[k].values[ok] for k in POINT_KEYS}
+    inside = ev.covers(*[p[key] for key in POINT_KEYS])
+    if not inside.any():
+        return None
+    p_in = {key: x[inside] for key, x in p.items()}
+    k = ev(*[p_in[key] for key in POINT_KEYS])
+    return {**cf.error_summary(k / v[ok][inside] - 1.0, p_in), "refused": int((~inside).sum()),
+            "from_bond_radius_ratio": lo}
 
 
 def _pairs_left_out(atlas_path, atlas: xr.Dataset, params, load: str) -> dict:
@@ -279,6 +301,7 @@ def unequal_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, load
     symbol = SYMBOLS[load]
     if check is None or symbol not in check or symbol not in atlas or atlas.sizes["radius_ratio"] < 2:
         return None
+    check = uniform_only(check)
     r = check.radius_ratio.values
     drawn = np.flatnonzero(r[:-1] > 1.0)
     keys = (*POINT_KEYS, "radius_ratio")

@@ -275,7 +275,7 @@ def _atlas(x: dict, atlas) -> dict:
         if isinstance(values[load], OutsideDomain):
             out[load] = _missing(load, str(values[load]))
             continue
-        err = _atlas_error(atlas, evs[load], load, unequal)
+        err = _atlas_error(atlas, evs[load], load, unequal, a[0])
         out[load] = _entry(load, values[load] * _scale(load, y, scales), err[0], err[1])
     out["lateral_matrix"] = _missing_matrix(
         "the atlas holds ks, kb and the coupling, not the pair's full 4 x 4 matrix; use method='fe' (one pair)")
@@ -397,18 +397,26 @@ def _parameter_names():
     return PARAMETER_NAMES
 
 
-def _atlas_error(path, ev, load: str = "normal", unequal: bool = False) -> tuple[float | None, str]:
+def _atlas_error(path, ev, load: str = "normal", unequal: bool = False, lam=None) -> tuple[float | None, str]:
     """The evaluator's measured error for ``load``: from the fit's record for the packaged atlas (the larger of
-    its largest error on FE check points off the grid and the nodes' FE estimate), plus, for unequal radii, the
-    factor's largest error on its check points (``unequal_surrogates.json``); unknown for another atlas."""
+    its largest error on FE check points off the grid and the nodes' FE estimate; where a bond of ``lam`` lies
+    next to the equator, the larger of that and the largest there, ``check_points_near_equator``), plus, for
+    unequal radii, the factor's largest error on its check points (``unequal_surrogates.json``); unknown for
+    another atlas."""
     from .evaluator import packaged_atlas
 
     if path is None or Path(path).resolve() == packaged_atlas(load).resolve():
-        e = surrogates()["evaluator"].get(load, {}).get("check_points")
+        record = surrogates()["evaluator"].get(load, {})
+        e = record.get("check_points")
         if e is None:
             return None, f"not measured: the fit's record has no check points of the {load} load"
         err = max(e["max_abs_rel_error"], ev.max_node_error)
         basis = "largest |evaluator/FE - 1| measured on FE points off the grid (or the nodes' FE estimate if larger)"
+        near = record.get("check_points_near_equator")
+        if near is not None and lam is not None and np.any(np.asarray(lam) >= near["from_bond_radius_ratio"]):
+            err = max(err, near["max_abs_rel_error"])
+            basis += (f"; with Rb/Rp from {near['from_bond_radius_ratio']:g} (next to the equator) the larger of that "
+                      f"and the largest on the {near['n']} FE points there")
         if not unequal:
             return err, basis
         f = unequal_surrogates().get(load, {}).get("factor")

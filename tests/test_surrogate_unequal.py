@@ -108,8 +108,8 @@ def test_series_reference_carries_most_of_the_packaged_fe_factor(load):
     # the reason for the reference: at the packaged atlas's FE nodes the factor relative to the series varies
     # far less than the factor alone (where a stiff bond nearly reaches the smaller sphere's equator the FE factor
     # falls to 0.35-0.64 at Rj/Ri 2, and the series with it). Measured on the packaged nodes: max |ln F| 1.04 /
-    # 0.66 / 0.69 / 0.44, max |ln F/F_ref| 0.044 / 0.22 / 0.25 / 0.22 (normal / torsion / bending / shear); a
-    # reference that did not follow the larger sphere's ratio lam/r (F_ref = 1) fails the bound below
+    # 0.66 / 0.69 / 0.44, max |ln F/F_ref| 0.031 / 0.023 / 0.092 / 0.052 (normal / torsion / bending / shear);
+    # the series of the closed forms instead of the atlases gave 0.044 / 0.22 / 0.25 / 0.22, and F_ref = 1 fails
     from bondcontact.surrogate.unequal import PACKAGED_UNEQUAL_ATLAS
 
     ds = xr.open_dataset(PACKAGED_UNEQUAL_ATLAS)
@@ -119,7 +119,7 @@ def test_series_reference_carries_most_of_the_packaged_fe_factor(load):
     g = np.meshgrid(ds.bond_radius_ratio.values, ds.modulus_ratio.values, ds.gap_ratio.values, ds.poisson.values,
                     ds.radius_ratio.values, indexing="ij")
     ref = series_references((load,), *g)[load]
-    assert np.nanmax(np.abs(np.log(F / ref))) < 0.5 * np.nanmax(np.abs(np.log(F)))
+    assert np.nanmax(np.abs(np.log(F / ref))) < 0.2 * np.nanmax(np.abs(np.log(F)))
 
 
 def test_factor_refuses_outside_its_box_naming_the_parameter():

@@ -10,7 +10,8 @@
 # nearly reaches the smaller sphere's equator. Its interpolation error is measured, not assumed: 40 check points
 # at Rj/Ri drawn in (1, 4), each with its twin at Rj/Ri = 1 (bondcontact.studies.atlas.check_points), seed 16:
 # seeds 14 and 15 chose the grid and the reference (seed 15's points found the factor alone 6.3 % off next to the
-# equator, 0.62 % relative to the series). FE solves of the packaged run (3237032, 2026-12-18): 1,374 CPU-s.
+# equator). The packaged run (55c9699, refitted at b652882): 1,184 CPU-s of solves; on seed 16 the factor within
+# 0.19 / 0.14 / 0.78 / 0.75 / 0.40 % (normal / torsion / bending / shear / coupling; docs/atlas.md).
 atlas:
   build: true
   rtol: 1.0e-3

@@ -26,8 +26,9 @@ where a stiff bond reaches nearly to the smaller sphere's equator, the larger sp
 steeply there (to 0.35 at :math:`\lambda = 1`, :math:`r = 2`); relative to the series, the nodes' factor lies
 within 0.97-1.02 (normal) and 0.96-1.10 (the lateral loads), against 0.35-1.47 and 0.50-1.86 alone.  On the
 check points of two seeds that played no part in choosing it (40 each) the factor's largest error fell from
-1.5-6.3 % to 0.14-0.90 % (docs/atlas.md, "The unequal-radius factor relative to two halves in series").  The coupling (a moment about
-sphere i's centre, not a series quantity) has no reference (:math:`F_{ref} = 1`).  :math:`F(1) = 1` exactly.
+1.5-6.3 % to 0.14-0.88 % (docs/atlas.md, "The unequal-radius factor relative to two halves in series").  The
+coupling (a moment about sphere i's centre, not a series quantity) has no reference (:math:`F_{ref} = 1`).
+:math:`F(1) = 1` exactly.
 Its error is measured on check points drawn in :math:`(1, r_{max})`, each with its twin at :math:`r = 1`
 (:func:`bondcontact.studies.atlas.check_points`), by ``atlas_fit``.  A pair with :math:`\nu_b \ne \nu_p` takes
 the spline at the mean Poisson ratio and the reference at its two (the check points hold such pairs).

@@ -108,8 +108,11 @@ def test_each_reduced_solve_is_an_upper_bound_within_its_certificate(problem):
 def test_a_sweep_on_reduced_levels_agrees_with_single_solves_within_its_estimates(monkeypatch):
     # With the basis on every level of two or more cases (threshold lowered), each swept value agrees with the
     # case's single solve within the larger of the two estimates, and the estimate includes the bound.  A
-    # dense sweep (nine moduli within a factor 4), where the basis certifies most cases.
+    # dense sweep (nine moduli within a factor 4), where the basis certifies most cases.  Condensation off: the
+    # half model's sweeps use the basis only where they cannot condense (fem.condensed: no CHOLMOD, or an
+    # interface of more than MAX_INTERFACE dofs).
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
+    monkeypatch.setattr(ax, "CONDENSE_MIN_CASES", float("inf"))
     cases = [replace(CASE, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 9)]
     swept = ax.solve_cases(cases, rtol=1e-2)
     used = [lv["info"].get("solved_by") for r in swept for lv in r.levels]

@@ -281,9 +281,11 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
     # fe_stiffness_cases): one mesh, pattern and strain operators per level, the element matrices assembled
     # at each Poisson ratio. Each case must get what it gets alone, bit for bit: the same levels, the same
     # arrays, the same operations (the parts at a Poisson ratio are those a mesh of that ratio alone gets) --
-    # for the normal load; a Fourier load's single solve scales the element matrices by the moduli and its sweep
-    # the assembled ones (the full pair's also condenses where the sweep factorises), so there the two agree to
-    # round-off (1e-9, as for its sweep over moduli above). The coupling has no estimate (NaN).
+    # for the full pair's normal load; a Fourier load's single solve scales the element matrices by the moduli
+    # and its sweep the assembled ones (the full pair's also condenses where the sweep factorises), and the half
+    # model's normal sweep of four cases condenses its levels onto the interface (fem.condensed, from MIN_CASES
+    # cases), so there the two agree to round-off (1e-9, as for the sweeps over moduli above). The coupling has
+    # no estimate (NaN).
     from dataclasses import replace
 
     from bondcontact.fem import loads
@@ -295,7 +297,7 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
              for p, b in pairs for m in ratios]
     swept = loads.fe_stiffness_cases(cases, load, 1e-2)
     alone = [loads.fe_stiffness(c, load, 1e-2) for c in cases]
-    if load == "normal":
+    if load == "normal" and model == "pair":
         assert swept == alone
     else:  # the full pair's Fourier sweep: Cholesky on assembled parts against condensation (measured <= 7e-12)
         assert [v for v, _ in swept] == pytest.approx([v for v, _ in alone], rel=1e-9)

@@ -26,16 +26,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import BondedPair, check
+from .condensed import MIN_CASES as CONDENSE_MIN_CASES
+from .condensed import condense
 from .elements2d import LazyBasis, element, full_basis, lame_element_parts, scalar_operators
 from .linalg import Constrained, Parts, Pattern
-from .mesh2d import MAX_MESH_SCALE, AxisymmetricMesh, MeshSizes, mesh_half_model
+from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
 from .mesher import check_jacobians, intorder
 from .reduced import for_sweep, reduced_info, sweep_order
 from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["axisymmetric_elasticity", "elasticity_matrix", "strain_operators", "element_stiffness", "Stiffness",
-           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "assemble_matrix", "element", "dirichlet",
+           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "element", "dirichlet",
            "solve_mesh", "LevelCache", "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_cases",
            "geometry", "SWEPT_FIELDS", "MAX_DOFS", "intorder", "LazyBasis", "full_basis", "scalar_operators",
            "lame_element_parts"]
@@ -198,15 +200,6 @@ def lame_parts(pattern: Pattern, B: np.ndarray, W: np.ndarray, subdomains: dict,
     return parts.freeze()
 
 
-def assemble_matrix(mesh, materials: dict[str, tuple[float, float]], element_order: int = 2):
-    """``(K, basis)``: the stiffness matrix (CSR) of ``mesh`` with ``materials`` (subdomain -> (E, nu)) and its basis.
-
-    :func:`assemble` at unit moduli, scaled: for models that need the matrix itself (the full pair).
-    """
-    stiffness = assemble(mesh, {name: nu for name, (_, nu) in materials.items()}, element_order)
-    return stiffness.pattern.matrix(stiffness.data({name: E for name, (E, _) in materials.items()})), stiffness.basis
-
-
 def _solve(stiffness: Stiffness, constrained: Constrained, moduli: dict[str, float], u: float, loaded_z, mid_z,
            poissons: dict[str, float] | None = None, reduced=None):
     """Solve one load on an assembled mesh: ``(force, midplane_force, x, t_solve)`` (by ``reduced``, a
@@ -238,16 +231,21 @@ def solve_mesh(mesh, materials: dict[str, tuple[float, float]], u: float, elemen
     return force, midplane_force, full_basis(stiffness.basis), x, stiffness.t_assemble_s, t_solve
 
 
-@dataclass
 class AssembledLevel:
-    """What a mesh level costs once and every modulus on it reuses."""
+    """What a mesh level costs once and every modulus on it reuses: its mesh, stiffness, constraints (the
+    :class:`Constrained` solver, or the prescribed dofs it is made of when first asked for) and the dofs of the
+    two reactions; a sweep's reduced basis (:mod:`bondcontact.fem.reduced`) or condensed solver
+    (:mod:`bondcontact.fem.condensed`, which ``condense()`` makes: None where it does not apply), if it uses one."""
 
-    mesh: AxisymmetricMesh
-    stiffness: Stiffness
-    constrained: Constrained
-    loaded_z: np.ndarray
-    mid_z: np.ndarray
-    reduced: object = None  # a sweep's ReducedBasis on this level (bondcontact.fem.reduced), if it uses one
+    def __init__(self, mesh, stiffness: Stiffness, constrained, loaded_z, mid_z, reduced=None, condense=None):
+        self.mesh, self.stiffness, self._constrained = mesh, stiffness, constrained
+        self.loaded_z, self.mid_z, self.reduced, self.condense, self.condensed = loaded_z, mid_z, reduced, condense, None
+
+    @property
+    def constrained(self) -> Constrained:
+        if not isinstance(self._constrained, Constrained):
+            self._constrained = Constrained(self.stiffness.pattern, self._constrained)
+        return self._constrained
 
 
 def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> AssembledLevel:
@@ -255,7 +253,9 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_
     am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
     stiffness = assemble(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond}, element_order)
     D, loaded_z, mid_z = dirichlet(stiffness.basis, loaded_section)
-    return AssembledLevel(am, stiffness, Constrained(stiffness.pattern, D), loaded_z, mid_z)
+    edofs, subdomains = stiffness.basis.element_dofs, {name: am.mesh.subdomains[name] for name in stiffness.poissons}
+    return AssembledLevel(am, stiffness, D, loaded_z, mid_z, condense=lambda: condense(
+        stiffness.pattern, stiffness.parts, edofs, subdomains, D, {"loaded": loaded_z, "midplane": mid_z}, lame))
 
 
 class LevelCache:
@@ -333,7 +333,7 @@ def solve_level(
     check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
     check_choice("element_order", element_order, ELEMENT_ORDERS)
     level, reused = (cache or LevelCache(max_dofs=0)).get(case, mesh_scale, element_order, loaded_section, sizes)
-    out, x = _solve_assembled(level, reused, case, mesh_scale, element_order)
+    out, x = _solve_assembled(level, reused, case, mesh_scale, element_order, with_x=return_fields)
     if return_fields:
         from skfem import Basis
 
@@ -344,12 +344,19 @@ def solve_level(
     return out
 
 
-def _solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh_scale: float, element_order: int):
-    """``(Level, x)``: the moduli and overlap of ``case`` solved on an assembled ``level``."""
+def _solve_assembled(level: AssembledLevel, reused: bool, case: BondedPair, mesh_scale: float, element_order: int,
+                     with_x: bool = False):
+    """``(Level, x)``: the moduli and overlap of ``case`` solved on an assembled ``level`` (by its condensed
+    solver if it has one, then ``x`` is None, unless ``with_x``)."""
     am, stiffness = level.mesh, level.stiffness
-    force, midplane_force, x, t_sol = _solve(stiffness, level.constrained, {"sphere": case.Ep, "bond": case.Eb},
-                                             case.u, level.loaded_z, level.mid_z,
-                                             {"sphere": case.poisson, "bond": case.poisson_bond}, level.reduced)
+    moduli, poissons = {"sphere": case.Ep, "bond": case.Eb}, {"sphere": case.poisson, "bond": case.poisson_bond}
+    if level.condensed is not None and not with_x:
+        t0 = time.perf_counter()
+        out = level.condensed.reactions(moduli, poissons, {"loaded": -case.u})
+        force, midplane_force, x, t_sol = -out["loaded"], out["midplane"], None, time.perf_counter() - t0
+    else:
+        force, midplane_force, x, t_sol = _solve(stiffness, level.constrained, moduli, case.u, level.loaded_z,
+                                                 level.mid_z, poissons, level.reduced)
     out = Level(mesh_scale=mesh_scale, element_order=element_order, ndofs=int(stiffness.pattern.n), value=force,
                 check_value=midplane_force, min_scaled_jacobian=am.min_scaled_jacobian,
                 t_mesh_s=0.0 if reused else am.meshing_time_s,
@@ -458,11 +465,13 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
     One refinement ladder for the geometry (:func:`~bondcontact.fem.refinement.refine_many`): each level is
     meshed and assembled once (per material and Lame part: every modulus and Poisson ratio) and solved
     for every case whose own ladder has not yet been accepted; refinement goes on until every case meets
-    ``rtol`` (or its budget is spent).  On levels of fewer than :data:`~bondcontact.fem.reduced.REDUCED_MIN_NNZ`
-    nonzeros each result is what :func:`solve` gives for that case alone: the same levels, the same arrays, the
-    same operations (tests/test_speed.py); on larger ones the cases are solved in a certified reduced basis
-    (:mod:`bondcontact.fem.reduced`: within ``rtol/100`` of the level's value, the bound added to the
-    estimate; tests/test_reduced.py), unless ``BONDCONTACT_REDUCED_BASIS=off``.  Only one level is held at a time.
+    ``rtol`` (or its budget is spent).  A level solving at least :data:`~bondcontact.fem.condensed.MIN_CASES`
+    cases is condensed onto the materials' interface (:mod:`bondcontact.fem.condensed`): each case is a dense
+    solve, its values the direct solve's to round-off (tests/test_condensed.py).  Otherwise, on levels of fewer
+    than :data:`~bondcontact.fem.reduced.REDUCED_MIN_NNZ` nonzeros each result is what :func:`solve` gives for that
+    case alone, bit for bit (tests/test_speed.py); on larger ones the cases are solved in a certified reduced
+    basis (:mod:`bondcontact.fem.reduced`: within ``rtol/100``, the bound added to the estimate), unless
+    ``BONDCONTACT_REDUCED_BASIS=off``.  Only one level is held at a time.
     A ladder that does not converge raises its :class:`~bondcontact.fem.result.ConvergenceError`
     (``errors="raise"``) or takes its place in the list (``errors="return"``), unless ``allow_unconverged``.
     ``build`` (default :func:`build_level`), ``solve_on`` (default the half model's
@@ -476,8 +485,10 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
 
     def level_at_many(s: float, active: list) -> dict:
         level, _ = holder.get(cases[active[0]], s, element_order, loaded_section, sizes)
-        level.reduced = for_sweep(level.constrained, level.stiffness.pattern, level.stiffness.parts, LAME_MATRICES,
-                                  len(active), rtol)
+        if level.condense is not None and len(active) >= CONDENSE_MIN_CASES:
+            level.condensed = level.condense()
+        level.reduced = None if level.condensed is not None else for_sweep(
+            level.constrained, level.stiffness.pattern, level.stiffness.parts, LAME_MATRICES, len(active), rtol)
         active = sweep_order(level.reduced, cases, active)
         return {k: solve_on(level, n > 0, cases[k], s, element_order)[0] for n, k in enumerate(active)}
 

@@ -102,28 +102,27 @@ def lame_element_parts(gr: np.ndarray, gz: np.ndarray, h: np.ndarray, W: np.ndar
     r"""``(K_lambda, K_mu)``: the element matrices (nel, 2 nb, 2 nb) of :data:`LAME_MATRICES`, local dof
     ``2 a + c`` (scikit-fem's ``ElementVector`` order), from the scalar operators of :func:`scalar_operators`.
 
-    The strain of ``u_r`` at node a is ``(gr_a, 0, h_a, gz_a)``, of ``u_z`` ``(0, gz_a, 0, gr_a)``, so every
-    entry of ``W B^T D B`` is a sum of the nine scalar products :math:`G_{XY} = \sum_q W X_a Y_b`
-    (X, Y in gr, gz, h), all formed by one product per element: ``D_mu = diag(2, 2, 2, 1)`` gives
-    ``2 G_rr + 2 G_hh + G_zz`` (r r), ``G_zr`` (r z), ``G_rz`` (z r), ``2 G_zz + G_rr`` (z z), and
-    ``D_lambda`` (ones on the normal strains) the products of the divergences ``gr + h`` and ``gz``.
-    The same integrals as :func:`element_stiffness` of :func:`strain_operators`, to round-off
-    (tests/test_speed.py), at a tenth of its arithmetic.
+    The strain of ``u_r`` at node a is ``(gr_a, 0, h_a, gz_a)``, of ``u_z`` ``(0, gz_a, 0, gr_a)``: stacked over
+    the four components and the quadrature points, ``K_mu`` is one product per element, ``B^T (W D_mu) B`` with
+    ``D_mu = diag(2, 2, 2, 1)``, and ``K_lambda`` that of the divergences (``gr + h`` of ``u_r``, ``gz`` of
+    ``u_z``).  The same integrals as :func:`element_stiffness` of :func:`strain_operators`, to round-off
+    (tests/test_speed.py), at a tenth of its arithmetic; built directly in the local order, they cost half of
+    the nine scalar products ``sum_q W X_a Y_b`` summed into blocks that they replace (3.9 against 8.2 ms at
+    1.2k elements, a loaded machine; the parts within 4.6e-16 of their largest entry).
     """
-    nel, _, nb = gr.shape
-    S = np.concatenate([gr, gz, h], axis=2)  # (nel, nqp, 3 nb)
-    G = np.matmul((S * W[:, :, None]).transpose(0, 2, 1), S)
-    r_, z_, h_ = slice(0, nb), slice(nb, 2 * nb), slice(2 * nb, 3 * nb)
-    Grr, Gzz, Ghh = G[:, r_, r_], G[:, z_, z_], G[:, h_, h_]
-    Grz, Gzr, Grh, Ghr, Gzh, Ghz = G[:, r_, z_], G[:, z_, r_], G[:, r_, h_], G[:, h_, r_], G[:, z_, h_], G[:, h_, z_]
-    K_lam = np.empty((nel, nb, 2, nb, 2))
-    K_lam[:, :, 0, :, 0] = Grr + Grh + Ghr + Ghh
-    K_lam[:, :, 0, :, 1] = Grz + Ghz
-    K_lam[:, :, 1, :, 0] = Gzr + Gzh
-    K_lam[:, :, 1, :, 1] = Gzz
-    K_mu = np.empty((nel, nb, 2, nb, 2))
-    K_mu[:, :, 0, :, 0] = 2.0 * (Grr + Ghh) + Gzz
-    K_mu[:, :, 0, :, 1] = Gzr
-    K_mu[:, :, 1, :, 0] = Grz
-    K_mu[:, :, 1, :, 1] = 2.0 * Gzz + Grr
-    return K_lam.reshape(nel, 2 * nb, 2 * nb), K_mu.reshape(nel, 2 * nb, 2 * nb)
+    nel, nq, nb = gr.shape
+    B = np.zeros((nel, 4, nq, nb, 2))  # (component e_rr, e_zz, e_tt, g_rz; point; node a; u_r or u_z)
+    B[:, 0, :, :, 0] = gr
+    B[:, 1, :, :, 1] = gz
+    B[:, 2, :, :, 0] = h
+    B[:, 3, :, :, 0] = gz
+    B[:, 3, :, :, 1] = gr
+    B = B.reshape(nel, 4 * nq, 2 * nb)
+    w_mu = (np.array([2.0, 2.0, 2.0, 1.0])[None, :, None] * W[:, None, :]).reshape(nel, 4 * nq)
+    K_mu = np.matmul((B * w_mu[:, :, None]).transpose(0, 2, 1), B)
+    div = np.empty((nel, nq, nb, 2))
+    div[..., 0] = gr + h
+    div[..., 1] = gz
+    div = div.reshape(nel, nq, 2 * nb)
+    K_lam = np.matmul((div * W[:, :, None]).transpose(0, 2, 1), div)
+    return K_lam, K_mu

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Protocol
 
 import numpy as np
@@ -160,6 +161,7 @@ class MeshSizes:
         """
         return np.minimum(self.column_length * np.sqrt(2.0 * self.thickness(geo, r)), geo.lam / self.across_radius)
 
+    @lru_cache(maxsize=1024)  # noqa: B019 (frozen, hashable instances: every level of a ladder asks the same)
     def layer_split(self, geo: Geometry) -> float:
         """Where the bond's structured part ends (units of Rp); 0 if the bond has none (:mod:`.mesh2d`).
 
@@ -172,7 +174,7 @@ class MeshSizes:
         (``integral dr/t >= edge_zone`` between them), where the layer's free edge
         makes its solution two-dimensional.  A bond with fewer than two columns
         of structured part at ``s = 1`` gets none.  Independent of ``s``: every
-        level of a ladder is split at the same radius.
+        level of a ladder is split at the same radius (kept per law and geometry: 0.3 ms a level).
         """
         if not self.layer_columns:
             return 0.0

@@ -131,14 +131,21 @@ def _scalar_pattern(edofs: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, 
     The element entries' keys ``row n + column`` sorted once: the distinct keys are the pattern in CSR order,
     and each entry's position is the rank of its key among them (3.4 -> 2.5 ms at 2.6k dofs, 13.3 -> 10.1 ms at
     9.3k, against a CSR matrix summed from the entries and searched for each; the same arrays,
-    ``tests/test_factorisation.py``).
+    ``tests/test_factorisation.py``).  The sort is of the keys with each entry's index packed into their low bits
+    (equal keys then in the order of their entries, which the ranks do not see): numpy sorts values 4-5 times
+    faster than it argsorts them (2.05 -> 1.41 ms for the scalar pattern of a 5.1k-dof level).
     """
     nloc, nel = edofs.shape
     rows = np.broadcast_to(edofs.T[:, :, None], (nel, nloc, nloc)).ravel()
     cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
     keys = rows * np.int64(n) + cols
-    order = np.argsort(keys)
-    ordered = keys[order]
+    bits = max(1, int(keys.size - 1).bit_length())
+    if n * n < 2 ** (63 - bits):  # each key with its index in the low bits: a sort of values, not an argsort
+        packed = np.sort((keys << bits) | np.arange(keys.size, dtype=np.int64))
+        order, ordered = packed & ((1 << bits) - 1), packed >> bits
+    else:
+        order = np.argsort(keys)
+        ordered = keys[order]
     first = np.empty(ordered.size, dtype=bool)
     first[:1] = True
     np.not_equal(ordered[1:], ordered[:-1], out=first[1:])

@@ -126,22 +126,21 @@ def test_only_the_triangles_gmsh_inverts_are_straightened(scale, monkeypatch):
     # The fix touches only what gmsh inverts: on the paper's Lc/Rp = 0.07 at Rb/Rp = 1 the count of straightened
     # triangles is the count of gmsh's triangles with a non-positive scaled Jacobian before the fix (0 on most
     # levels, 1 at mesh scale 1), and a mesh without one is gmsh's as it is.
+    # gmsh's qualities of the 6-node triangles, as the mesher asks for them: the first time before any fix
+    import gmsh
     import numpy as np
 
-    from bondcontact.fem import mesh2d
-
     inverted = []
-    real = mesh2d.straighten_and_measure  # what mesh_half_model calls (straighten_inverted's count and the quality)
+    real = gmsh.model.mesh.getElementQualities
 
-    def counting(gmsh, surfaces, passes=3):
-        for tag in surfaces:
-            etags, _ = gmsh.model.mesh.getElementsByType(9, tag)
-            inverted.append(int(np.sum(np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ")) <= 0.0)))
-        return real(gmsh, surfaces, passes)
+    def counting(tags, name="minSJ", *args):
+        quality = real(tags, name, *args)
+        inverted.append(int(np.sum(np.asarray(quality) <= 0.0)))
+        return quality
 
-    monkeypatch.setattr(mesh2d, "straighten_and_measure", counting)
-    assert mesh_half_model(BondedPair(1.0, 2.0), scale).counts["straightened"] == sum(inverted)
-    assert inverted  # the mesher went through the counting wrapper
+    monkeypatch.setattr(gmsh.model.mesh, "getElementQualities", counting)
+    assert mesh_half_model(BondedPair(1.0, 2.0), scale).counts["straightened"] == inverted[0]
+    assert len(inverted) == (1 if inverted[0] == 0 else 2)  # one measure, or one before the fix and one after
 
 
 #: Rb/Rp = 0.6, Ep/Eb = 1e-3: the force on mesh scales 2 ... 0.0625 (219,878 dofs) is 139078.9, 135668.0, 135349.0,

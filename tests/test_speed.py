@@ -50,9 +50,10 @@ def test_the_lame_element_parts_are_the_strain_operators_quadrature(lam):
     basis = Basis(mesh, ax.element(2), intorder=ax.intorder(2))
     np.testing.assert_array_equal(stiffness.basis.element_dofs, basis.element_dofs)
     for name in ("loaded", "midplane", "axis"):
-        for component in ("u^1", "u^2"):
+        for c, component in enumerate(("u^1", "u^2")):
             np.testing.assert_array_equal(stiffness.basis.get_dofs(name).all(component),
                                           basis.get_dofs(name).all(component))
+            np.testing.assert_array_equal(stiffness.basis.component_dofs(name, c), basis.get_dofs(name).all(component))
     B, W = ax.strain_operators(basis)
     subdomains = {name: mesh.subdomains[name] for name in ("sphere", "bond")}
     reference = ax.lame_parts(stiffness.pattern, B, W, subdomains, ax.LAME_MATRICES)

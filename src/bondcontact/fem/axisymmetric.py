@@ -72,12 +72,13 @@ def dirichlet(basis, loaded_section: str) -> tuple[np.ndarray, np.ndarray, np.nd
     u_z on ``loaded`` (the load) and ``midplane`` (the mirror symmetry), u_r on
     ``axis``, and u_r on ``loaded`` too when it is clamped.
     """
-    loaded = basis.get_dofs("loaded")
-    loaded_z = loaded.all("u^2")
-    mid_z = basis.get_dofs("midplane").all("u^2")
-    fixed = [loaded_z, mid_z, basis.get_dofs("axis").all("u^1")]
+    def dofs(name, c):  # a LazyBasis reads them off its numbering: scikit-fem's views' arrays
+        return basis.component_dofs(name, c) if isinstance(basis, LazyBasis) else basis.get_dofs(name).all(f"u^{c + 1}")
+
+    loaded_z, mid_z = dofs("loaded", 1), dofs("midplane", 1)
+    fixed = [loaded_z, mid_z, dofs("axis", 0)]
     if loaded_section == "clamped":
-        fixed.append(loaded.all("u^1"))
+        fixed.append(dofs("loaded", 0))
     return np.unique(np.concatenate(fixed)), loaded_z, mid_z
 
 

@@ -47,6 +47,18 @@ class LazyBasis:
         """The dofs on ``facets`` (a boundary's name or facet indices), as :meth:`skfem.CellBasis.get_dofs`."""
         return self.dofs.get_facet_dofs(self.mesh.normalize_facets(facets))
 
+    def component_dofs(self, boundary: str, component: int) -> np.ndarray:
+        """``get_dofs(boundary).all(f"u^{component + 1}")``, sorted, read off the numbering instead: component c
+        of vertex v is dof ``k v + c`` and of facet f ``k (nv + f) + c`` (k components; tests/test_speed.py
+        checks the two agree).  scikit-fem's views, three boundaries of a level, were 0.3 ms of it."""
+        nodal, facet = self.dofs.nodal_dofs, self.dofs.facet_dofs
+        facets = np.asarray(self.mesh.boundaries[boundary])
+        vertices = np.unique(self.mesh.facets[:, facets])
+        parts = [nodal[component][vertices]]
+        if facet.size:
+            parts.append(facet[component][facets])
+        return np.concatenate(parts)
+
     def full(self):
         """scikit-fem's basis of the mesh (built at the first call), on the same :class:`Dofs`."""
         if self._full is None:

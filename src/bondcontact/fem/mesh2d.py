@@ -45,7 +45,8 @@ beyond ``r1`` (toward the corner) is meshed as before.  The forces agree
 with the isotropic layer's within their estimates (tests/test_layer_mesh.py);
 ``MeshSizes(layer_columns=False)`` is that layer.
 
-Physical groups: surfaces ``sphere`` and ``bond``; curves ``loaded``,
+Named groups (scikit-fem's subdomains and boundaries, from the gmsh entities by tag; no gmsh physical groups,
+which meshing does not read): surfaces ``sphere`` and ``bond``; curves ``loaded``,
 ``midplane``, ``axis``, ``free`` (sphere surface outside the bond),
 ``bond_free`` (the bond's lateral surface) and ``interface``.  The solver finds
 every boundary by these names and never tests coordinates.
@@ -347,16 +348,14 @@ def mesh_half_model(
             }
             if free:
                 groups[(1, "free")] = [free]
-            for (dim, name), tags in groups.items():
-                gmsh.model.addPhysicalGroup(dim, tags, name=name)
-
             split_at = {} if columns is None else {"layer_split": r1}  # only MeshSizes has a structured layer
             set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y", **split_at))
             set_meshing_options(gmsh, element_order)
             gmsh.model.mesh.generate(2)
-            straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner]) if element_order == 2
-                                     else (0, None))
-            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality)
+            fetched: dict = {}
+            straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner], elements=fetched)
+                                     if element_order == 2 else (0, None))
+            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality, fetched)
         if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
             mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
@@ -398,18 +397,23 @@ def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
     return straighten_and_measure(gmsh, surfaces, passes)[0]
 
 
-def straighten_and_measure(gmsh, surfaces, passes: int = 3) -> tuple[int, float | None]:
+def straighten_and_measure(gmsh, surfaces, passes: int = 3, elements: dict | None = None) -> tuple[int, float | None]:
     """``(count, quality)``: :func:`straighten_inverted`, and the least scaled Jacobian of the surfaces' 6-node
     triangles after it (None if its last pass still straightened some), which it has measured: what
-    :func:`to_skfem` would measure again."""
+    :func:`to_skfem` would measure again.  ``elements``, if given, receives each surface's ``(tags, nodes)`` of
+    its 6-node triangles, which :func:`to_skfem` then need not ask gmsh for again (straightening moves nodes,
+    not elements).  The qualities of all the surfaces are asked for at once (one call of gmsh's API, each
+    ~40 us beside the Python around it)."""
     count = 0
+    fetched = {tag: gmsh.model.mesh.getElementsByType(9, tag) for tag in surfaces}
+    if elements is not None:
+        elements.update(fetched)
     for _ in range(passes):
-        bad, least = [], math.inf
-        for tag in surfaces:
-            etags, enodes = gmsh.model.mesh.getElementsByType(9, tag)
-            quality = np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ"))
-            bad += [enodes.reshape(-1, 6)[i] for i in np.flatnonzero(quality <= 0.0)]
-            least = min(least, float(np.min(quality))) if quality.size else least
+        quality = np.asarray(gmsh.model.mesh.getElementQualities(
+            np.concatenate([etags for etags, _ in fetched.values()]), "minSJ"))
+        nodes = np.concatenate([enodes.reshape(-1, 6) for _, enodes in fetched.values()])
+        bad = list(nodes[np.flatnonzero(quality <= 0.0)])
+        least = float(np.min(quality)) if quality.size else math.inf
         if not bad:
             return count, least
         count += make_affine(gmsh, bad)

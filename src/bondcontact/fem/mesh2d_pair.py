@@ -21,7 +21,7 @@ R_j)` (Eq. 4) between the two sphere surfaces::
 smaller sphere (:math:`\lambda = 1`) that sphere's C is its E and the bond ends
 there in the zero-angle sliver of the half model (:mod:`bondcontact.fem.mesh2d`).
 
-Physical groups: surfaces ``sphere_i``, ``sphere_j``, ``bond``; curves
+Named groups (scikit-fem's, as the half model's): surfaces ``sphere_i``, ``sphere_j``, ``bond``; curves
 ``loaded_i``, ``loaded_j``, ``axis``, ``interface_i``, ``interface_j``,
 ``bond_free`` and ``free_i``, ``free_j`` (absent at a cusp).
 
@@ -201,16 +201,16 @@ def mesh_pair_model(
                 groups[(1, "free_i")] = [free_i]
             if free_j:
                 groups[(1, "free_j")] = [free_j]
-            for (dim, name), tags in groups.items():
-                gmsh.model.addPhysicalGroup(dim, tags, name=name)
 
             # the half model's meshing options, with the per-sphere size law
             set_background(gmsh, pair_size(case, sizes, mesh_scale, grade_loaded_edge, layer_split=r1))
             set_meshing_options(gmsh, element_order)
             gmsh.model.mesh.generate(2)
             surfaces = [sphere_i, sphere_j, bond, *inner]
-            straightened, quality = straighten_and_measure(gmsh, surfaces) if element_order == 2 else (0, None)
-            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality)
+            fetched: dict = {}
+            straightened, quality = (straighten_and_measure(gmsh, surfaces, elements=fetched) if element_order == 2
+                                     else (0, None))
+            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality, fetched)
         cusp = 0
         if element_order == 2 and (cusp_i or cusp_j):  # the half model's rule at a zero-angle cusp
             mesh, cusp = straighten_degenerate(mesh)

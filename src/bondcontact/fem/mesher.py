@@ -201,9 +201,10 @@ def check_jacobians(mesh, intorder: int, elements=None, label: str = "mesh") -> 
     return float(worst.min())
 
 
-def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
+def to_skfem(gmsh, groups, order, scale, quality: float | None = None, elements: dict | None = None):
     """``(mesh, quality)``: a scikit-fem mesh from gmsh's arrays, with vertices numbered first, and the least
-    scaled Jacobian of its triangles (gmsh's ``minSJ``; ``quality`` if it was measured already)."""
+    scaled Jacobian of its triangles (gmsh's ``minSJ``; ``quality`` if it was measured already).  ``elements``:
+    surface tag -> ``(tags, nodes)`` of its triangles where they were fetched already."""
     from skfem import MeshTri1, MeshTri2
 
     tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
@@ -220,7 +221,8 @@ def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
         if dim != 2:
             continue
         for tag in tags:
-            etags, enodes = gmsh.model.mesh.getElementsByType(tri_type, tag)
+            etags, enodes = (elements[tag] if elements and tag in elements
+                             else gmsh.model.mesh.getElementsByType(tri_type, tag))
             cells.append(enodes.reshape(-1, 3 * order).astype(np.int64))
             subdomain_of.append(np.full(len(etags), name, dtype=object))
             elem_tags.append(etags)
@@ -279,3 +281,4 @@ def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
     subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
     mesh = with_names(mesh, boundaries, subdomains)
     return mesh, quality
+

@@ -67,7 +67,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, intorder, min_jacobians, to_skfem
+from .mesher import MeshError, gmsh_session, intorder, min_jacobians, to_skfem, to_skfem_p2
 from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
@@ -350,12 +350,19 @@ def mesh_half_model(
                 groups[(1, "free")] = [free]
             split_at = {} if columns is None else {"layer_split": r1}  # only MeshSizes has a structured layer
             set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y", **split_at))
-            set_meshing_options(gmsh, element_order)
+            own_p2 = element_order == 2 and kernel == "geo"  # the mid-edge nodes placed here (to_skfem_p2)
+            set_meshing_options(gmsh, 1 if own_p2 else element_order)
             gmsh.model.mesh.generate(2)
-            fetched: dict = {}
-            straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner], elements=fetched)
-                                     if element_order == 2 else (0, None))
-            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality, fetched)
+            if own_p2:
+                arcs = {tag: (0.0, zc, 1.0) for tag in [*cols_int, interface] + ([free] if free else [])}
+                if fillet:
+                    arcs[bond_free[1]] = (*fillet[0], fillet_ratio)
+                mesh, quality, straightened = to_skfem_p2(gmsh, groups, arcs, case.particle_radius)
+            else:
+                fetched: dict = {}
+                straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner], elements=fetched)
+                                         if element_order == 2 else (0, None))
+                mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality, fetched)
         if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
             mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:

@@ -17,6 +17,7 @@ from contextlib import contextmanager
 import numpy as np
 
 __all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "triangle_facets", "to_skfem",
+           "to_skfem_p2",
            "intorder", "min_jacobians",
            "check_jacobians"]
 
@@ -282,3 +283,91 @@ def to_skfem(gmsh, groups, order, scale, quality: float | None = None, elements:
     mesh = with_names(mesh, boundaries, subdomains)
     return mesh, quality
 
+
+def to_skfem_p2(gmsh, groups, arcs: dict, scale: float, passes: int = 3):
+    """``(mesh, quality, straightened)``: the 6-node scikit-fem mesh of gmsh's first-order mesh, its mid-edge nodes
+    placed here as gmsh's ``setOrder(2)`` places them, the least scaled Jacobian (gmsh's ``minSJ``) of its
+    triangles, and how many triangles were made straight-sided (:func:`bondcontact.fem.mesh2d.straighten_inverted`'s
+    rule; ``quality`` None if ``passes`` did not make every one positive).
+
+    ``arcs``: curve tag -> ``(cx, cy, radius)`` of each circle arc of the geometry; every other curve and every
+    interior edge is straight.  A mid-edge node is the edge's midpoint, and on an arc the point of the arc
+    halfway in angle between the edge's ends (gmsh's parametric midpoint), to round-off what gmsh places: gmsh's
+    ``setOrder(2)`` was 3.9 of a 5.1k-dof level's 26 ms of meshing, and this is 0.5.  The qualities are gmsh's:
+    the 6-node triangles are given to gmsh (its nodes and elements, added beside the first-order ones) and
+    measured there, and a triangle with a non-positive one gets its mid-edge nodes on its chords' midpoints (and
+    so its neighbours on those edges), at most ``passes`` times, as before.
+    """
+    from skfem import MeshTri2
+
+    node_tags, coords, _ = gmsh.model.mesh.getNodes()
+    xy_of = np.zeros((int(node_tags.max()) + 1, 2))
+    xy_of[node_tags.astype(np.int64)] = coords.reshape(-1, 3)[:, :2]
+    surfaces, cells, subdomain_of, start = [], [], [], 0  # surfaces: (tag, its first triangle, its count)
+    for (dim, name), tags in groups.items():
+        if dim != 2:
+            continue
+        for tag in tags:
+            _, enodes = gmsh.model.mesh.getElementsByType(2, tag)
+            surfaces.append((tag, start, enodes.size // 3))
+            start += enodes.size // 3
+            cells.append(enodes.reshape(-1, 3).astype(np.int64))
+            subdomain_of.append(np.full(enodes.size // 3, name, dtype=object))
+    cells = np.vstack(cells)
+    names = np.concatenate(subdomain_of)
+    # the vertices by ascending tag (to_skfem's order), the mid-edge nodes after them, one per facet
+    is_vertex = np.zeros(len(xy_of), dtype=bool)
+    is_vertex[cells] = True
+    vertex_tags = np.flatnonzero(is_vertex)
+    index_of = np.zeros(len(xy_of), dtype=np.int64)
+    index_of[vertex_tags] = np.arange(vertex_tags.size)
+    p = xy_of[vertex_tags]
+    nv = vertex_tags.size
+    t3 = np.ascontiguousarray(index_of[cells].T, dtype=np.int32)
+    facets, t2f = triangle_facets(t3, nv)
+    mid = 0.5 * (p[facets[0]] + p[facets[1]])
+    lines = {tag: gmsh.model.mesh.getElementsByType(1, tag)[1] for (dim, _), tags in groups.items() if dim == 1
+             for tag in tags}
+    on_curve = dict(zip(lines, np.split(match_facets(facets, np.hstack(
+        [index_of[ln.reshape(-1, 2).astype(np.int64)].T for ln in lines.values()]), nv),
+        np.cumsum([ln.size // 2 for ln in lines.values()])[:-1])))
+    for tag, (cx, cy, radius) in arcs.items():
+        f = on_curve[tag]
+        d = (p[facets[0, f]] - (cx, cy)) + (p[facets[1, f]] - (cx, cy))
+        mid[f] = (cx, cy) + radius * d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    # gmsh measures the 6-node triangles: the mid-edge nodes and the triangles added to its model
+    mid_tags = int(node_tags.max()) + 1 + np.arange(facets.shape[1])
+    gmsh.model.mesh.addNodes(2, surfaces[0][0], mid_tags, np.column_stack([mid, np.zeros(len(mid))]).ravel())
+    first, elem_tags = gmsh.model.mesh.getMaxElementTag() + 1, []
+    for tag, start, count in surfaces:
+        etags = np.arange(first, first + count)
+        first += count
+        conn = np.column_stack([cells[start:start + count], mid_tags[t2f[:, start:start + count]].T])
+        gmsh.model.mesh.addElementsByType(tag, 9, etags, conn.ravel())
+        elem_tags.append(etags)
+    elem_tags = np.concatenate(elem_tags)
+    straightened, quality = 0, None
+    for _ in range(passes):
+        minsj = np.asarray(gmsh.model.mesh.getElementQualities(elem_tags, "minSJ"))
+        bad = np.flatnonzero(minsj <= 0.0)
+        if not bad.size:
+            quality = float(minsj.min())
+            break
+        edges = np.unique(t2f[:, bad])
+        mid[edges] = 0.5 * (p[facets[0, edges]] + p[facets[1, edges]])
+        for f in edges:
+            gmsh.model.mesh.setNode(int(mid_tags[f]), [float(mid[f, 0]), float(mid[f, 1]), 0.0], [])
+        straightened += bad.size
+    else:  # still some after the last pass: their least quality, which the mesher refuses
+        quality = float(np.min(gmsh.model.mesh.getElementQualities(elem_tags, "minSJ")))
+    doflocs = np.ascontiguousarray(np.vstack([p, mid]).T * scale)
+    mesh = MeshTri2(doflocs, t3, sort_t=False)
+    mesh._facets, mesh._t2f = facets, t2f
+    if not np.array_equal(mesh.dofs.element_dofs[3:], nv + t2f):
+        raise MeshError("scikit-fem numbers the P2 dofs otherwise than vertices, then one per facet")
+    boundaries = {}
+    for (dim, name), tags in groups.items():
+        if dim == 1:
+            boundaries[name] = np.sort(np.concatenate([on_curve[tag] for tag in tags])).astype(np.int32)
+    subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
+    return with_names(mesh, boundaries, subdomains), quality, straightened

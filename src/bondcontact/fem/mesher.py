@@ -294,9 +294,11 @@ def to_skfem_p2(gmsh, groups, arcs: dict, scale: float, passes: int = 3):
     interior edge is straight.  A mid-edge node is the edge's midpoint, and on an arc the point of the arc
     halfway in angle between the edge's ends (gmsh's parametric midpoint), to round-off what gmsh places: gmsh's
     ``setOrder(2)`` was 3.9 of a 5.1k-dof level's 26 ms of meshing, and this is 0.5.  The qualities are gmsh's:
-    the 6-node triangles are given to gmsh (its nodes and elements, added beside the first-order ones) and
-    measured there, and a triangle with a non-positive one gets its mid-edge nodes on its chords' midpoints (and
-    so its neighbours on those edges), at most ``passes`` times, as before.
+    the curved triangles (an edge on an arc) are given to gmsh (their nodes and 6-node elements, added beside the
+    first-order ones) and measured there, a straight-sided one's scaled Jacobian being 1 (gmsh's, of its
+    straight triangle's Jacobian, to round-off: 1 - 8.5e-14 at worst on 200 random triangles), and a triangle
+    with a non-positive one gets its mid-edge nodes on its chords' midpoints (and so its neighbours on those
+    edges), at most ``passes`` times, as before.
     """
     from skfem import MeshTri2
 
@@ -335,25 +337,29 @@ def to_skfem_p2(gmsh, groups, arcs: dict, scale: float, passes: int = 3):
         f = on_curve[tag]
         d = (p[facets[0, f]] - (cx, cy)) + (p[facets[1, f]] - (cx, cy))
         mid[f] = (cx, cy) + radius * d / np.hypot(d[:, 0], d[:, 1])[:, None]
-    # gmsh measures the 6-node triangles: the mid-edge nodes and the triangles added to its model
-    mid_tags = int(node_tags.max()) + 1 + np.arange(facets.shape[1])
-    gmsh.model.mesh.addNodes(2, surfaces[0][0], mid_tags, np.column_stack([mid, np.zeros(len(mid))]).ravel())
-    first, elem_tags = gmsh.model.mesh.getMaxElementTag() + 1, []
-    for tag, start, count in surfaces:
-        etags = np.arange(first, first + count)
-        first += count
-        conn = np.column_stack([cells[start:start + count], mid_tags[t2f[:, start:start + count]].T])
-        gmsh.model.mesh.addElementsByType(tag, 9, etags, conn.ravel())
-        elem_tags.append(etags)
-    elem_tags = np.concatenate(elem_tags)
+    # gmsh measures the curved 6-node triangles (an edge on an arc), added to its model with their mid-edge
+    # nodes; a straight-sided one has gmsh's scaled Jacobian 1 (its Jacobian is its straight triangle's)
+    on_arc = np.zeros(facets.shape[1], dtype=bool)
+    for tag in arcs:
+        on_arc[on_curve[tag]] = True
+    curved = np.flatnonzero(on_arc[t2f].any(axis=0))
+    edges_of = t2f[:, curved]
+    used = np.unique(edges_of)
+    mid_tags = np.zeros(facets.shape[1], dtype=np.int64)
+    mid_tags[used] = int(node_tags.max()) + 1 + np.arange(used.size)
+    gmsh.model.mesh.addNodes(2, surfaces[0][0], mid_tags[used],
+                             np.column_stack([mid[used], np.zeros(used.size)]).ravel())
+    elem_tags = gmsh.model.mesh.getMaxElementTag() + 1 + np.arange(curved.size)
+    gmsh.model.mesh.addElementsByType(surfaces[0][0], 9, elem_tags,
+                                      np.column_stack([cells[curved], mid_tags[edges_of].T]).ravel())
     straightened, quality = 0, None
     for _ in range(passes):
         minsj = np.asarray(gmsh.model.mesh.getElementQualities(elem_tags, "minSJ"))
         bad = np.flatnonzero(minsj <= 0.0)
         if not bad.size:
-            quality = float(minsj.min())
+            quality = float(minsj.min(initial=1.0))
             break
-        edges = np.unique(t2f[:, bad])
+        edges = np.unique(edges_of[:, bad])
         mid[edges] = 0.5 * (p[facets[0, edges]] + p[facets[1, edges]])
         for f in edges:
             gmsh.model.mesh.setNode(int(mid_tags[f]), [float(mid[f, 0]), float(mid[f, 1]), 0.0], [])

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mesher import intorder
+from .mesher import intorder, reference_rule
 
 __all__ = ["element", "LazyBasis", "full_basis", "scalar_operators", "lame_element_parts"]
 
@@ -87,22 +87,15 @@ def scalar_operators(mesh, element_order: int, q: int) -> tuple[np.ndarray, np.n
     and inverse as scikit-fem forms them (``MappingIsoparametric``, ``ElementH1.gbasis``), evaluated once for
     the scalar element instead of once per component and basis function.
     """
-    from skfem.quadrature import get_quadrature
-
-    X, w = get_quadrature(mesh.elem.refdom, q)
-    gelem = mesh.elem()
+    _, w, phi, dphi = reference_rule(mesh.elem, q)  # (ng, nqp), (ng, 2, nqp): the geometry's basis
     gdofs = mesh.dofs.element_dofs  # (ng, nel): the geometry's nodes of each element
-    ref = [gelem.lbasis(X, i) for i in range(gdofs.shape[0])]
-    phi = np.array([b[0] for b in ref])  # (ng, nqp)
-    dphi = np.array([b[1] for b in ref])  # (ng, 2, nqp)
     xr, xz = mesh.doflocs[0][gdofs].T, mesh.doflocs[1][gdofs].T  # (nel, ng)
     J00, J01, J10, J11 = xr @ dphi[:, 0], xr @ dphi[:, 1], xz @ dphi[:, 0], xz @ dphi[:, 1]
     det = J00 * J11 - J01 * J10
     r = xr @ phi
     selem = element(element_order).elem
-    if type(selem) is not type(gelem):  # a solution element other than the geometry's
-        sref = [selem.lbasis(X, i) for i in range(selem.doflocs.shape[0])]
-        phi, dphi = np.array([b[0] for b in sref]), np.array([b[1] for b in sref])
+    if type(selem) is not mesh.elem:  # a solution element other than the geometry's
+        _, _, phi, dphi = reference_rule(type(selem), q)
     d0, d1 = dphi[:, 0].T, dphi[:, 1].T  # (nqp, nb)
     gr = (J11[:, :, None] * d0 - J10[:, :, None] * d1) / det[:, :, None]
     gz = (J00[:, :, None] * d1 - J01[:, :, None] * d0) / det[:, :, None]

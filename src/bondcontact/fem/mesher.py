@@ -13,12 +13,13 @@ meshing is a :class:`MeshError`.
 from __future__ import annotations
 
 from contextlib import contextmanager
+from functools import lru_cache
 
 import numpy as np
 
 __all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "triangle_facets", "to_skfem",
            "to_skfem_p2",
-           "intorder", "min_jacobians",
+           "intorder", "reference_rule", "min_jacobians",
            "check_jacobians"]
 
 
@@ -136,15 +137,33 @@ def intorder(element_order: int) -> int:
     return 2 * element_order + 1
 
 
+@lru_cache(maxsize=64)
+def reference_rule(element_type: type, intorder: int, at_nodes: bool = False) -> tuple:
+    """``(X, w, phi, dphi)`` of ``element_type``'s reference element: scikit-fem's quadrature points and weights
+    of degree ``intorder`` (with the element's nodes before them if ``at_nodes``), and each basis function's
+    value and gradient there, (nb, n) and (nb, 2, n).  Kept per element type and degree (read-only): scikit-fem
+    builds a rule from its tables at every call, 0.2 ms of a 2D level's assembly each time (and its basis
+    functions 12 calls more); the same arrays."""
+    from skfem.quadrature import get_quadrature
+
+    element = element_type()
+    X, w = get_quadrature(element.refdom, intorder)
+    if at_nodes:
+        X = np.hstack([element.doflocs.T, X])
+    ref = [element.lbasis(X, i) for i in range(element.doflocs.shape[0])]
+    out = (X, w, np.array([b[0] for b in ref]), np.array([b[1] for b in ref]))
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
 def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     """Least Jacobian determinant of each element (of ``elements``, default all) over its nodes and quadrature points."""
     from skfem.mapping import MappingAffine, MappingIsoparametric
-    from skfem.quadrature import get_quadrature
 
-    X, _ = get_quadrature(mesh.elem.refdom, intorder)
-    pts = np.hstack([mesh.elem.doflocs.T, X])
+    pts, _, _, dphi = reference_rule(mesh.elem, intorder, True)
     if not mesh.affine and mesh.dim() == 2:
-        return _min_jacobians_isoparametric(mesh, pts, elements)
+        return _min_jacobians_isoparametric(mesh, dphi, elements)
     # a fresh mapping, built as Mesh.mapping() builds it (that one is cached on the mesh, and moved nodes would
     # be checked with their old Jacobians)
     mapping = MappingAffine(mesh) if mesh.affine else MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
@@ -164,17 +183,15 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     return det.min(axis=1)
 
 
-def _min_jacobians_isoparametric(mesh, pts: np.ndarray, elements=None) -> np.ndarray:
+def _min_jacobians_isoparametric(mesh, dphi: np.ndarray, elements=None) -> np.ndarray:
     """:func:`min_jacobians` of a curved 2D mesh, bit for bit: the Jacobian summed node by node as scikit-fem's
     ``MappingIsoparametric._J`` sums it (the same products added in the same order), with the reference
-    gradients evaluated once instead of once per component and call (scikit-fem's check was 4-5 ms of a
-    case's 0.12 s, most of it re-evaluating them)."""
+    gradients ``dphi`` (nb, 2, points: :func:`reference_rule`'s) evaluated once instead of once per component and
+    call (scikit-fem's check was 4-5 ms of a case's 0.12 s, most of it re-evaluating them)."""
     t = mesh.dofs.element_dofs
     if elements is not None:
         t = t[:, elements]
-    gelem = mesh.elem()
-    dphi = [gelem.lbasis(pts, itr)[1] for itr in range(t.shape[0])]
-    J = [[np.zeros((t.shape[1], pts.shape[1])) for _ in range(2)] for _ in range(2)]
+    J = [[np.zeros((t.shape[1], dphi.shape[2])) for _ in range(2)] for _ in range(2)]
     for i in range(2):
         p = mesh.doflocs[i]
         for itr in range(t.shape[0]):

@@ -182,6 +182,11 @@ def _vector_pattern(edofs: np.ndarray, n: int, k: int) -> tuple[np.ndarray, np.n
     indices = block[np.arange(nnz, dtype=it) + shift]
     rel = pos_s.reshape(nel, m, m) - iptr_s[s_of][:, :, None]  # rank of t in row s
     base = (k * k * iptr_s[s_of])[:, :, None] + a[None, None, :] * (k * length[s_of])[:, :, None]  # (nel, m, k)
-    positions = base[:, :, :, None, None] + k * rel[:, :, None, :, None] + a[None, None, None, None, :]
+    # (nel, m, k, m) broadcast once, then each of the k columns of a node written into it: a broadcast over all five
+    # axes, two of them of length k, was three times slower (1.02 against 0.33 ms at 5k unknowns; the same array)
+    node_positions = base[:, :, :, None] + k * rel[:, :, None, :]
+    positions = np.empty((*node_positions.shape, k), dtype=node_positions.dtype)
+    for b in range(k):
+        positions[..., b] = node_positions + b
     return (indptr.astype(np.int32), indices.astype(np.int32),
             positions.reshape(nel, nloc * nloc).astype(np.int32, copy=False))

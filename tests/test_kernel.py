@@ -118,10 +118,15 @@ def test_an_element_whose_jacobian_vanishes_at_a_vertex_is_made_straight():
 def test_the_cusp_mesh_that_had_a_zero_jacobian_is_accepted():
     # Rb/Rp = 1, Lc/Rp = 0.5 at mesh scale 0.03125 (the extremes panel's "Rb/Rp=1 Lc/Rp=0.5 Ep/Eb=1e-3" reaches
     # it): the built-in kernel's mesh had an element with a Jacobian of exactly 0 at the cusp vertex, which
-    # gmsh's quality (min scaled Jacobian 9e-9) did not flag and the solver's check refused.
+    # gmsh's quality (min scaled Jacobian 9e-9) did not flag and the solver's check refused.  Since the mid-edge
+    # nodes are placed by mesher.to_skfem_p2 (on the arcs exactly, where gmsh's setOrder(2) stopped its Newton
+    # iteration ~1e-10 short) that element's Jacobian is positive there; the cusp's fix is needed at Lc/Rp = 0.001
+    # with the loaded section's grading at mesh scale 0.125, and both meshes are accepted.
     from bondcontact.fem import axisymmetric as ax
 
     am = mesh2d.mesh_half_model(BondedPair(1.0, 1e-3, gap_ratio=0.5), 0.03125, kernel="geo")
+    assert ax.assemble(am.mesh, {"sphere": 0.25, "bond": 0.25}).min_jacobian > 0
+    am = mesh2d.mesh_half_model(BondedPair(1.0, 1e-3, gap_ratio=0.001), 0.125, kernel="geo", grade_loaded_edge=True)
     assert am.counts["cusp_straightened"] >= 1
     assert ax.assemble(am.mesh, {"sphere": 0.25, "bond": 0.25}).min_jacobian > 0
 

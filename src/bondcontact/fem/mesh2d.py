@@ -437,8 +437,10 @@ def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
     E of about :math:`\theta^3/32` (:math:`\theta` the arc that edge spans):
     on fine levels its Jacobian at E is at round-off and can come out zero or
     negative, which gmsh's sampled quality does not see (Rb/Rp = 1,
-    Lc/Rp = 0.5 at mesh scale 0.03125 with the built-in kernel, at 0.015625
-    with OpenCASCADE).  The Jacobian is evaluated as the solver checks it
+    Lc/Rp = 0.001 at mesh scale 0.125 with the loaded section's grading,
+    the built-in kernel's mid-edge nodes placed by
+    :func:`~bondcontact.fem.mesher.to_skfem_p2`; Lc/Rp = 0.5 at 0.03125 when
+    gmsh placed them, at 0.015625 with OpenCASCADE).  The Jacobian is evaluated as the solver checks it
     (:func:`~bondcontact.fem.mesher.min_jacobians` at the nodes and the
     quadrature points); such a triangle's mid-edge nodes (and so its
     neighbours' on those edges) are moved to the chords' midpoints, as

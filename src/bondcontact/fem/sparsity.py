@@ -140,7 +140,7 @@ def _scalar_pattern(edofs: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, 
     cols = np.broadcast_to(edofs.T[:, None, :], (nel, nloc, nloc)).ravel()
     keys = rows * np.int64(n) + cols
     bits = max(1, int(keys.size - 1).bit_length())
-    if n * n < 2 ** (63 - bits):  # each key with its index in the low bits: a sort of values, not an argsort
+    if int(n) ** 2 < 2 ** (63 - bits):  # each key with its index in the low bits: a sort of values, not an argsort
         packed = np.sort((keys << bits) | np.arange(keys.size, dtype=np.int64))
         order, ordered = packed & ((1 << bits) - 1), packed >> bits
     else:

@@ -112,6 +112,7 @@ class Condensed:
             self.inner.append(offset + np.flatnonzero(~on))
             offset += keep.size
         self.n, self.n_shared = offset, int(interface.sum())
+        self.starts = np.cumsum([0] + [keep.size for keep in self.keep])[:-1]  # each block's first stacked dof
         # the pattern's rows in order, each row's columns sorted, the blocks one after the other: the triplets
         # come column by column, as cvxopt stores them (checked), so the factor's numbers are the data there
         count = sum(r.size for r in rows)
@@ -167,7 +168,7 @@ class Condensed:
             raise SolverError(f"condensation: a material's matrix is not positive definite ({exc})") from exc
         # interior solves of the functionals' columns: L z = P c, the interfaces' part of z dropped, L^T w = z
         stacked = np.zeros((self.n, nq))
-        for keep, inner, C, start in zip(self.keep, self.inner, Cs, np.cumsum([0] + [k.size for k in self.keep])):
+        for keep, inner, C, start in zip(self.keep, self.inner, Cs, self.starts):
             stacked[inner] = C[keep[inner - start]]
         B = matrix(np.asfortranarray(stacked[p]))
         cholmod.solve(F, B, sys=4)
@@ -190,14 +191,14 @@ class Condensed:
         L22 = np.zeros((self.n - n_int, self.n - n_int))
         L22[rows[start:stop] - n_int, cols] = values[start:stop]
         out, k = [], 0
-        for keep, shared, inner, C, start in zip(self.keep, self.shared, self.inner, Cs,
-                                                 np.cumsum([0] + [k.size for k in self.keep])):
+        for keep, shared, inner, C, start in zip(self.keep, self.shared, self.inner, Cs, self.starts):
             G = C[keep[shared - start]] - AY[shared]
             H = np.array([C[dofs].sum(axis=0) for dofs in self.q_dofs]) - stacked[inner].T @ Y[inner]
             block = L22[k:k + shared.size, k:k + shared.size]
             out.append((numpy_one_thread(lambda b=block: b @ b.T), G, 0.5 * (H + H.T)))
             k += shared.size
         return out
+
     def reactions(self, moduli: dict, poissons: dict, lift: dict) -> dict:
         """``name -> the summed reaction of that functional`` for materials of ``moduli`` and ``poissons``
         (material -> E, nu) and the prescribed motion ``lift`` (functional name -> its displacement; the other

@@ -50,9 +50,10 @@ def test_the_lame_element_parts_are_the_strain_operators_quadrature(lam):
     basis = Basis(mesh, ax.element(2), intorder=ax.intorder(2))
     np.testing.assert_array_equal(stiffness.basis.element_dofs, basis.element_dofs)
     for name in ("loaded", "midplane", "axis"):
-        for component in ("u^1", "u^2"):
+        for c, component in enumerate(("u^1", "u^2")):
             np.testing.assert_array_equal(stiffness.basis.get_dofs(name).all(component),
                                           basis.get_dofs(name).all(component))
+            np.testing.assert_array_equal(stiffness.basis.component_dofs(name, c), basis.get_dofs(name).all(component))
     B, W = ax.strain_operators(basis)
     subdomains = {name: mesh.subdomains[name] for name in ("sphere", "bond")}
     reference = ax.lame_parts(stiffness.pattern, B, W, subdomains, ax.LAME_MATRICES)
@@ -281,9 +282,11 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
     # fe_stiffness_cases): one mesh, pattern and strain operators per level, the element matrices assembled
     # at each Poisson ratio. Each case must get what it gets alone, bit for bit: the same levels, the same
     # arrays, the same operations (the parts at a Poisson ratio are those a mesh of that ratio alone gets) --
-    # for the normal load; a Fourier load's single solve scales the element matrices by the moduli and its sweep
-    # the assembled ones (the full pair's also condenses where the sweep factorises), so there the two agree to
-    # round-off (1e-9, as for its sweep over moduli above). The coupling has no estimate (NaN).
+    # for the full pair's normal load; a Fourier load's single solve scales the element matrices by the moduli
+    # and its sweep the assembled ones (the full pair's also condenses where the sweep factorises), and the half
+    # model's normal sweep of four cases condenses its levels onto the interface (fem.condensed, from MIN_CASES
+    # cases), so there the two agree to round-off (1e-9, as for the sweeps over moduli above). The coupling has
+    # no estimate (NaN).
     from dataclasses import replace
 
     from bondcontact.fem import loads
@@ -295,7 +298,7 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
              for p, b in pairs for m in ratios]
     swept = loads.fe_stiffness_cases(cases, load, 1e-2)
     alone = [loads.fe_stiffness(c, load, 1e-2) for c in cases]
-    if load == "normal":
+    if load == "normal" and model == "pair":
         assert swept == alone
     else:  # the full pair's Fourier sweep: Cholesky on assembled parts against condensation (measured <= 7e-12)
         assert [v for v, _ in swept] == pytest.approx([v for v, _ in alone], rel=1e-9)

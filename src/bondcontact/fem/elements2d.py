@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mesher import intorder
+from .mesher import intorder, reference_rule
 
 __all__ = ["element", "LazyBasis", "full_basis", "scalar_operators", "lame_element_parts"]
 
@@ -47,6 +47,18 @@ class LazyBasis:
         """The dofs on ``facets`` (a boundary's name or facet indices), as :meth:`skfem.CellBasis.get_dofs`."""
         return self.dofs.get_facet_dofs(self.mesh.normalize_facets(facets))
 
+    def component_dofs(self, boundary: str, component: int) -> np.ndarray:
+        """``get_dofs(boundary).all(f"u^{component + 1}")``, sorted, read off the numbering instead: component c
+        of vertex v is dof ``k v + c`` and of facet f ``k (nv + f) + c`` (k components; tests/test_speed.py
+        checks the two agree).  scikit-fem's views, three boundaries of a level, were 0.3 ms of it."""
+        nodal, facet = self.dofs.nodal_dofs, self.dofs.facet_dofs
+        facets = np.asarray(self.mesh.boundaries[boundary])
+        vertices = np.unique(self.mesh.facets[:, facets])
+        parts = [nodal[component][vertices]]
+        if facet.size:
+            parts.append(facet[component][facets])
+        return np.concatenate(parts)
+
     def full(self):
         """scikit-fem's basis of the mesh (built at the first call), on the same :class:`Dofs`."""
         if self._full is None:
@@ -75,22 +87,15 @@ def scalar_operators(mesh, element_order: int, q: int) -> tuple[np.ndarray, np.n
     and inverse as scikit-fem forms them (``MappingIsoparametric``, ``ElementH1.gbasis``), evaluated once for
     the scalar element instead of once per component and basis function.
     """
-    from skfem.quadrature import get_quadrature
-
-    X, w = get_quadrature(mesh.elem.refdom, q)
-    gelem = mesh.elem()
+    _, w, phi, dphi = reference_rule(mesh.elem, q)  # (ng, nqp), (ng, 2, nqp): the geometry's basis
     gdofs = mesh.dofs.element_dofs  # (ng, nel): the geometry's nodes of each element
-    ref = [gelem.lbasis(X, i) for i in range(gdofs.shape[0])]
-    phi = np.array([b[0] for b in ref])  # (ng, nqp)
-    dphi = np.array([b[1] for b in ref])  # (ng, 2, nqp)
     xr, xz = mesh.doflocs[0][gdofs].T, mesh.doflocs[1][gdofs].T  # (nel, ng)
     J00, J01, J10, J11 = xr @ dphi[:, 0], xr @ dphi[:, 1], xz @ dphi[:, 0], xz @ dphi[:, 1]
     det = J00 * J11 - J01 * J10
     r = xr @ phi
     selem = element(element_order).elem
-    if type(selem) is not type(gelem):  # a solution element other than the geometry's
-        sref = [selem.lbasis(X, i) for i in range(selem.doflocs.shape[0])]
-        phi, dphi = np.array([b[0] for b in sref]), np.array([b[1] for b in sref])
+    if type(selem) is not mesh.elem:  # a solution element other than the geometry's
+        _, _, phi, dphi = reference_rule(type(selem), q)
     d0, d1 = dphi[:, 0].T, dphi[:, 1].T  # (nqp, nb)
     gr = (J11[:, :, None] * d0 - J10[:, :, None] * d1) / det[:, :, None]
     gz = (J00[:, :, None] * d1 - J01[:, :, None] * d0) / det[:, :, None]
@@ -102,28 +107,27 @@ def lame_element_parts(gr: np.ndarray, gz: np.ndarray, h: np.ndarray, W: np.ndar
     r"""``(K_lambda, K_mu)``: the element matrices (nel, 2 nb, 2 nb) of :data:`LAME_MATRICES`, local dof
     ``2 a + c`` (scikit-fem's ``ElementVector`` order), from the scalar operators of :func:`scalar_operators`.
 
-    The strain of ``u_r`` at node a is ``(gr_a, 0, h_a, gz_a)``, of ``u_z`` ``(0, gz_a, 0, gr_a)``, so every
-    entry of ``W B^T D B`` is a sum of the nine scalar products :math:`G_{XY} = \sum_q W X_a Y_b`
-    (X, Y in gr, gz, h), all formed by one product per element: ``D_mu = diag(2, 2, 2, 1)`` gives
-    ``2 G_rr + 2 G_hh + G_zz`` (r r), ``G_zr`` (r z), ``G_rz`` (z r), ``2 G_zz + G_rr`` (z z), and
-    ``D_lambda`` (ones on the normal strains) the products of the divergences ``gr + h`` and ``gz``.
-    The same integrals as :func:`element_stiffness` of :func:`strain_operators`, to round-off
-    (tests/test_speed.py), at a tenth of its arithmetic.
+    The strain of ``u_r`` at node a is ``(gr_a, 0, h_a, gz_a)``, of ``u_z`` ``(0, gz_a, 0, gr_a)``: stacked over
+    the four components and the quadrature points, ``K_mu`` is one product per element, ``B^T (W D_mu) B`` with
+    ``D_mu = diag(2, 2, 2, 1)``, and ``K_lambda`` that of the divergences (``gr + h`` of ``u_r``, ``gz`` of
+    ``u_z``).  The same integrals as :func:`element_stiffness` of :func:`strain_operators`, to round-off
+    (tests/test_speed.py), at a tenth of its arithmetic; built directly in the local order, they cost half of
+    the nine scalar products ``sum_q W X_a Y_b`` summed into blocks that they replace (3.9 against 8.2 ms at
+    1.2k elements, a loaded machine; the parts within 4.6e-16 of their largest entry).
     """
-    nel, _, nb = gr.shape
-    S = np.concatenate([gr, gz, h], axis=2)  # (nel, nqp, 3 nb)
-    G = np.matmul((S * W[:, :, None]).transpose(0, 2, 1), S)
-    r_, z_, h_ = slice(0, nb), slice(nb, 2 * nb), slice(2 * nb, 3 * nb)
-    Grr, Gzz, Ghh = G[:, r_, r_], G[:, z_, z_], G[:, h_, h_]
-    Grz, Gzr, Grh, Ghr, Gzh, Ghz = G[:, r_, z_], G[:, z_, r_], G[:, r_, h_], G[:, h_, r_], G[:, z_, h_], G[:, h_, z_]
-    K_lam = np.empty((nel, nb, 2, nb, 2))
-    K_lam[:, :, 0, :, 0] = Grr + Grh + Ghr + Ghh
-    K_lam[:, :, 0, :, 1] = Grz + Ghz
-    K_lam[:, :, 1, :, 0] = Gzr + Gzh
-    K_lam[:, :, 1, :, 1] = Gzz
-    K_mu = np.empty((nel, nb, 2, nb, 2))
-    K_mu[:, :, 0, :, 0] = 2.0 * (Grr + Ghh) + Gzz
-    K_mu[:, :, 0, :, 1] = Gzr
-    K_mu[:, :, 1, :, 0] = Grz
-    K_mu[:, :, 1, :, 1] = 2.0 * Gzz + Grr
-    return K_lam.reshape(nel, 2 * nb, 2 * nb), K_mu.reshape(nel, 2 * nb, 2 * nb)
+    nel, nq, nb = gr.shape
+    B = np.zeros((nel, 4, nq, nb, 2))  # (component e_rr, e_zz, e_tt, g_rz; point; node a; u_r or u_z)
+    B[:, 0, :, :, 0] = gr
+    B[:, 1, :, :, 1] = gz
+    B[:, 2, :, :, 0] = h
+    B[:, 3, :, :, 0] = gz
+    B[:, 3, :, :, 1] = gr
+    B = B.reshape(nel, 4 * nq, 2 * nb)
+    w_mu = (np.array([2.0, 2.0, 2.0, 1.0])[None, :, None] * W[:, None, :]).reshape(nel, 4 * nq)
+    K_mu = np.matmul((B * w_mu[:, :, None]).transpose(0, 2, 1), B)
+    div = np.empty((nel, nq, nb, 2))
+    div[..., 0] = gr + h
+    div[..., 1] = gz
+    div = div.reshape(nel, nq, 2 * nb)
+    K_lam = np.matmul((div * W[:, :, None]).transpose(0, 2, 1), div)
+    return K_lam, K_mu

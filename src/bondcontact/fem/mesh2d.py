@@ -45,7 +45,8 @@ beyond ``r1`` (toward the corner) is meshed as before.  The forces agree
 with the isotropic layer's within their estimates (tests/test_layer_mesh.py);
 ``MeshSizes(layer_columns=False)`` is that layer.
 
-Physical groups: surfaces ``sphere`` and ``bond``; curves ``loaded``,
+Named groups (scikit-fem's subdomains and boundaries, from the gmsh entities by tag; no gmsh physical groups,
+which meshing does not read): surfaces ``sphere`` and ``bond``; curves ``loaded``,
 ``midplane``, ``axis``, ``free`` (sphere surface outside the bond),
 ``bond_free`` (the bond's lateral surface) and ``interface``.  The solver finds
 every boundary by these names and never tests coordinates.
@@ -66,7 +67,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import PARAMETERS, BondedPair, ParameterError, check
-from .mesher import MeshError, gmsh_session, intorder, min_jacobians, to_skfem
+from .mesher import MeshError, gmsh_session, intorder, min_jacobians, to_skfem, to_skfem_p2
 from .sizing import PAPER_SIZES, MeshSizes, evaluate, set_background
 from .sizing import Geometry as _Geometry
 
@@ -347,16 +348,21 @@ def mesh_half_model(
             }
             if free:
                 groups[(1, "free")] = [free]
-            for (dim, name), tags in groups.items():
-                gmsh.model.addPhysicalGroup(dim, tags, name=name)
-
             split_at = {} if columns is None else {"layer_split": r1}  # only MeshSizes has a structured layer
             set_background(gmsh, sizes.expression(geo, mesh_scale, r="x", z="y", **split_at))
-            set_meshing_options(gmsh, element_order)
+            own_p2 = element_order == 2 and kernel == "geo"  # the mid-edge nodes placed here (to_skfem_p2)
+            set_meshing_options(gmsh, 1 if own_p2 else element_order)
             gmsh.model.mesh.generate(2)
-            straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner]) if element_order == 2
-                                     else (0, None))
-            mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality)
+            if own_p2:
+                arcs = {tag: (0.0, zc, 1.0) for tag in [*cols_int, interface] + ([free] if free else [])}
+                if fillet:
+                    arcs[bond_free[1]] = (*fillet[0], fillet_ratio)
+                mesh, quality, straightened = to_skfem_p2(gmsh, groups, arcs, case.particle_radius)
+            else:
+                fetched: dict = {}
+                straightened, quality = (straighten_and_measure(gmsh, [sphere, bond, *inner], elements=fetched)
+                                         if element_order == 2 else (0, None))
+                mesh, quality = to_skfem(gmsh, groups, element_order, case.particle_radius, quality, fetched)
         if element_order == 2 and full:  # only the zero-angle cusp makes a Jacobian vanish at a vertex
             mesh, cusp = straighten_degenerate(mesh)
     except ParameterError:
@@ -398,18 +404,23 @@ def straighten_inverted(gmsh, surfaces, passes: int = 3) -> int:
     return straighten_and_measure(gmsh, surfaces, passes)[0]
 
 
-def straighten_and_measure(gmsh, surfaces, passes: int = 3) -> tuple[int, float | None]:
+def straighten_and_measure(gmsh, surfaces, passes: int = 3, elements: dict | None = None) -> tuple[int, float | None]:
     """``(count, quality)``: :func:`straighten_inverted`, and the least scaled Jacobian of the surfaces' 6-node
     triangles after it (None if its last pass still straightened some), which it has measured: what
-    :func:`to_skfem` would measure again."""
+    :func:`to_skfem` would measure again.  ``elements``, if given, receives each surface's ``(tags, nodes)`` of
+    its 6-node triangles, which :func:`to_skfem` then need not ask gmsh for again (straightening moves nodes,
+    not elements).  The qualities of all the surfaces are asked for at once (one call of gmsh's API, each
+    ~40 us beside the Python around it)."""
     count = 0
+    fetched = {tag: gmsh.model.mesh.getElementsByType(9, tag) for tag in surfaces}
+    if elements is not None:
+        elements.update(fetched)
     for _ in range(passes):
-        bad, least = [], math.inf
-        for tag in surfaces:
-            etags, enodes = gmsh.model.mesh.getElementsByType(9, tag)
-            quality = np.asarray(gmsh.model.mesh.getElementQualities(etags, "minSJ"))
-            bad += [enodes.reshape(-1, 6)[i] for i in np.flatnonzero(quality <= 0.0)]
-            least = min(least, float(np.min(quality))) if quality.size else least
+        quality = np.asarray(gmsh.model.mesh.getElementQualities(
+            np.concatenate([etags for etags, _ in fetched.values()]), "minSJ"))
+        nodes = np.concatenate([enodes.reshape(-1, 6) for _, enodes in fetched.values()])
+        bad = list(nodes[np.flatnonzero(quality <= 0.0)])
+        least = float(np.min(quality)) if quality.size else math.inf
         if not bad:
             return count, least
         count += make_affine(gmsh, bad)
@@ -426,8 +437,10 @@ def straighten_degenerate(mesh, passes: int = 3) -> tuple[object, int]:
     E of about :math:`\theta^3/32` (:math:`\theta` the arc that edge spans):
     on fine levels its Jacobian at E is at round-off and can come out zero or
     negative, which gmsh's sampled quality does not see (Rb/Rp = 1,
-    Lc/Rp = 0.5 at mesh scale 0.03125 with the built-in kernel, at 0.015625
-    with OpenCASCADE).  The Jacobian is evaluated as the solver checks it
+    Lc/Rp = 0.001 at mesh scale 0.125 with the loaded section's grading,
+    the built-in kernel's mid-edge nodes placed by
+    :func:`~bondcontact.fem.mesher.to_skfem_p2`; Lc/Rp = 0.5 at 0.03125 when
+    gmsh placed them, at 0.015625 with OpenCASCADE).  The Jacobian is evaluated as the solver checks it
     (:func:`~bondcontact.fem.mesher.min_jacobians` at the nodes and the
     quadrature points); such a triangle's mid-edge nodes (and so its
     neighbours' on those edges) are moved to the chords' midpoints, as

@@ -13,11 +13,13 @@ meshing is a :class:`MeshError`.
 from __future__ import annotations
 
 from contextlib import contextmanager
+from functools import lru_cache
 
 import numpy as np
 
 __all__ = ["MeshError", "GMSH_OPTIONS", "gmsh_session", "match_facets", "with_names", "triangle_facets", "to_skfem",
-           "intorder", "min_jacobians",
+           "to_skfem_p2",
+           "intorder", "reference_rule", "min_jacobians",
            "check_jacobians"]
 
 
@@ -135,15 +137,33 @@ def intorder(element_order: int) -> int:
     return 2 * element_order + 1
 
 
+@lru_cache(maxsize=64)
+def reference_rule(element_type: type, intorder: int, at_nodes: bool = False) -> tuple:
+    """``(X, w, phi, dphi)`` of ``element_type``'s reference element: scikit-fem's quadrature points and weights
+    of degree ``intorder`` (with the element's nodes before them if ``at_nodes``), and each basis function's
+    value and gradient there, (nb, n) and (nb, 2, n).  Kept per element type and degree (read-only): scikit-fem
+    builds a rule from its tables at every call, 0.2 ms of a 2D level's assembly each time (and its basis
+    functions 12 calls more); the same arrays."""
+    from skfem.quadrature import get_quadrature
+
+    element = element_type()
+    X, w = get_quadrature(element.refdom, intorder)
+    if at_nodes:
+        X = np.hstack([element.doflocs.T, X])
+    ref = [element.lbasis(X, i) for i in range(element.doflocs.shape[0])]
+    out = (X, w, np.array([b[0] for b in ref]), np.array([b[1] for b in ref]))
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
 def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     """Least Jacobian determinant of each element (of ``elements``, default all) over its nodes and quadrature points."""
     from skfem.mapping import MappingAffine, MappingIsoparametric
-    from skfem.quadrature import get_quadrature
 
-    X, _ = get_quadrature(mesh.elem.refdom, intorder)
-    pts = np.hstack([mesh.elem.doflocs.T, X])
+    pts, _, _, dphi = reference_rule(mesh.elem, intorder, True)
     if not mesh.affine and mesh.dim() == 2:
-        return _min_jacobians_isoparametric(mesh, pts, elements)
+        return _min_jacobians_isoparametric(mesh, dphi, elements)
     # a fresh mapping, built as Mesh.mapping() builds it (that one is cached on the mesh, and moved nodes would
     # be checked with their old Jacobians)
     mapping = MappingAffine(mesh) if mesh.affine else MappingIsoparametric(mesh, mesh.elem(), mesh.bndelem)
@@ -163,17 +183,15 @@ def min_jacobians(mesh, intorder: int, elements=None) -> np.ndarray:
     return det.min(axis=1)
 
 
-def _min_jacobians_isoparametric(mesh, pts: np.ndarray, elements=None) -> np.ndarray:
+def _min_jacobians_isoparametric(mesh, dphi: np.ndarray, elements=None) -> np.ndarray:
     """:func:`min_jacobians` of a curved 2D mesh, bit for bit: the Jacobian summed node by node as scikit-fem's
     ``MappingIsoparametric._J`` sums it (the same products added in the same order), with the reference
-    gradients evaluated once instead of once per component and call (scikit-fem's check was 4-5 ms of a
-    case's 0.12 s, most of it re-evaluating them)."""
+    gradients ``dphi`` (nb, 2, points: :func:`reference_rule`'s) evaluated once instead of once per component and
+    call (scikit-fem's check was 4-5 ms of a case's 0.12 s, most of it re-evaluating them)."""
     t = mesh.dofs.element_dofs
     if elements is not None:
         t = t[:, elements]
-    gelem = mesh.elem()
-    dphi = [gelem.lbasis(pts, itr)[1] for itr in range(t.shape[0])]
-    J = [[np.zeros((t.shape[1], pts.shape[1])) for _ in range(2)] for _ in range(2)]
+    J = [[np.zeros((t.shape[1], dphi.shape[2])) for _ in range(2)] for _ in range(2)]
     for i in range(2):
         p = mesh.doflocs[i]
         for itr in range(t.shape[0]):
@@ -201,9 +219,10 @@ def check_jacobians(mesh, intorder: int, elements=None, label: str = "mesh") -> 
     return float(worst.min())
 
 
-def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
+def to_skfem(gmsh, groups, order, scale, quality: float | None = None, elements: dict | None = None):
     """``(mesh, quality)``: a scikit-fem mesh from gmsh's arrays, with vertices numbered first, and the least
-    scaled Jacobian of its triangles (gmsh's ``minSJ``; ``quality`` if it was measured already)."""
+    scaled Jacobian of its triangles (gmsh's ``minSJ``; ``quality`` if it was measured already).  ``elements``:
+    surface tag -> ``(tags, nodes)`` of its triangles where they were fetched already."""
     from skfem import MeshTri1, MeshTri2
 
     tri_type = 2 if order == 1 else 9  # 3-node / 6-node triangle
@@ -220,7 +239,8 @@ def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
         if dim != 2:
             continue
         for tag in tags:
-            etags, enodes = gmsh.model.mesh.getElementsByType(tri_type, tag)
+            etags, enodes = (elements[tag] if elements and tag in elements
+                             else gmsh.model.mesh.getElementsByType(tri_type, tag))
             cells.append(enodes.reshape(-1, 3 * order).astype(np.int64))
             subdomain_of.append(np.full(len(etags), name, dtype=object))
             elem_tags.append(etags)
@@ -279,3 +299,98 @@ def to_skfem(gmsh, groups, order, scale, quality: float | None = None):
     subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
     mesh = with_names(mesh, boundaries, subdomains)
     return mesh, quality
+
+
+def to_skfem_p2(gmsh, groups, arcs: dict, scale: float, passes: int = 3):
+    """``(mesh, quality, straightened)``: the 6-node scikit-fem mesh of gmsh's first-order mesh, its mid-edge nodes
+    placed here as gmsh's ``setOrder(2)`` places them, the least scaled Jacobian (gmsh's ``minSJ``) of its
+    triangles, and how many triangles were made straight-sided (:func:`bondcontact.fem.mesh2d.straighten_inverted`'s
+    rule; ``quality`` None if ``passes`` did not make every one positive).
+
+    ``arcs``: curve tag -> ``(cx, cy, radius)`` of each circle arc of the geometry; every other curve and every
+    interior edge is straight.  A mid-edge node is the edge's midpoint, and on an arc the point of the arc
+    halfway in angle between the edge's ends (gmsh's parametric midpoint), to round-off what gmsh places: gmsh's
+    ``setOrder(2)`` was 3.9 of a 5.1k-dof level's 26 ms of meshing, and this is 0.5.  The qualities are gmsh's:
+    the curved triangles (an edge on an arc) are given to gmsh (their nodes and 6-node elements, added beside the
+    first-order ones) and measured there, a straight-sided one's scaled Jacobian being 1 (gmsh's, of its
+    straight triangle's Jacobian, to round-off: 1 - 8.5e-14 at worst on 200 random triangles), and a triangle
+    with a non-positive one gets its mid-edge nodes on its chords' midpoints (and so its neighbours on those
+    edges), at most ``passes`` times, as before.
+    """
+    from skfem import MeshTri2
+
+    node_tags, coords, _ = gmsh.model.mesh.getNodes()
+    xy_of = np.zeros((int(node_tags.max()) + 1, 2))
+    xy_of[node_tags.astype(np.int64)] = coords.reshape(-1, 3)[:, :2]
+    surfaces, cells, subdomain_of, start = [], [], [], 0  # surfaces: (tag, its first triangle, its count)
+    for (dim, name), tags in groups.items():
+        if dim != 2:
+            continue
+        for tag in tags:
+            _, enodes = gmsh.model.mesh.getElementsByType(2, tag)
+            surfaces.append((tag, start, enodes.size // 3))
+            start += enodes.size // 3
+            cells.append(enodes.reshape(-1, 3).astype(np.int64))
+            subdomain_of.append(np.full(enodes.size // 3, name, dtype=object))
+    cells = np.vstack(cells)
+    names = np.concatenate(subdomain_of)
+    # the vertices by ascending tag (to_skfem's order), the mid-edge nodes after them, one per facet
+    is_vertex = np.zeros(len(xy_of), dtype=bool)
+    is_vertex[cells] = True
+    vertex_tags = np.flatnonzero(is_vertex)
+    index_of = np.zeros(len(xy_of), dtype=np.int64)
+    index_of[vertex_tags] = np.arange(vertex_tags.size)
+    p = xy_of[vertex_tags]
+    nv = vertex_tags.size
+    t3 = np.ascontiguousarray(index_of[cells].T, dtype=np.int32)
+    facets, t2f = triangle_facets(t3, nv)
+    mid = 0.5 * (p[facets[0]] + p[facets[1]])
+    lines = {tag: gmsh.model.mesh.getElementsByType(1, tag)[1] for (dim, _), tags in groups.items() if dim == 1
+             for tag in tags}
+    on_curve = dict(zip(lines, np.split(match_facets(facets, np.hstack(
+        [index_of[ln.reshape(-1, 2).astype(np.int64)].T for ln in lines.values()]), nv),
+        np.cumsum([ln.size // 2 for ln in lines.values()])[:-1])))
+    for tag, (cx, cy, radius) in arcs.items():
+        f = on_curve[tag]
+        d = (p[facets[0, f]] - (cx, cy)) + (p[facets[1, f]] - (cx, cy))
+        mid[f] = (cx, cy) + radius * d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    # gmsh measures the curved 6-node triangles (an edge on an arc), added to its model with their mid-edge
+    # nodes; a straight-sided one has gmsh's scaled Jacobian 1 (its Jacobian is its straight triangle's)
+    on_arc = np.zeros(facets.shape[1], dtype=bool)
+    for tag in arcs:
+        on_arc[on_curve[tag]] = True
+    curved = np.flatnonzero(on_arc[t2f].any(axis=0))
+    edges_of = t2f[:, curved]
+    used = np.unique(edges_of)
+    mid_tags = np.zeros(facets.shape[1], dtype=np.int64)
+    mid_tags[used] = int(node_tags.max()) + 1 + np.arange(used.size)
+    gmsh.model.mesh.addNodes(2, surfaces[0][0], mid_tags[used],
+                             np.column_stack([mid[used], np.zeros(used.size)]).ravel())
+    elem_tags = gmsh.model.mesh.getMaxElementTag() + 1 + np.arange(curved.size)
+    gmsh.model.mesh.addElementsByType(surfaces[0][0], 9, elem_tags,
+                                      np.column_stack([cells[curved], mid_tags[edges_of].T]).ravel())
+    straightened, quality = 0, None
+    for _ in range(passes):
+        minsj = np.asarray(gmsh.model.mesh.getElementQualities(elem_tags, "minSJ"))
+        bad = np.flatnonzero(minsj <= 0.0)
+        if not bad.size:
+            quality = float(minsj.min(initial=1.0))
+            break
+        edges = np.unique(edges_of[:, bad])
+        mid[edges] = 0.5 * (p[facets[0, edges]] + p[facets[1, edges]])
+        for f in edges:
+            gmsh.model.mesh.setNode(int(mid_tags[f]), [float(mid[f, 0]), float(mid[f, 1]), 0.0], [])
+        straightened += bad.size
+    else:  # still some after the last pass: their least quality, which the mesher refuses
+        quality = float(np.min(gmsh.model.mesh.getElementQualities(elem_tags, "minSJ")))
+    doflocs = np.ascontiguousarray(np.vstack([p, mid]).T * scale)
+    mesh = MeshTri2(doflocs, t3, sort_t=False)
+    mesh._facets, mesh._t2f = facets, t2f
+    if not np.array_equal(mesh.dofs.element_dofs[3:], nv + t2f):
+        raise MeshError("scikit-fem numbers the P2 dofs otherwise than vertices, then one per facet")
+    boundaries = {}
+    for (dim, name), tags in groups.items():
+        if dim == 1:
+            boundaries[name] = np.sort(np.concatenate([on_curve[tag] for tag in tags])).astype(np.int32)
+    subdomains = {name: np.flatnonzero(names == name).astype(np.int32) for dim, name in groups if dim == 2}
+    return with_names(mesh, boundaries, subdomains), quality, straightened

@@ -10,16 +10,22 @@ revision's smoke workflow beside this one's instead.  With ``--repeat N`` each
 smoke run (and the baseline's) is made N times, alternately, each in a fresh
 directory, and the median is printed with every run's wall time.  The load
 average is printed: on a shared machine wall times grow with it, CPU seconds
-much less.
+much less.  ``--jobs`` adds where the first smoke run's time went: each rule's
+jobs with their CPU and wall time (a ``sitecustomize`` on PYTHONPATH records
+every Python process the run starts), Snakemake's own CPU, its start before the
+first job and its end after the last, and the start-up every job pays before
+its work (a fresh interpreter's Snakemake preamble and imports, measured apart).
 
     .venv/bin/python benchmarks/bench_workflow.py              # smoke + no-op
     .venv/bin/python benchmarks/bench_workflow.py --baseline main --repeat 3
+    .venv/bin/python benchmarks/bench_workflow.py --jobs       # and the smoke run's breakdown
     .venv/bin/python benchmarks/bench_workflow.py --paper --test
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import resource
@@ -65,6 +71,68 @@ def benchmarked_cpu(directory: Path) -> tuple[float, int]:
     return total, n
 
 
+#: recorded by every Python process of a ``--jobs`` run: its rule (None outside a job script), wall and CPU
+#: seconds, and whether it loaded matplotlib.
+RECORDER = """
+import atexit, json, os, sys, time
+_t0, _log = time.time(), os.environ.get("BENCH_WORKFLOW_JOBS")
+def _record():
+    main = getattr(sys.modules.get("__main__"), "snakemake", None)
+    t = os.times()
+    with open(_log, "a") as f:
+        f.write(json.dumps({"rule": getattr(main, "rule", None), "argv": sys.argv[:1], "start": _t0,
+                            "end": time.time(), "cpu": t.user + t.system,
+                            "matplotlib": "matplotlib" in sys.modules}) + "\\n")
+if _log:
+    atexit.register(_record)
+"""
+#: what every job script runs before its own lines: Snakemake's preamble, then (nearly every script) xarray and the
+#: package's output module; a figure job imports matplotlib besides.
+PREAMBLE = ("import pickle; from snakemake.logging import logger; from snakemake.iocontainers import Snakemake; "
+            "import xarray, netCDF4; import bondcontact.output.dataset")
+MATPLOTLIB = "import matplotlib.figure, matplotlib.backends.backend_agg, matplotlib.backends.backend_pdf"
+
+
+def fresh_cpu(code: str, repeat: int = 3) -> float:
+    """The least CPU time of ``repeat`` fresh interpreters running ``code``."""
+    return min(timed([sys.executable, "-c", code])[1] for _ in range(repeat))
+
+
+def recording_env(tmp: Path, log: Path, env: dict | None) -> dict:
+    """``env`` (default: this one) with :data:`RECORDER` as the ``sitecustomize`` of every Python process."""
+    site = tmp / "recorder"
+    site.mkdir(exist_ok=True)
+    (site / "sitecustomize.py").write_text(RECORDER)
+    env = dict(env or os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(site), env.get("PYTHONPATH", "")) if p)
+    env["BENCH_WORKFLOW_JOBS"] = str(log)
+    return env
+
+
+def print_jobs(records: list[dict], t0: float, t1: float, cores: int) -> None:
+    """Where a recorded smoke run's time went (:data:`RECORDER`'s records; the run lasted from t0 to t1)."""
+    jobs = [r for r in records if r["rule"]]
+    others = [r for r in records if not r["rule"] and "snakemake" not in (r["argv"] or [""])[0]]
+    main = [r for r in records if not r["rule"] and "snakemake" in (r["argv"] or [""])[0]]
+    by_rule: dict[str, list] = {}
+    for r in jobs:
+        by_rule.setdefault(r["rule"], []).append(r)
+    print(f"{'rule':<26} {'jobs':>4} {'cpu':>6} {'wall':>6}")
+    for rule, rs in sorted(by_rule.items(), key=lambda kv: -sum(r["cpu"] for r in kv[1])):
+        print(f"{rule:<26} {len(rs):4d} {sum(r['cpu'] for r in rs):6.2f} {sum(r['end'] - r['start'] for r in rs):6.2f}")
+    cpu = sum(r["cpu"] for r in jobs)
+    start, figures = fresh_cpu(PREAMBLE), sum(r["matplotlib"] for r in jobs)
+    mpl = fresh_cpu(f"{PREAMBLE}; {MATPLOTLIB}") - start
+    print(f"{len(jobs)} job processes spent {cpu:.1f} CPU-s; {len(others)} processes they started (the accuracy "
+          f"study's fresh interpreters) {sum(r['cpu'] for r in others):.1f}; Snakemake itself "
+          f"{sum(r['cpu'] for r in main):.1f}, {min(r['start'] for r in jobs) - t0:.1f} s before the first job and "
+          f"{t1 - max(r['end'] for r in jobs):.1f} s after the last")
+    print(f"start-up of a job (Snakemake's preamble, xarray, netCDF4, bondcontact.output): {start:.2f} CPU-s, "
+          f"x {len(jobs)} = {start * len(jobs):.1f}; matplotlib {mpl:.2f} more in {figures} jobs = {mpl * figures:.1f}; "
+          f"together {(start * len(jobs) + mpl * figures) / cores:.1f} s on {cores} cores against the "
+          f"{TARGET['make smoke']:.0f} s target")
+
+
 def snakemake(configfile: str, directory: Path, cores: int) -> list[str]:
     return [str(BIN / "snakemake"), "--cores", str(cores), "--rerun-incomplete", "--configfile", configfile,
             "--directory", str(directory), "--snakefile", "Snakefile", "--quiet", "rules", "--keep-going"]
@@ -89,6 +157,7 @@ def main(argv=None) -> None:
     ap.add_argument("--baseline", metavar="REVISION", default=None,
                     help="also the smoke run of the code at this revision (e.g. the merge base with main)")
     ap.add_argument("--repeat", type=int, default=1, help="clean smoke runs of each revision (median printed)")
+    ap.add_argument("--jobs", action="store_true", help="also each rule's jobs and start-up in the first smoke run")
     args = ap.parse_args(argv)
     load0 = os.getloadavg()[0]
     runs: dict[str, list] = {}
@@ -98,7 +167,13 @@ def main(argv=None) -> None:
         env = {**os.environ, "PYTHONPATH": str(old / "src")} if old else None
         for i in range(args.repeat):  # alternately, so that both see the same load
             smoke = snakemake("config/smoke.yaml", work / f"smoke{i}", args.cores)
-            runs.setdefault("make smoke", []).append(timed(smoke))
+            recorded = args.jobs and i == 0
+            t0 = time.time()
+            runs.setdefault("make smoke", []).append(
+                timed(smoke, env=recording_env(work, work / "jobs.jsonl", None) if recorded else None))
+            if recorded:
+                records = [json.loads(line) for line in (work / "jobs.jsonl").read_text().splitlines()]
+                span = (t0, time.time())
             runs.setdefault("no-op rerun", []).append(timed(smoke))
             runs.setdefault("smoke's FE jobs", []).append(benchmarked_cpu(work / f"smoke{i}"))
             if old:
@@ -128,6 +203,8 @@ def main(argv=None) -> None:
           f"CPU-s (median), {fe_cpu / args.cores:.1f} s on {args.cores} cores against the "
           f"{TARGET['make smoke']:.0f} s target; "
           f"the other jobs and Snakemake itself {smoke_cpu - fe_cpu:.1f} CPU-s")
+    if args.jobs:
+        print_jobs(records, *span, args.cores)
 
 
 if __name__ == "__main__":

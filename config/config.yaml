@@ -25,6 +25,7 @@ fe:
   model: auto
   # h/Rp of the force-displacement curves (Figs. 9-10); the origin h = 0 is not solved.
   overlap_ratios_curve: [0.004, 0.008, 0.012, 0.016, 0.02, 0.024, 0.028, 0.032, 0.036, 0.04]
+  jobs: per_section         # one job per Ep/Eb and loaded section: a cluster runs them side by side
 
 # The claim check of Sect. 4.2 (results/tables/claims.*) and its robustness (results/tables/claims_robustness.*).
 claims:
@@ -63,6 +64,7 @@ nonlinear:
   table_overlap_ratio: 0.04   # the paper's maximum overlap, 2 u = 0.04 Rp
   rtol_difference: 0.1        # the difference is converged when error estimate and last change are < 10 % of it
   max_cuts: 3                 # a path's end (limit point) is located to 0.01 Rp / 2**3
+  jobs: per_case              # one job per loading path: they run side by side
 
 accuracy:                  # the speed-accuracy study (issue 4): error against cost per model and element
   cases:
@@ -92,6 +94,7 @@ stiffness:                 # the bond's full stiffness (docs/bond-stiffness.md):
 
 extremes:                  # the FE model at its extremes (docs/limits-and-extremes.md)
   groups: [single, thin_layer, equator, wide_gap, closed_form, refused]
+  jobs: per_group          # one job per group: the slow ones run side by side
 
 unequal:                   # unequal pairs (issue 12): particle i of case/ bonded to a partner j
   partner_radius_ratios: [1.0, 1.5, 2.0, 4.0]   # Rj/Ri

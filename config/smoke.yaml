@@ -20,6 +20,7 @@ fe:
   loaded_section: [free, clamped]
   model: auto
   overlap_ratios_curve: [0.02, 0.04]
+  jobs: per_modulus_ratio   # both sections in one job: each alone was mostly start-up
 
 claims:
   tolerance_pp: 2.0
@@ -50,6 +51,7 @@ nonlinear:
   table_overlap_ratio: 0.04
   rtol_difference: 0.1
   max_cuts: 3
+  jobs: one             # both paths in one job: each alone was mostly start-up
 
 accuracy:
   cases:
@@ -74,6 +76,7 @@ stiffness:
 
 extremes:                  # the cheap groups: seconds
   groups: [closed_form, refused]
+  jobs: one                # both groups in one job: each alone was mostly start-up
 
 unequal:
   partner_radius_ratios: [1.0, 2.0]

@@ -321,7 +321,8 @@ def test_failing_fe_job_names_the_case_and_leaves_no_output(tmp_path):
         cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env,
     )
     assert run.returncode != 0
-    log = (tmp_path / "logs" / "fe" / "axisymmetric" / "mr2_free.log").read_text()
+    job = "mr2_free" if config["fe"]["jobs"] == "per_section" else "mr2"  # the job of every section: config fe/jobs
+    log = (tmp_path / "logs" / "fe" / "axisymmetric" / f"{job}.log").read_text()
     first = config["fe"]["bond_radius_ratios"][0]
     assert f"CaseFailed: FE case failed: Rb/Rp={first:g}, Ep/Eb=2" in log
     assert "injected mesher failure" in log

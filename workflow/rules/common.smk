@@ -40,14 +40,74 @@ def fe_dataset_file():
     return f"results/datasets/fe_{fe_model()}.nc"
 
 
+#: one FE batch file: an Ep/Eb and loaded-section condition of config fe/, all of fe/bond_radius_ratios in it
+FE_BATCH = "results/fe/{model}/mr{modulus_ratio}_{loaded_section}.nc"
+
+
 def fe_batch_files():
-    """One FE batch per Ep/Eb and loaded-section condition of config fe/ (each holds all of fe/bond_radius_ratios)."""
+    """Every FE batch file of config fe/: one per Ep/Eb and loaded-section condition."""
     return expand(
-        "results/fe/{model}/mr{modulus_ratio}_{loaded_section}.nc",
+        FE_BATCH,
         model=fe_model(),
         modulus_ratio=[f"{x:g}" for x in config["fe"]["modulus_ratios"]],
         loaded_section=config["fe"]["loaded_section"],
     )
+
+
+def fe_batch_per_section():
+    """True if rule fe_batch runs one job per Ep/Eb and section (config fe/jobs), False if one per Ep/Eb."""
+    return config["fe"]["jobs"] == "per_section"
+
+
+def fe_batch_outputs():
+    """The files one fe_batch job writes: its section's, or (config fe/jobs: per_modulus_ratio) every section's."""
+    if fe_batch_per_section():
+        return [FE_BATCH]
+    return expand(
+        FE_BATCH, loaded_section=config["fe"]["loaded_section"], allow_missing=True
+    )
+
+
+def fe_batch_job_file(prefix, suffix):
+    """A file of one fe_batch job (its log, its benchmark): ``<prefix>_<section><suffix>`` per section,
+    ``<prefix><suffix>`` per Ep/Eb."""
+    if fe_batch_per_section():
+        return f"{prefix}_{{loaded_section}}{suffix}"
+    return f"{prefix}{suffix}"
+
+
+def fe_batch_sections(wildcards):
+    """The loaded-section conditions an fe_batch job solves, in the order of its outputs."""
+    if fe_batch_per_section():
+        return [wildcards.loaded_section]
+    return config["fe"]["loaded_section"]
+
+
+#: the rows of one group of the extremes matrix (config extremes/groups)
+EXTREMES_GROUP = "results/extremes/{group}.json"
+#: the name of the one extremes job's log and benchmark, with config extremes/jobs: one
+EXTREMES_ALL_GROUPS = "all_groups"
+
+
+def extremes_outputs():
+    """The files one extremes_group job writes: its group's, or (config extremes/jobs: one) every group's."""
+    if config["extremes"]["jobs"] == "per_group":
+        return [EXTREMES_GROUP]
+    return expand(EXTREMES_GROUP, group=config["extremes"]["groups"])
+
+
+def extremes_job_file(prefix, suffix):
+    """A file of one extremes_group job (its log, its benchmark): named after its group, or all_groups."""
+    if config["extremes"]["jobs"] == "per_group":
+        return f"{prefix}{{group}}{suffix}"
+    return f"{prefix}{EXTREMES_ALL_GROUPS}{suffix}"
+
+
+def extremes_groups(wildcards):
+    """The groups an extremes_group job solves, in the order of its outputs."""
+    if config["extremes"]["jobs"] == "per_group":
+        return [wildcards.group]
+    return config["extremes"]["groups"]
 
 
 #: the loads of the stiffness figures (results/figures/stiffness_<load>.<format>, one rule job draws all)
@@ -110,24 +170,54 @@ def stiffness_batch_files():
     )
 
 
+#: one Fig. 9 loading path
+NONLINEAR_CASE = "results/fe/nonlinear/mr{modulus_ratio}_{law}_f{fillet_ratio}.nc"
+
+
+def nonlinear_cases():
+    """Each Fig. 9 loading path of config nonlinear and of its radius study, once: (Ep/Eb, law, fillet radius)
+    as their file names write them."""
+    n, study = config["nonlinear"], config["nonlinear"]["radius_study"]
+    ratios = [f"{x:g}" for x in n["modulus_ratios"]]
+    cases = [
+        (mr, law, f"{f:g}")
+        for mr in ratios
+        for law in n["laws"]
+        for f in n["fillet_ratios"]
+    ]
+    cases += [
+        (mr, study["law"], f"{f:g}") for mr in ratios for f in study["fillet_ratios"]
+    ]
+    return list(dict.fromkeys(cases))
+
+
 def nonlinear_case_files():
     """One Fig. 9 loading path per Ep/Eb, law and fillet radius of config nonlinear, and of its radius study."""
-    n, study = config["nonlinear"], config["nonlinear"]["radius_study"]
-    pattern = "results/fe/nonlinear/mr{modulus_ratio}_{law}_f{fillet_ratio}.nc"
-    ratios = [f"{x:g}" for x in n["modulus_ratios"]]
-    files = expand(
-        pattern,
-        modulus_ratio=ratios,
-        law=n["laws"],
-        fillet_ratio=[f"{x:g}" for x in n["fillet_ratios"]],
-    )
-    files += expand(
-        pattern,
-        modulus_ratio=ratios,
-        law=study["law"],
-        fillet_ratio=[f"{x:g}" for x in study["fillet_ratios"]],
-    )
-    return list(dict.fromkeys(files))
+    return [
+        NONLINEAR_CASE.format(modulus_ratio=mr, law=law, fillet_ratio=f)
+        for mr, law, f in nonlinear_cases()
+    ]
+
+
+def nonlinear_outputs():
+    """The files one fe_nonlinear_case job writes: its path's, or (config nonlinear/jobs: one) every path's."""
+    if config["nonlinear"]["jobs"] == "per_case":
+        return [NONLINEAR_CASE]
+    return nonlinear_case_files()
+
+
+def nonlinear_job_file(prefix, suffix):
+    """A file of one fe_nonlinear_case job (its log, its benchmark): named after its path, or all_cases."""
+    if config["nonlinear"]["jobs"] == "per_case":
+        return f"{prefix}mr{{modulus_ratio}}_{{law}}_f{{fillet_ratio}}{suffix}"
+    return f"{prefix}all_cases{suffix}"
+
+
+def nonlinear_job_cases(wildcards):
+    """The loading paths an fe_nonlinear_case job solves, (Ep/Eb, law, fillet radius), in the order of its outputs."""
+    if config["nonlinear"]["jobs"] == "per_case":
+        return [[wildcards.modulus_ratio, wildcards.law, wildcards.fillet_ratio]]
+    return [list(case) for case in nonlinear_cases()]
 
 
 def unequal_lateral_figures():

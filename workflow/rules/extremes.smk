@@ -1,16 +1,18 @@
-# The axisymmetric FE model at the extremes of its parameters (bondcontact.studies.extremes): one job per group of
-# config extremes/groups, each case solved at fe/rtol, then the table with the physical checks.
+# The axisymmetric FE model at the extremes of its parameters (bondcontact.studies.extremes): one file per group of
+# config extremes/groups, one job each or one job for all (config extremes/jobs), each case solved at fe/rtol,
+# then the table with the physical checks. Helpers: extremes_outputs(), extremes_job_file(), extremes_groups()
+# in common.smk.
 
 
 rule extremes_group:
     input:
         code=code_of("studies.extremes"),
     output:
-        rows="results/extremes/{group}.json",
+        extremes_outputs(),
     log:
-        "logs/extremes/{group}.log",
+        extremes_job_file("logs/extremes/", ".log"),
     benchmark:
-        "results/benchmarks/extremes/{group}.tsv"
+        extremes_job_file("results/benchmarks/extremes/", ".tsv")
     wildcard_constraints:
         group="[a-z_]+",
     conda:
@@ -21,15 +23,14 @@ rule extremes_group:
         runtime=20,
     params:
         rtol=lookup(dpath="fe/rtol", within=config),
+        groups=extremes_groups,
     script:
         "../scripts/extremes_group.py"
 
 
 rule extremes_table:
     input:
-        groups=expand(
-            "results/extremes/{group}.json", group=config["extremes"]["groups"]
-        ),
+        groups=expand(EXTREMES_GROUP, group=config["extremes"]["groups"]),
         code=code_of("studies.extremes_checks"),
     output:
         csv=report(

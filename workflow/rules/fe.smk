@@ -1,5 +1,6 @@
-# The FE sweep (one job per Ep/Eb and loaded-section condition, all Rb/Rp in it), its dataset,
-# and Figs. 10 and 12 (the claim check: claims.smk; Fig. 11's fields: fields.smk). Helpers: fe_batch_files(),
+# The FE sweep (one job per Ep/Eb and loaded-section condition, all Rb/Rp in it, or one per Ep/Eb with every
+# condition: config fe/jobs), its dataset, and Figs. 10 and 12 (the claim check: claims.smk; Fig. 11's fields:
+# fields.smk). Helpers: fe_batch_files(), fe_batch_outputs(), fe_batch_job_file(), fe_batch_sections(),
 # code_of() in common.smk.
 
 
@@ -13,11 +14,13 @@ rule fe_batch:
     input:
         code=code_of("studies.sweep"),
     output:
-        batch="results/fe/{model}/mr{modulus_ratio}_{loaded_section}.nc",
+        fe_batch_outputs(),
     log:
-        "logs/fe/{model}/mr{modulus_ratio}_{loaded_section}.log",
+        fe_batch_job_file("logs/fe/{model}/mr{modulus_ratio}", ".log"),
     benchmark:
-        "results/benchmarks/fe_batch/{model}_mr{modulus_ratio}_{loaded_section}.tsv"
+        fe_batch_job_file(
+            "results/benchmarks/fe_batch/{model}_mr{modulus_ratio}", ".tsv"
+        )
     group:
         "fe_sweep"
     conda:
@@ -30,6 +33,7 @@ rule fe_batch:
         case=lookup(dpath="case", within=config),
         bond_radius_ratios=lookup(dpath="fe/bond_radius_ratios", within=config),
         rtol=lookup(dpath="fe/rtol", within=config),
+        loaded_sections=fe_batch_sections,
     script:
         "../scripts/fe_batch.py"
 

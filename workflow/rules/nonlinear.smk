@@ -1,6 +1,7 @@
 # Fig. 9: finite-strain against geometrically linear axisymmetric FE along one loading path (config nonlinear),
-# one job per Ep/Eb, material law and fillet radius, their merged dataset, the figures, and the tables of the
-# relative difference (per mesh) and of its convergence under refinement (per case).
+# one file per Ep/Eb, material law and fillet radius (one job each, or one for all: config nonlinear/jobs), their
+# merged dataset, the figures, and the tables of the relative difference (per mesh) and of its convergence under
+# refinement (per case). Helpers: nonlinear_outputs(), nonlinear_job_file(), nonlinear_job_cases() in common.smk.
 
 
 wildcard_constraints:
@@ -12,11 +13,11 @@ rule fe_nonlinear_case:
     input:
         code=code_of("studies.fig9"),
     output:
-        curve="results/fe/nonlinear/mr{modulus_ratio}_{law}_f{fillet_ratio}.nc",
+        nonlinear_outputs(),
     log:
-        "logs/fe/nonlinear/mr{modulus_ratio}_{law}_f{fillet_ratio}.log",
+        nonlinear_job_file("logs/fe/nonlinear/", ".log"),
     benchmark:
-        "results/benchmarks/fe_nonlinear/mr{modulus_ratio}_{law}_f{fillet_ratio}.tsv"
+        nonlinear_job_file("results/benchmarks/fe_nonlinear/", ".tsv")
     conda:
         "../envs/bondcontact.yaml"
     threads: 1
@@ -31,6 +32,7 @@ rule fe_nonlinear_case:
         mesh_scales=lookup(dpath="nonlinear/mesh_scales", within=config),
         probe_overlap_ratio=lookup(dpath="nonlinear/table_overlap_ratio", within=config),
         max_cuts=lookup(dpath="nonlinear/max_cuts", within=config),
+        cases=nonlinear_job_cases,
     script:
         "../scripts/fe_nonlinear_case.py"
 

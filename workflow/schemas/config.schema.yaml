@@ -94,7 +94,7 @@ properties:
     description: Finite-element sweeps (Figs. 9, 10, 12).
     type: object
     additionalProperties: false
-    required: [bond_radius_ratios, modulus_ratios, rtol, loaded_section, model, overlap_ratios_curve]
+    required: [bond_radius_ratios, modulus_ratios, rtol, loaded_section, model, overlap_ratios_curve, jobs]
     properties:
       bond_radius_ratios:
         description: Bond radius over particle radius, Rb/Rp, solved by FE, unit 1.
@@ -148,6 +148,15 @@ properties:
           type: number
           exclusiveMinimum: 0.0
           maximum: 0.2
+      jobs:
+        description: >-
+          How the sweep is split into jobs (unit none, a choice): per_section (one job per Ep/Eb and
+          loaded-section condition, so a cluster runs them side by side) or per_modulus_ratio (one job per
+          Ep/Eb solving every condition of fe/loaded_section: on a small grid a job's start-up, about a
+          second, costs more than its solves; config/smoke.yaml). Either way each Ep/Eb and condition has
+          its own file, and adding an Ep/Eb solves only that one.
+        type: string
+        enum: [per_section, per_modulus_ratio]
 
   claims:
     description: >-
@@ -262,11 +271,11 @@ properties:
       Fig. 9 (Sect. 4.2): force against overlap along one loading path,
       finite-strain (total Lagrangian, hyperelastic) against geometrically
       linear, axisymmetric FE on a sequence of meshes, for every Ep/Eb, law and
-      fillet radius listed (one job each).
+      fillet radius listed (one file each; one job each, or one for all: jobs).
     type: object
     additionalProperties: false
     required: [bond_radius_ratio, modulus_ratios, laws, fillet_ratios, radius_study, loaded_section, overlap_ratios,
-               mesh_scales, table_overlap_ratio, rtol_difference, max_cuts]
+               mesh_scales, table_overlap_ratio, rtol_difference, max_cuts, jobs]
     properties:
       bond_radius_ratio:
         description: Bond radius over particle radius, Rb/Rp, unit 1 (the paper's 0.2).
@@ -382,6 +391,14 @@ properties:
         type: integer
         minimum: 1
         maximum: 10
+      jobs:
+        description: >-
+          How the loading paths are split into jobs (unit none, a choice): per_case (one job per Ep/Eb, law
+          and fillet radius, so a cluster runs them side by side and adding one solves only that one) or one
+          (every path in one job, each still in its own file: on a small grid a job's start-up, about a
+          second, is a large part of its cost; config/smoke.yaml).
+        type: string
+        enum: [per_case, one]
 
   accuracy:
     description: >-
@@ -560,11 +577,11 @@ properties:
       results/tables/extremes.csv and .md), every case solved at fe/rtol.
     type: object
     additionalProperties: false
-    required: [groups]
+    required: [groups, jobs]
     properties:
       groups:
         description: >-
-          Groups of cases of bondcontact.extremes.GROUPS to solve, one job each
+          Groups of cases of bondcontact.extremes.GROUPS to solve, one file each
           (unit none, a choice); refused and closed_form take seconds, the others up to 2 minutes.
         type: array
         minItems: 1
@@ -572,6 +589,14 @@ properties:
         items:
           type: string
           enum: [single, thin_layer, equator, wide_gap, closed_form, refused]
+      jobs:
+        description: >-
+          How the groups are split into jobs (unit none, a choice): per_group (one job per group, so a
+          cluster runs them side by side and adding a group solves only that one) or one (every group in
+          one job, each still in its own file: for groups of seconds, whose job is mostly start-up;
+          config/smoke.yaml).
+        type: string
+        enum: [per_group, one]
 
   unequal:
     description: >-

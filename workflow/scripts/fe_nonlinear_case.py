@@ -1,4 +1,5 @@
-"""Glue for rule fe_nonlinear_case: one Ep/Eb, law and fillet of config nonlinear along its loading path -> netCDF."""
+"""Glue for rule fe_nonlinear_case: each of its Ep/Eb, law and fillet of config nonlinear along its loading path
+-> one netCDF each."""
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
@@ -8,14 +9,15 @@ from bondcontact.output.dataset import write_netcdf
 from bondcontact.output.provenance import attach_provenance
 from bondcontact.studies.fig9 import curve_dataset
 
-p, w = snakemake.params, snakemake.wildcards
-case = BondedPair(bond_radius_ratio=p.bond_radius_ratio, modulus_ratio=float(w.modulus_ratio),
-                  **{**p.case, "overlap_ratio": p.probe_overlap_ratio})
-ds = curve_dataset(case, p.overlap_ratios, p.mesh_scales, p.loaded_section, log=sys.stderr, law=w.law,
-                   fillet_ratio=float(w.fillet_ratio), max_cuts=p.max_cuts)
-attach_provenance(ds, config={"case": p.case, "bond_radius_ratio": p.bond_radius_ratio,
-                              "modulus_ratio": float(w.modulus_ratio), "law": w.law,
-                              "fillet_ratio": float(w.fillet_ratio), "overlap_ratios": p.overlap_ratios,
-                              "mesh_scales": p.mesh_scales, "loaded_section": p.loaded_section},
-                  command=f"snakemake rule {snakemake.rule} (workflow/scripts/fe_nonlinear_case.py)")
-write_netcdf(ds, snakemake.output.curve)
+p = snakemake.params
+for (modulus_ratio, law, fillet_ratio), path in zip(p.cases, snakemake.output, strict=True):
+    case = BondedPair(bond_radius_ratio=p.bond_radius_ratio, modulus_ratio=float(modulus_ratio),
+                      **{**p.case, "overlap_ratio": p.probe_overlap_ratio})
+    ds = curve_dataset(case, p.overlap_ratios, p.mesh_scales, p.loaded_section, log=sys.stderr, law=law,
+                       fillet_ratio=float(fillet_ratio), max_cuts=p.max_cuts)
+    attach_provenance(ds, config={"case": p.case, "bond_radius_ratio": p.bond_radius_ratio,
+                                  "modulus_ratio": float(modulus_ratio), "law": law,
+                                  "fillet_ratio": float(fillet_ratio), "overlap_ratios": p.overlap_ratios,
+                                  "mesh_scales": p.mesh_scales, "loaded_section": p.loaded_section},
+                      command=f"snakemake rule {snakemake.rule} (workflow/scripts/fe_nonlinear_case.py)")
+    write_netcdf(ds, path)

@@ -47,7 +47,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..case import BondedPair, ParameterError, check
-from .axisymmetric import dirichlet, element, intorder
 from .hyperelastic import (LAWS, NewtonError, check_law, displacement_gradient, green_lagrange_strain,
                            jacobian_minus_one, neo_hookean, rate_form_cylinder_force, saint_venant_kirchhoff,
                            uniaxial_cylinder_force)
@@ -125,6 +124,10 @@ class HalfModel:
                  fillet_ratio: float = 0.0):
         from skfem import Basis
         from skfem.models.elasticity import lame_parameters
+
+        # here, not at import: the Fig. 9 tables and the merge of its paths import this module for its
+        # constants, and the axisymmetric model brings scipy.sparse (0.15-0.3 s of each such job's start-up)
+        from .axisymmetric import dirichlet, element, intorder
 
         check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
         self.case = case

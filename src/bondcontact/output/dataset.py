@@ -15,11 +15,14 @@ import tempfile
 from contextlib import contextmanager
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ..case import PARAMETERS, ParameterError, check
+
+if TYPE_CHECKING:  # xarray only names the datasets' type here; a job writing tables alone need not import it (0.4 s)
+    import xarray as xr
 
 __all__ = ["CONVENTIONS", "QUANTITIES", "PAPER_FORCE_COMMENT", "parameter_attrs", "set_cf_attrs", "missing_cf_attrs",
            "atomic_path", "netcdf_encoding", "check_cf", "write_netcdf", "write_text", "write_csv", "csv_text",

@@ -20,12 +20,16 @@ the dishing of the sphere-bond interface.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from ..case import BondedPair
 from ..fem.mesh2d import MeshSizes
 from ..output.dataset import PAPER
+
+if TYPE_CHECKING:  # the datasets' type only: the rules that write tables need not import xarray (0.4 s)
+    import xarray as xr
 
 __all__ = ["meridian_field", "interface_profile", "uniformity_table", "series_layer_share", "layer_face_uz",
            "layer_strain", "layer_metrics",
@@ -72,6 +76,8 @@ def meridian_field(case: BondedPair, mesh_scale: float = 0.5, n: int = 241, load
     r_layer = np.linspace(0.0, case.Rb, 101)
     uz_layer = np.ma.filled(LinearTriInterpolator(tri, uz)(r_layer, np.full_like(r_layer, 0.5 * case.Lc)), np.nan)
     layer_spread = (np.nanmax(uz_layer) - np.nanmin(uz_layer)) / abs(np.nanmean(uz_layer))
+    import xarray as xr
+
     ds = xr.Dataset(
         {
             "uz": (("r", "z"), uz_grid, {"long_name": "axial displacement u_z", "units": "m"}),

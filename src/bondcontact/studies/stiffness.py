@@ -21,15 +21,18 @@ from __future__ import annotations
 import csv
 import math
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ..case import BondedPair
 from ..fem.refinement import estimate
 from ..fem.result import STIFFNESS_UNITS, stiffness_scale
 from ..output.dataset import PAPER, atomic_path, parameter_attrs, set_cf_attrs, write_text
 from .sweep import CaseFailed
+
+if TYPE_CHECKING:  # the datasets' type only: the rules that write tables need not import xarray (0.4 s)
+    import xarray as xr
 
 __all__ = ["STIFFNESSES", "DEFINITIONS", "CROSSCHECK_COLUMNS", "stiffness_batch", "crosscheck_3d", "write_crosscheck",
            "markdown_table", "cell", "write_csv"]
@@ -150,6 +153,8 @@ def stiffness_batch(
         "units": "1"})
     scalars = {k: getattr(pair, k) for k in ("particle_radius", "particle_modulus", "gap_ratio", "poisson",
                                              "poisson_bond")}
+    import xarray as xr
+
     ds = xr.Dataset(
         data,
         coords={"modulus_ratio": [float(modulus_ratio)], "loaded_section": sections, "bond_radius_ratio": lam,

@@ -10,14 +10,17 @@ reruns the merge, not the solves.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ..quantities import force_quantities
 from ..case import BondedPair
 from ..output.dataset import PAPER, PAPER_FORCE_COMMENT, QUANTITIES, parameter_attrs, set_cf_attrs
 from ..fem.models import solve_case
+
+if TYPE_CHECKING:  # the datasets' type only: the rules that write tables need not import xarray (0.4 s)
+    import xarray as xr
 
 __all__ = ["CaseFailed", "fe_batch", "diagnostics", "FE_VARIABLES"]
 
@@ -96,6 +99,8 @@ def fe_batch(
 
     scalars = {k: getattr(pair, k) for k in ("particle_radius", "particle_modulus", "gap_ratio", "overlap_ratio",
                                              "poisson", "poisson_bond")}
+    import xarray as xr
+
     ds = xr.Dataset(
         data,
         coords={"modulus_ratio": [float(modulus_ratio)], "loaded_section": [loaded_section],

@@ -253,12 +253,17 @@ def reading_rows(rows: list[dict]) -> list[dict]:
     return list(out.values())
 
 
-def _fit(objective, lo: float = 1e-2, hi: float = 1e2) -> float:
-    """The minimiser of ``objective(log x)`` over [lo, hi]: a log grid, then a bounded refinement."""
+def _fit(objective, lo: float = 1e-2, hi: float = 1e2, on_grid=None) -> float:
+    """The minimiser of ``objective(log x)`` over [lo, hi]: a log grid, then a bounded refinement.
+
+    ``on_grid(log_xs)``, if given, is ``objective`` at every point of the grid in one call (the same numbers,
+    element by element: the grid's 241 calls were most of the claim check's time).
+    """
     from scipy.optimize import minimize_scalar  # here, not at import (0.2 s): the robustness table fits nothing
 
     grid = np.linspace(math.log(lo), math.log(hi), 241)
-    start = grid[int(np.argmin([objective(g) for g in grid]))]
+    values = on_grid(grid) if on_grid is not None else [objective(g) for g in grid]
+    start = grid[int(np.argmin(values))]
     step = grid[1] - grid[0]
     best = minimize_scalar(objective, bounds=(start - step, start + step), method="bounded",
                            options={"xatol": 1e-10})
@@ -290,16 +295,24 @@ def fit_rows(ds: xr.Dataset, tolerance_pp: float = 2.0, modulus_ratios: Sequence
             reading = Reading(model, denominator, section)
 
             def differences(x):
+                """The signed differences at ``lams`` for the constant ``x``, or (``x`` a column) for each row of
+                ``x`` at once: element by element the same arithmetic."""
                 if parameter == "alpha":
                     return signed_pct(*reading_forces(ds, reading, lams, mr, x, fe=fe))
                 return signed_pct(base, x * fe, base if denominator == model else x * fe)
 
-            def rms(log_x):
-                d = differences(math.exp(log_x))
+            def rms_of(d):
                 d = d if signs == "signed" else np.abs(d)
-                return float(np.sqrt(np.mean((d[primary] - paper[primary]) ** 2)))
+                return np.sqrt(np.mean((d[..., primary] - paper[primary]) ** 2, axis=-1))
 
-            best = _fit(rms)
+            def rms(log_x):
+                return float(rms_of(differences(math.exp(log_x))))
+
+            def rms_on_grid(log_xs):
+                xs = np.array([math.exp(g) for g in log_xs])[:, None]  # math.exp, as rms takes it
+                return rms_of(differences(xs))
+
+            best = _fit(rms, on_grid=rms_on_grid)
             at_best = differences(best)
             compared = at_best if signs == "signed" else np.abs(at_best)
             deviation = np.abs(compared[primary] - paper[primary])

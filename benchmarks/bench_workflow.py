@@ -10,7 +10,7 @@ revision's smoke workflow beside this one's instead.  With ``--repeat N`` each
 smoke run (and the baseline's) is made N times, alternately, each in a fresh
 directory, and the median is printed with every run's wall time.  The load
 average is printed: on a shared machine wall times grow with it, CPU seconds
-much less.  ``--jobs`` adds where the first smoke run's time went: each rule's
+much less.  ``--jobs`` adds where the first smoke run's time went (the baseline's too): each rule's
 jobs with their CPU and wall time (a ``sitecustomize`` on PYTHONPATH records
 every Python process the run starts), Snakemake's own CPU, its start before the
 first job and its end after the last, and the start-up every job pays before
@@ -133,6 +133,19 @@ def print_jobs(records: list[dict], t0: float, t1: float, cores: int) -> None:
           f"{TARGET['make smoke']:.0f} s target")
 
 
+def recorded_run(name: str, cmd: list[str], cwd: Path, env: dict | None, record: bool, work: Path,
+                 breakdowns: dict) -> tuple:
+    """:func:`timed` ``cmd``; if ``record``, with :data:`RECORDER` in every process, its records kept in
+    ``breakdowns[name]``."""
+    if not record:
+        return timed(cmd, cwd=cwd, env=env)
+    log = work / f"jobs-{len(breakdowns)}.jsonl"
+    t0 = time.time()
+    result = timed(cmd, cwd=cwd, env=recording_env(work, log, env))
+    breakdowns[name] = ([json.loads(line) for line in log.read_text().splitlines()], t0, time.time())
+    return result
+
+
 def snakemake(configfile: str, directory: Path, cores: int) -> list[str]:
     return [str(BIN / "snakemake"), "--cores", str(cores), "--rerun-incomplete", "--configfile", configfile,
             "--directory", str(directory), "--snakefile", "Snakefile", "--quiet", "rules", "--keep-going"]
@@ -161,24 +174,21 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     load0 = os.getloadavg()[0]
     runs: dict[str, list] = {}
+    breakdowns: dict[str, tuple] = {}  # --jobs: the first run's records of each revision, its start and end
     work = Path(tempfile.mkdtemp(prefix="bench_workflow_"))
     try:
         old = baseline_repo(args.baseline) if args.baseline else None
         env = {**os.environ, "PYTHONPATH": str(old / "src")} if old else None
         for i in range(args.repeat):  # alternately, so that both see the same load
             smoke = snakemake("config/smoke.yaml", work / f"smoke{i}", args.cores)
-            recorded = args.jobs and i == 0
-            t0 = time.time()
-            runs.setdefault("make smoke", []).append(
-                timed(smoke, env=recording_env(work, work / "jobs.jsonl", None) if recorded else None))
-            if recorded:
-                records = [json.loads(line) for line in (work / "jobs.jsonl").read_text().splitlines()]
-                span = (t0, time.time())
+            runs.setdefault("make smoke", []).append(recorded_run(
+                "make smoke", smoke, REPO, None, args.jobs and i == 0, work, breakdowns))
             runs.setdefault("no-op rerun", []).append(timed(smoke))
             runs.setdefault("smoke's FE jobs", []).append(benchmarked_cpu(work / f"smoke{i}"))
             if old:
                 before = snakemake("config/smoke.yaml", work / f"smoke-before{i}", args.cores)
-                runs.setdefault("make smoke (before)", []).append(timed(before, cwd=old, env=env))
+                runs.setdefault("make smoke (before)", []).append(recorded_run(
+                    "make smoke (before)", before, old, env, args.jobs and i == 0, work, breakdowns))
                 runs.setdefault("no-op rerun (before)", []).append(timed(before, cwd=old, env=env))
         if args.paper:
             runs["paper workflow"] = [timed(snakemake("config/config.yaml", work / "paper", args.cores))]
@@ -203,8 +213,9 @@ def main(argv=None) -> None:
           f"CPU-s (median), {fe_cpu / args.cores:.1f} s on {args.cores} cores against the "
           f"{TARGET['make smoke']:.0f} s target; "
           f"the other jobs and Snakemake itself {smoke_cpu - fe_cpu:.1f} CPU-s")
-    if args.jobs:
-        print_jobs(records, *span, args.cores)
+    for name, (records, t0, t1) in breakdowns.items():
+        print(f"\n{name}, the first run:")
+        print_jobs(records, t0, t1, args.cores)
 
 
 if __name__ == "__main__":

@@ -176,6 +176,7 @@ def main(argv=None) -> None:
     runs: dict[str, list] = {}
     breakdowns: dict[str, tuple] = {}  # --jobs: the first run's records of each revision, its start and end
     work = Path(tempfile.mkdtemp(prefix="bench_workflow_"))
+    old = None
     try:
         old = baseline_repo(args.baseline) if args.baseline else None
         env = {**os.environ, "PYTHONPATH": str(old / "src")} if old else None
@@ -196,6 +197,8 @@ def main(argv=None) -> None:
             runs["make test"] = [timed(["make", "test"])]
     finally:
         shutil.rmtree(work, ignore_errors=True)
+        if old is not None:  # the baseline's copy of the repository (its parent holds the archive too)
+            shutil.rmtree(old.parent, ignore_errors=True)
     print(f"bench_workflow: {os.cpu_count()} cores, --cores {args.cores}, load average {load0:.1f} at the start, "
           f"{os.getloadavg()[0]:.1f} at the end")
     print(f"{'run':<22} {'issue':>7} {'wall':>8} {'cpu':>8} {'cpu/cores':>9} {'jobs':>5} {'target':>7}  met (wall)"

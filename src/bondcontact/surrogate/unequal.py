@@ -99,10 +99,11 @@ def _equal_pairs(loads, lam, mr, gap, nu, nub) -> dict:
         for load in group:
             if isinstance(k[load], Exception):
                 raise k[load]
+            v = np.array(k[load], dtype=float)  # a copy of its own, changed in place below
             if moved.size:
                 ref = atlases[load].reference
-                k[load].reshape(-1)[moved] *= ref(*at) / ref(*edge)
-            result[load] = k[load]
+                v.reshape(-1)[moved] *= ref(*at) / ref(*edge)
+            result[load] = v
     return result
 
 

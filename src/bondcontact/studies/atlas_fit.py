@@ -195,34 +195,27 @@ def evaluator_errors(atlas_path, check: xr.Dataset | None, atlas: xr.Dataset, pa
             # built without it
             out[f"{label} (each pair left out)"] = _pairs_left_out(atlas_path, atlas, params, load)
             continue
-        args = [p[key] for key in POINT_KEYS]
-        inside = ev.covers(*args)
-        if not inside.any():
-            continue
-        p_in = {key: np.asarray(x)[inside] for key, x in p.items()}
-        k = ev(*[p_in[key] for key in POINT_KEYS])
-        out[label] = {**cf.error_summary(k / v[inside] - 1.0, p_in), "refused": int((~inside).sum())}
-    near = _near_equator_errors(ev, check, SYMBOLS[load]) if check is not None and FROM_ATTR in check.attrs else None
-    if near is not None:
-        out["check_points_near_equator"] = near
+        if (measured := _measured(ev, p, v)) is not None:
+            out[label] = measured
+    if check is not None and FROM_ATTR in check.attrs:  # every stratum's points next to the equator
+        lo = float(check.attrs[FROM_ATTR])
+        near = near_equator(check, lo)
+        v = near[SYMBOLS[load]].values
+        ok = np.isfinite(v) & (near.radius_ratio.values == 1.0)
+        if (measured := _measured(ev, {k: near[k].values[ok] for k in POINT_KEYS}, v[ok])) is not None:
+            out["check_points_near_equator"] = {**measured, "from_bond_radius_ratio": lo}
     return out
 
 
-def _near_equator_errors(ev, check: xr.Dataset, symbol: str) -> dict | None:
-    """The evaluator's error on the check points of every stratum with Rb/Rp from the near-equator stratum's
-    start (``atlas_strata``), the start recorded beside it."""
-    lo = float(check.attrs[FROM_ATTR])
-    near = near_equator(check, lo)
-    v = near[symbol].values
-    ok = np.isfinite(v) & (near.radius_ratio.values == 1.0)
-    p = {k: near[k].values[ok] for k in POINT_KEYS}
+def _measured(ev, p: dict, v: np.ndarray) -> dict | None:
+    """The evaluator's error summary at points ``p`` of FE values ``v``, the points it refuses counted (None if it
+    refuses them all)."""
     inside = ev.covers(*[p[key] for key in POINT_KEYS])
     if not inside.any():
         return None
-    p_in = {key: x[inside] for key, x in p.items()}
+    p_in = {key: np.asarray(x)[inside] for key, x in p.items()}
     k = ev(*[p_in[key] for key in POINT_KEYS])
-    return {**cf.error_summary(k / v[ok][inside] - 1.0, p_in), "refused": int((~inside).sum()),
-            "from_bond_radius_ratio": lo}
+    return {**cf.error_summary(k / v[inside] - 1.0, p_in), "refused": int((~inside).sum())}
 
 
 def _pairs_left_out(atlas_path, atlas: xr.Dataset, params, load: str) -> dict:

@@ -136,7 +136,9 @@ def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3, breaks: dict |
     ``nodes``, of degree ``min(max_degree, nodes - 1)`` per axis; an axis of one node is constant (degree 1
     through two copies of it, a unit either side).  ``breaks`` ({axis: node index}): a cubic axis is only
     continuous at that node, the two sides splines of their own (if each has at least four nodes)."""
-    from scipy.interpolate import NdBSpline, make_interp_spline
+    from scipy.interpolate import make_interp_spline
+
+    from .bspline import TensorSpline
 
     c, knots, degrees = values, [], []
     for axis, x in enumerate(nodes):
@@ -151,7 +153,7 @@ def tensor_spline(nodes, values: np.ndarray, max_degree: int = 3, breaks: dict |
         c = np.moveaxis(spl.c, 0, axis)
         knots.append(spl.t)
         degrees.append(deg)
-    return NdBSpline(tuple(knots), c, tuple(degrees)), tuple(degrees)
+    return TensorSpline(tuple(knots), c, tuple(degrees)), tuple(degrees)
 
 
 def open_dataset(dataset) -> tuple:

@@ -85,7 +85,7 @@ def stacked(evaluators: tuple, which: str):
     for all columns.  Splines whose knots differ (the torsion's and bending's break at Ep = Eb, the shear's
     none) are stacked on their knots' union (:func:`_common_knots`, :func:`_on_knots`): the same splines, their
     values the same to round-off (``tests/test_surrogate_fast_path.py``)."""
-    from scipy.interpolate import NdBSpline
+    from .bspline import TensorSpline
 
     cache = evaluators[0].__dict__.setdefault("_stacks", {})
     key = (evaluators[1:], which)
@@ -98,7 +98,7 @@ def stacked(evaluators: tuple, which: str):
         else:
             same = all(_same_spline(first, s) for s in splines)
             coefficients = [s.c if same else _on_knots(s, knots) for s in splines]
-            cache[key] = NdBSpline(first.t if same else knots, np.stack(coefficients, axis=-1), first.k,
+            cache[key] = TensorSpline(first.t if same else knots, np.stack(coefficients, axis=-1), first.k,
                                    extrapolate=first.extrapolate)
     return cache[key]
 

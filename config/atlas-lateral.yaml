@@ -2,8 +2,9 @@
 # (src/bondcontact/surrogate/data/stiffness_atlas_lateral.nc) and the lateral closed forms' fit: an overlay on
 # config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-lateral.yaml
-# 20 x 9 x 10 x 7 = 12,600 cases per load and 100 check points: the default grid's (and the normal atlas's)
-# 20 Rb/Rp and nine Ep/Eb, ten gaps log-spaced (the default grid's seven, ratio 2.59, left bending's and shear's
+# 20 x 11 x 10 x 7 = 15,400 cases per load and 100 check points: the default grid's (and the normal atlas's)
+# 20 Rb/Rp; its nine Ep/Eb and 0.562 and 1.78, the log-midpoints either side of the spline's break at Ep = Eb
+# (bending's largest evaluator error, 0.64 % on the check points, sat next to it: docs/atlas.md); ten gaps log-spaced (the default grid's seven, ratio 2.59, left bending's and shear's
 # evaluators 0.53-0.68 % off on fresh points against the 0.5 % goal, and leaving one gap out, the interpolation
 # error of doubled spacing, gave them 2.3-2.8 % in the median over nodes, the largest of the axes: ratio 1.88
 # now; docs/atlas.md), nu = nu_b = 0.1, 0.25, 0.4 and the default grid's four pairs with nu_b != nu_p (the
@@ -16,7 +17,7 @@ atlas:
   rtol: 1.0e-3
   loads: [torsion, bending, shear, coupling]
   bond_radius_ratios: [0.02, 0.03, 0.045, 0.065, 0.09, 0.12, 0.16, 0.21, 0.27, 0.35, 0.45, 0.57, 0.7, 0.82, 0.92, 0.98, 0.993, 0.9985, 0.9999, 1.0]
-  modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 1.0, 3.16, 10.0, 31.6, 100.0]
+  modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 0.562, 1.0, 1.78, 3.16, 10.0, 31.6, 100.0]
   gap_ratios: [0.001, 0.00188, 0.00355, 0.00669, 0.0126, 0.0238, 0.0448, 0.0845, 0.159, 0.3]
   poisson: [0.1, 0.25, 0.4]
   poisson_pairs: [[0.2, 0.3], [0.3, 0.2], [0.25, 0.4], [0.25, 0.1]]

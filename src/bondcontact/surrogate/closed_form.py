@@ -380,11 +380,28 @@ def relative_errors(params, points: dict, k_fe) -> np.ndarray:
     return k / np.asarray(k_fe, dtype=float) - 1.0
 
 
+#: the norm stage's tolerances (scipy's least_squares, trust-region reflective): it stops when the cost changes by less
+#: than ``ftol`` relative over a step, or the step is below ``xtol`` relative to the constants, or the scaled gradient
+#: below ``gtol``.  The FE values carry rtol 1e-3 and the constants are wanted to far less than that moves them: at
+#: 1e-10 the 3150 fit nodes end on ``xtol`` after 23 Jacobians (6 s here), first-order optimality 1.1e-7, and a refit
+#: on data moved by 1e-9 (random signs) moves every constant inside its bounds by 8.6e-7 relative at most
+#: (gap_spheres; tests/test_closed_form_fit.py on a subset); ``max_nfev`` is far beyond that, only a guard
+FIT_TOLERANCES = {"ftol": 1e-10, "xtol": 1e-10, "gtol": 1e-10, "max_nfev": 2000}
+
+
 def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray, dict]:
-    """Fit the constants to FE values in two stages: a soft-l1 least-squares fit of the log-ratios (robust
+    r"""Fit the constants to FE values in two stages: a soft-l1 least-squares fit of the log-ratios (robust
     start), then the minimum of their ``power``-norm (``power`` 4 leans towards the largest errors without
-    giving up the median; 2 would be least squares, infinity minimax)."""
-    from scipy.optimize import least_squares, minimize
+    giving up the median; 2 would be least squares, infinity minimax).
+
+    The norm's minimum is a least-squares problem of its own: :math:`\sum |r|^p = \sum (|r|^{p/2})^2`, smooth for
+    :math:`p \ge 2`, solved by ``least_squares`` with a central-difference Jacobian and :data:`FIT_TOLERANCES`
+    (L-BFGS-B on the norm with forward-difference gradients, as before, stopped at its evaluation limit, 15,000, with
+    the norm's gradient over the norm still 0.015 in rim_gain and psi_exponent, inside their bounds: the constants
+    depended on where it stopped).  ``info`` holds
+    each stage's status and message, the evaluations, and the first-order optimality (the largest component of the
+    gradient of the final cost projected on the bounds)."""
+    from scipy.optimize import least_squares
 
     k_fe = np.asarray(k_fe, dtype=float)
     x0 = _START if start is None else np.asarray(start, dtype=float)
@@ -393,15 +410,22 @@ def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray,
         return np.log1p(relative_errors(p, points, k_fe))
 
     first = least_squares(log_ratio, x0, bounds=(_LO, _HI), loss="soft_l1", f_scale=0.01, x_scale="jac")
+    half = 0.5 * power
+
+    def powered(p):
+        r = np.abs(log_ratio(p))
+        return r**half if np.all(np.isfinite(r)) else np.full_like(r, 1e3)
 
     def norm(p):
-        r = log_ratio(p)
-        return float(np.mean(np.abs(r) ** power) ** (1.0 / power)) if np.all(np.isfinite(r)) else 1e9
+        return float(np.mean(powered(p) ** 2) ** (1.0 / power))
 
-    second = minimize(norm, first.x, method="L-BFGS-B", bounds=list(zip(_LO, _HI)))
-    best = second.x if second.fun <= norm(first.x) else first.x
-    return best, {"stage1": str(first.message), "stage2": str(second.message), "nfev": int(first.nfev + second.nfev),
-                  "objective": f"mean(|ln(k/k_FE)|^{power:g})^(1/{power:g})", "objective_value": float(norm(best))}
+    second = least_squares(powered, first.x, bounds=(_LO, _HI), jac="3-point", x_scale="jac", **FIT_TOLERANCES)
+    best = second.x if norm(second.x) <= norm(first.x) else first.x
+    return best, {"stage1": str(first.message), "stage2": str(second.message),
+                  "status1": int(first.status), "status2": int(second.status),
+                  "nfev": int(first.nfev + second.nfev), "njev2": int(second.njev),
+                  "optimality2": float(second.optimality),
+                  "objective": f"mean(|ln(k/k_FE)|^{power:g})^(1/{power:g})", "objective_value": norm(best)}
 
 
 def error_summary(err: np.ndarray, points: dict) -> dict:

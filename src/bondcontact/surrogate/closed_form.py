@@ -383,9 +383,9 @@ def relative_errors(params, points: dict, k_fe) -> np.ndarray:
 #: the norm stage's tolerances (scipy's least_squares, trust-region reflective): it stops when the cost changes by less
 #: than ``ftol`` relative over a step, or the step is below ``xtol`` relative to the constants, or the scaled gradient
 #: below ``gtol``.  The FE values carry rtol 1e-3 and the constants are wanted to far less than that moves them: at
-#: 1e-10 the 3150 fit nodes end on ``xtol`` after 23 Jacobians (6 s here), first-order optimality 1.1e-7, and a refit
-#: on data moved by 1e-9 (random signs) moves every constant inside its bounds by 8.6e-7 relative at most
-#: (gap_spheres; tests/test_closed_form_fit.py on a subset); ``max_nfev`` is far beyond that, only a guard
+#: 1e-10 the 3150 fit nodes end on ``xtol`` after 17 Jacobians (6 s here), first-order optimality 1.9e-4 of a cost
+#: that starts near 1/2, and a refit on data moved by 1e-9 (random signs) moves every constant inside its bounds by
+#: 3.5e-7 relative at most (uniform_fade; tests/test_closed_form_fit.py on a subset); ``max_nfev`` is only a guard
 FIT_TOLERANCES = {"ftol": 1e-10, "xtol": 1e-10, "gtol": 1e-10, "max_nfev": 2000}
 
 
@@ -397,8 +397,8 @@ def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray,
     The norm's minimum is a least-squares problem of its own: :math:`\sum |r|^p = \sum (|r|^{p/2})^2`, smooth for
     :math:`p \ge 2`, solved by ``least_squares`` with a central-difference Jacobian and :data:`FIT_TOLERANCES`
     (L-BFGS-B on the norm with forward-difference gradients, as before, stopped at its evaluation limit, 15,000, with
-    the norm's gradient over the norm still 0.015 in rim_gain and psi_exponent, inside their bounds: the constants
-    depended on where it stopped).  ``info`` holds
+    the norm's relative change per relative change of a constant still up to 6e-3 inside the bounds (stiff_power,
+    psi_exponent, spread): the constants depended on where it stopped).  ``info`` holds
     each stage's status and message, the evaluations, and the first-order optimality (the largest component of the
     gradient of the final cost projected on the bounds)."""
     from scipy.optimize import least_squares
@@ -411,13 +411,17 @@ def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray,
 
     first = least_squares(log_ratio, x0, bounds=(_LO, _HI), loss="soft_l1", f_scale=0.01, x_scale="jac")
     half = 0.5 * power
+    # the residuals in units of the first stage's norm, over sqrt(n): the cost starts near 1/2 whatever the power and
+    # the number of points, so that gtol (on the gradient, not relative to the cost) means the same for every fit
+    scale = float(np.mean(np.abs(log_ratio(first.x)) ** power) ** (1.0 / power))
+    root_n = np.sqrt(k_fe.size)
 
     def powered(p):
         r = np.abs(log_ratio(p))
-        return r**half if np.all(np.isfinite(r)) else np.full_like(r, 1e3)
+        return (r / scale) ** half / root_n if np.all(np.isfinite(r)) else np.full_like(r, 1e3)
 
     def norm(p):
-        return float(np.mean(powered(p) ** 2) ** (1.0 / power))
+        return float(scale * np.sum(powered(p) ** 2) ** (1.0 / power))
 
     second = least_squares(powered, first.x, bounds=(_LO, _HI), jac="3-point", x_scale="jac", **FIT_TOLERANCES)
     best = second.x if norm(second.x) <= norm(first.x) else first.x

@@ -29,14 +29,17 @@ ODD = {"normal": list(cf._START), "torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending
 #: closed-form-kn (issue 14 item 2: the stiff side's bonded punch, the rim's reach, the loaded zone's gap, the lens's
 #: local confinement, the truncated sphere's Poisson fade and confinement) and again on branch kn-form (the uniform
 #: load's psi and fade at Ep ~ Eb, the contrasts as lateral-strain mismatch, the rim in ln(Ep/Eb), the sphere's
-#: confinement power, a soft bond's psi exponent; 21 constants), ``kn`` pair by pair with scalar inputs, the per-pair
-#: path (the closed-form-kn formula gave 0.0218813, 0.313119, 4.17439, 0.136849, 1.51768, 0.0326841; the one before
-#: it 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768, 0.0328265); torsion's and bending's with psi in the
-#: truncated sphere's height s_a instead of 1 - lambda (``closed_form_lateral.PSI_VARIABLE``): the values before
-#: that change are BEFORE_ONE_MINUS_LAMBDA, from which test_psi_in_the_height_changes_only_the_spheres derives these
+#: confinement power, a soft bond's psi exponent; 21 constants) and on branch h20-kn (a soft bond's loaded radius the
+#: half-space's rigid-punch radius under the lens's pressure, the gap's widening dropped; 20 constants, so ODD is
+#: _START without gap_spheres; the kn-form formula gave 0.0218813, 0.311916, 5.04421, 0.136884, 1.51768, 0.0326836),
+#: ``kn`` pair by pair with scalar inputs, the per-pair path (the closed-form-kn formula gave 0.0218813, 0.313119,
+#: 4.17439, 0.136849, 1.51768, 0.0326841; the one before it 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768,
+#: 0.0328265); torsion's and bending's with psi in the truncated sphere's height s_a instead of 1 - lambda
+#: (``closed_form_lateral.PSI_VARIABLE``): the values before that change are BEFORE_ONE_MINUS_LAMBDA, from which
+#: test_psi_in_the_height_changes_only_the_spheres derives these
 BEFORE = {
-    "normal": [0.02188132065508961, 0.31191626603906375, 5.0442141401620555, 0.1368835253101643, 1.517677610429852,
-               0.03268364481393516],
+    "normal": [0.021880798678203903, 0.30588978675340806, 5.042823022076553, 0.12696795507517697, 1.517677610429852,
+               0.03269298957620446],
     "torsion": [9.570676190783803e-06, 0.014303411062976126, 1.3815148928433472, 0.003738216254459974,
                 0.2918610789288176, 7.323280390428036e-05],
     "bending": [5.424497258892426e-06, 0.015109774357074121, 4.043045586989465, 0.006761946372142051,

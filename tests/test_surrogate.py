@@ -15,8 +15,8 @@ from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate.evaluator import Atlas, OutsideDomain
 
 #: constants with every fitted term switched on (the committed ones are read where a test needs them)
-PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.011, 0.74, 1.27, 0.21, 0.4,
-                   2.4, 0.6, 0.12, -0.07, 2.0])
+PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.74, 1.27, 0.21, 0.4, 2.4, 0.6,
+                   0.12, -0.07, 2.0])
 
 
 # --- the closed form --------------------------------------------------------------------------------------
@@ -77,7 +77,7 @@ def test_soft_bond_is_the_layer_spring(lam, gap, nub):
     beta = 1e10
 
     def integrand(r):
-        f, t, _ = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14])
+        f, t, _ = local_f(r, lam, gap, nub, PARAMS[12], PARAMS[13])
         return 2 * math.pi * r * f / t
 
     kw = dict(epsabs=0, epsrel=1e-10, limit=400, points=[min(lam, 10 * math.sqrt(gap))])
@@ -101,14 +101,14 @@ def test_local_confinement_is_its_integral(lam, beta, gap, nub, as_kn_block):
     eta, sa = 0.8, math.sqrt(1 - lam * lam)
     t = cf.Terms(lam, beta, gap, 0.25, nub)
     extra = dict(contrast=t.bond_contrast) if as_kn_block else {}
-    R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, np.array([eta]), **extra)
+    R, f_mean = cf.local_confinement(PARAMS[12], PARAMS[13], PARAMS[5], t, np.array([eta]), **extra)
     kw_f = dict(nu=0.25) if as_kn_block else {}
     if as_kn_block and t.bond_contrast[0] == 0:
         assert R[0] == 1.0 and f_mean[0] == 1.0
         return
 
     def column(r, with_f, weight=False):
-        f, th, s = local_f(r, lam, gap, nub, PARAMS[13], PARAMS[14], PARAMS[5], beta, **kw_f)
+        f, th, s = local_f(r, lam, gap, nub, PARAMS[12], PARAMS[13], PARAMS[5], beta, **kw_f)
         value = 2 * math.pi * r / (2 * eta * (s - sa) + beta * th / (f if with_f else 1.0))
         return value * f if weight else value
 
@@ -137,7 +137,7 @@ def test_no_confinement_where_the_bond_is_not_softer():
     # with the default contrast 1 - 1/beta and with kn_block's 1 - nu_p/(nu_b beta), the same here
     t = cf.Terms(np.array([0.3, 1.0, 0.7]), np.array([1.0, 0.5, 0.01]), 0.01, 0.3)
     for extra in ({}, dict(contrast=t.bond_contrast)):
-        R, f_mean = cf.local_confinement(PARAMS[13], PARAMS[14], PARAMS[5], t, 1.0, **extra)
+        R, f_mean = cf.local_confinement(PARAMS[12], PARAMS[13], PARAMS[5], t, 1.0, **extra)
         assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
 
 
@@ -202,6 +202,29 @@ def test_lens_columns_is_the_free_column_for_a_thin_neck():
     # its shape factor that of a disc of thickness Lc, Rb/(2 Lc)
     assert float(cf.lens_columns(1e-3, 0.1)) == pytest.approx(math.pi * 1e-6 / 0.1, rel=1e-4)
     assert float(cf.shape_factor(1e-3, 0.1)) == pytest.approx(1e-3 / 0.2, rel=1e-4)
+
+
+@pytest.mark.parametrize("X", [0.3, 30.0, 1000.0])
+def test_loaded_radius_ratio_is_the_half_space_integral(X):
+    # the rigid-punch radius of a half-space under p = 1/(1 + X rho^2) on rho <= 1, pi P^2/(2 I) with I the double
+    # integral of p p'/|x - x'| (over the rings: 8 pi K(m)/(r + s), m = 4 r s/(r + s)^2, a logarithmic singularity at
+    # s = r), over the uniform load's 3 pi^2/32, by nested adaptive quadrature; the table is good to 4.4e-4 between its
+    # points (confinement._LOADED_RADIUS_LN's comment): measured here 9.1e-5, 2.1e-4, 7e-7
+    from scipy.special import ellipk
+
+    def p(r):
+        return 1.0 / (1.0 + X * r * r)
+
+    def w(r):
+        return quad(lambda s: p(s) * s * 8 * math.pi * ellipk(min(4 * r * s / (r + s) ** 2, 1 - 1e-16)) / (r + s), 0, 1,
+                    points=[r], limit=200, epsabs=0, epsrel=1e-7)[0]
+
+    kw = {"points": [min(1.0, 1 / math.sqrt(X))], "limit": 200, "epsabs": 0, "epsrel": 1e-6}
+    integral = quad(lambda r: p(r) * r * w(r), 0, 1, **kw)[0]
+    load = 2 * math.pi * quad(lambda r: p(r) * r, 0, 1, **kw)[0]
+    exact = math.pi * load**2 / (2 * integral) / (3 * math.pi**2 / 32)
+    assert float(cf.loaded_radius_ratio(X)) == pytest.approx(exact, rel=5e-4)
+    assert float(cf.loaded_radius_ratio(0.0)) == 1.0
 
 
 def test_confinement_limits():

@@ -41,7 +41,8 @@ section (:math:`\psi(1) = 0`),
 .. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^{q + q_u u}}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
    \qquad \psi = (1-\lambda)^{e + e_u u + e_s (1 - 1/\beta)_+}\,(1 + c\,\lambda(1-\lambda)),
 
-with :math:`a = \lambda` under a stiff bond and the radius where the lens carries its load under a soft one.
+with :math:`a = \lambda` under a stiff bond and under a soft one the radius of the rigid punch as compliant as a
+half-space under the lens's pressure :math:`\propto 1/(g + r^2)` (:func:`loaded_radius_ratio`, no fitted constant).
 The :math:`(1-\lambda^2)^q` lets the half-space's :math:`1-\nu_p^2` fade to the 1 of a cylinder in uniaxial
 stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from :math:`\nu` 0.1 to 0.4, the
 half-space's factor by 18 %).  How soon it fades depends on how the disc loads the truncated sphere: a rigid punch
@@ -83,10 +84,11 @@ form without it).
 - :math:`\lambda \to 0` at fixed :math:`g`, :math:`\beta \to 0`: Mossakovskii's bonded rigid punch on each
   half-space in series with the bond column (:math:`u`, :math:`f_s` and the rim act only at finite :math:`\lambda`).
 
-The fitted terms (:data:`PARAMETER_NAMES`, 21 constants) are :math:`\psi` (with its uniform-load and soft-bond
+The fitted terms (:data:`PARAMETER_NAMES`, 20 constants) are :math:`\psi` (with its uniform-load and soft-bond
 exponents), :math:`\Phi`, the Poisson fade (with its uniform-load part and :math:`u`'s width), the confinement's
-shape, gradient and contrast factors, the truncated sphere's confinement power, the loaded radius under a soft bond,
-the caps' spreading and the rim of a stiff bond reaching the equator (:func:`kn_block`, commented term by term);
+shape, gradient and contrast factors, the truncated sphere's confinement power, the blend of the loaded radius
+between a stiff and a soft bond with the caps' spreading and the rim of a stiff bond reaching the equator
+(:func:`kn_block`, commented term by term);
 their constants come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
 with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the reference the atlas
@@ -106,14 +108,15 @@ from .confinement import (
     confined_fast,
     confined_ratio,
     confinement,
+    loaded_radius_ratio,
     rigid_plate_factor,
     shaped,
 )
 from .terms import Terms, edge, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
-           "rigid_plate_factor", "confined_fast", "local_confinement", "skeleton", "kn", "confined_ratio",
-           "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors",
+           "rigid_plate_factor", "loaded_radius_ratio", "confined_fast", "local_confinement", "skeleton", "kn",
+           "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors",
            "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
@@ -121,7 +124,7 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 
 #: names of the fitted constants, in the order of the parameter vector
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
-                   "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "gap_spheres", "rim_poisson",
+                   "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "rim_poisson",
                    "conf_shape", "conf_gradient", "poisson_fade", "uniform_width", "uniform_fade",
                    "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power")
 
@@ -143,26 +146,6 @@ def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         phi2[small] = 1.0 - s / 2 + s**2 / 3
         phi1[small] = 0.5 - s / 3 + s**2 / 4
     return phi1, phi2
-
-
-#: Gregory's coefficients: x/ln(1 + x) = 1 + sum_n G_n x^n
-_GREGORY = (1 / 2, -1 / 12, 1 / 24, -19 / 720, 3 / 160, -863 / 60480, 275 / 24192)
-
-
-def _excess(x: np.ndarray) -> np.ndarray:
-    """x/ln(1 + x) - 1, by its series below x = 0.01 (the difference cancels there; the series' remainder is
-    ~0.02 x^7 relative, 2e-16 at the switch)."""
-    x = np.asarray(x, dtype=float)
-    small = np.flatnonzero(x < 0.01)
-    xs = np.maximum(x, 0.01)  # the series' points overwritten below
-    out = xs / np.log1p(xs) - 1.0
-    if small.size:
-        s = x[small]
-        acc = np.zeros_like(s)
-        for c in reversed(_GREGORY):
-            acc = (acc + c) * s
-        out[small] = acc
-    return out
 
 
 def core_columns(lam, gap, beta_eff, eta=1.0) -> np.ndarray:
@@ -277,10 +260,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # a rigid punch (stiff bond: the pressure gathers at the disc's edge) and a soft lens (at the axis).  Under a
     # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
     # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
-    u = 1.0 / np.cosh(np.log(beta) / p[16])
+    u = 1.0 / np.cosh(np.log(beta) / p[15])
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
     # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
-    psi = one_lam ** np.maximum(p[0] + p[18] * u + p[19] * t.soft, 0.05) * (1.0 + p[1] * lam * one_lam)
+    psi = one_lam ** np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05) * (1.0 + p[1] * lam * one_lam)
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
@@ -297,26 +280,28 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
     # pressure (S M_b/(E_p beta) against 1); the contrast is the bond's lateral strain in excess of the spheres' under
     # the same stress, 1 - nu_p/(nu_b beta) (1 - 1/beta for nu_b = nu_p: none for beta <= 1; a bond of higher
-    # Poisson ratio is confined at Ep = Eb too).  R: its effect on the core, f_mean: its mean
-    R, f_mean = local_confinement(p[13], p[14], p[5], t, eta, t.bond_contrast)
+    # Poisson ratio is confined at Ep = Eb too).  R: its effect on the core
+    R, _ = local_confinement(p[12], p[13], p[5], t, eta, t.bond_contrast)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
-    # columns carry the load: the second moment of 1/t(r) over the disc, 2 (lam^2 / ln(1 + lam^2/g') - g'),
-    # with the gap widened by the spheres' deflection under that load, which sits within r ~ sqrt(g') of the
-    # axis: g' = g + c (1 - nu^2) (f/beta) sqrt(g'), solved for sqrt(g')
+    # columns carry the load, p ~ 1/t(r) ~ 1/(g + r^2): the radius of the rigid punch as compliant as a half-space
+    # under that pressure (loaded_radius_ratio, over a uniform load's: 1 for a flat layer).  The second moment of 1/t
+    # over the disc, 2 (lam^2/ln(1 + lam^2/g) - g), before, is ruled by the pressure's far tail (1.47 times this
+    # radius at lam^2/g = 300) and left the fit's largest broad bias, +4 to +5 % at Rb/Rp 0.27-0.57, Ep/Eb 31.6-100,
+    # Lc/Rp 0.001, nu 0.1 on the fit nodes; with this radius the gap's widening by the spheres' deflection that it
+    # had (g' = g + c (1 - nu^2)(f/beta) sqrt(g')) was fitted to c = 0, and was dropped
     lam2 = t.lam2
-    A = p[11] * (1.0 - nu * nu) * f_mean / beta
-    g_eff = (0.5 * (A + np.sqrt(A * A + 4.0 * gap))) ** 2
-    a_layer2 = np.clip(2.0 * g_eff * _excess(lam2 / g_eff), 1e-12, lam2)
+    a_layer2 = loaded_radius_ratio(lam2 / gap) ** 2
+    a_layer2 *= lam2
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
     # the punch's (1 - nu^2) of a half-space fades towards the 1 of a cylinder in uniaxial stress as the disc covers
     # the section, the sooner the more uniform the load; under a stiff bond the truncated sphere, a layer of height
     # ~s_a bonded to the disc on one face, is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times
     # the spheres' contrast 1 - nu_b beta/nu_p (1 - beta for nu_b = nu_p) to a power: a disc restrains the sphere
     # only once it is much the stiffer
-    Cs = (1.0 - nu * nu * (1.0 - lam2) ** np.maximum(p[15] + p[17] * u, 0.0)) / (2.0 * a_eff) * psi * phi
+    Cs = (1.0 - nu * nu * (1.0 - lam2) ** np.maximum(p[14] + p[16] * u, 0.0)) / (2.0 * a_eff) * psi * phi
     k = np.flatnonzero(t.sphere_contrast)
     if k.size:
-        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * t.sphere_contrast[k] ** p[20]
+        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * t.sphere_contrast[k] ** p[19]
         Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
@@ -329,7 +314,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     rim = np.zeros_like(lam)
     k = t.stiff_at
     if k.size:
-        rim[k] = p[6] * t.m_nu[k] ** p[12] * (-np.log(beta[k])) ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
+        rim[k] = p[6] * t.m_nu[k] ** p[11] * (-np.log(beta[k])) ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R
     core += rim
@@ -364,12 +349,12 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 #: the rim's width is bounded below by 0.05: the atlas has no node between Rb/Rp 0.92 and 1 and cannot resolve it
 #: (its objective 0.0252 at 1e-4, 0.0257 at 0.05), and a narrower rim is a cliff between those nodes (FE at Rb/Rp
 #: 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4, where the fit put it with the old bound; 10.1 % at 0.05)
-_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 0.5, 1.0, 1.0, 0.5, 0.5,
-                   1.0, 1.0, 0.0, 0.0, 1.0])
-_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.3, 0.01, 0.1, 0.0, -5.0, 0.1, 0.0, 0.0,
-                0.05, -0.4, -0.4, -0.4, 0.2])
-_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 100.0, 10.0, 10.0, 5.0, 10.0,
-                20.0, 10.0, 3.0, 3.0, 10.0])
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 1.0, 1.0, 0.5, 0.5, 1.0,
+                   1.0, 0.0, 0.0, 1.0])
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, 0.0, 0.05,
+                -0.4, -0.4, -0.4, 0.2])
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 10.0, 10.0, 5.0, 10.0, 20.0,
+                10.0, 3.0, 3.0, 10.0])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

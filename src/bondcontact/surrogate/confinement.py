@@ -3,7 +3,8 @@ geometry (split from :mod:`bondcontact.surrogate.closed_form`, which re-exports 
 
 :func:`confined_ratio` (uniaxial strain over Young's modulus), :func:`bonded_punch_ratio` (Mossakovskii's bonded
 over the frictionless rigid punch), :func:`confinement` (a thin disc bonded between rigid plates, the classical
-pressure solution) and its tabled fast path (:func:`rigid_plate_factor`, :func:`confined_fast`).
+pressure solution) and its tabled fast path (:func:`rigid_plate_factor`, :func:`confined_fast`), and the loaded
+radius of a half-space under a pressure gathered at the axis (:func:`loaded_radius_ratio`).
 """
 
 from __future__ import annotations
@@ -12,7 +13,8 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["bonded_punch_ratio", "confined_fast", "confined_ratio", "confinement", "rigid_plate_factor", "shaped"]
+__all__ = ["bonded_punch_ratio", "confined_fast", "confined_ratio", "confinement", "loaded_radius_ratio",
+           "rigid_plate_factor", "shaped"]
 
 
 def shaped(value: np.ndarray, shape: tuple):
@@ -103,3 +105,46 @@ def confined_fast(S, nu, m) -> np.ndarray:
     f *= m - 1.0
     f += 1.0
     return f
+
+
+#: ln of :func:`loaded_radius_ratio` at X = 1e-3 ... 1e7, 8 points a decade equally spaced in ln X: the double integral
+#: of its docstring by a 300- and a 301-point Gauss--Legendre rule in u = ln(1 + X rho^2) (staggered, so that no node
+#: meets the kernel's logarithmic singularity), Richardson-extrapolated with the 150/151-point rule (the rule's error
+#: is O(1/n): the uniform load's 3 pi^2/32 to 3e-6), over the same at X = 1e-6; linear interpolation of the table is
+#: good to 4.4e-4 (tests/test_surrogate.py holds it to nested adaptive quadrature)
+_LOADED_RADIUS_LN = (
+    -0.000067, -0.000089, -0.000118, -0.000158, -0.000211, -0.000281, -0.000374, -0.000499, -0.000665, -0.000886,
+    -0.001180, -0.001572, -0.002092, -0.002783, -0.003699, -0.004911, -0.006511, -0.008617, -0.011377, -0.014974,
+    -0.019633, -0.025617, -0.033226, -0.042789, -0.054646, -0.069127, -0.086533, -0.107109, -0.131034, -0.158414,
+    -0.189281, -0.223608, -0.261320, -0.302304, -0.346427, -0.393547, -0.443515, -0.496187, -0.551425, -0.609099,
+    -0.669090, -0.731286, -0.795587, -0.861901, -0.930144, -1.000237, -1.072112, -1.145701, -1.220945, -1.297788,
+    -1.376176, -1.456059, -1.537392, -1.620128, -1.704226, -1.789643, -1.876341, -1.964281, -2.053427, -2.143743,
+    -2.235194, -2.327746, -2.421368, -2.516026, -2.611690, -2.708330, -2.805916, -2.904421, -3.003816, -3.104075,
+    -3.205171, -3.307079, -3.409776, -3.513236, -3.617437, -3.722356, -3.827972, -3.934264, -4.041212, -4.148796,
+    -4.256997,)
+_LOADED_RADIUS_LNX = (float(np.log(1e-3)), float(np.log(1e7)))
+
+
+def loaded_radius_ratio(X) -> np.ndarray:
+    r"""The radius of the rigid punch as compliant as a half-space under the pressure :math:`p \propto 1/(1 + X
+    \rho^2)` on the disc :math:`\rho = r/\lambda \le 1`, over that of a uniform pressure on the disc (the
+    pressure a lens of thickness :math:`g + r^2` carries between rigid spheres, :math:`X = \lambda^2/g`).
+
+    The compliance is the load-weighted mean displacement, :math:`C = \iint p\,p'/|x - x'| \,dA\,dA' / (\pi E^*
+    P^2)`; the radius is :math:`1/(2 E^* C)` (a rigid punch's), over :math:`32\lambda/(3\pi^2)`, a uniform load's.
+    1 at :math:`X \to 0` (a flat layer loads the disc uniformly), :math:`1 - 0.067 X` for small X, 0.65 at X = 30
+    and 0.29 at 1000: a load gathered near the axis loads the half-space like a much smaller punch (the second
+    moment of the pressure, :math:`2 (\lambda^2/\ln(1 + X) - g)`, is ruled by its far tail: its radius is 1.47
+    times this at X = 300).  By linear interpolation of ln of a table in ln X, linear in X below it (to the small-X
+    slope) and continued at its last slope beyond 1e7.
+    """
+    X = np.asarray(X, dtype=float)
+    lo, hi = _LOADED_RADIUS_LNX
+    table = np.asarray(_LOADED_RADIUS_LN)
+    lx = np.log(np.maximum(X, 1e-300))
+    out = np.interp(lx, np.linspace(lo, hi, table.size), table)
+    small = X < 1e-3
+    out = np.where(small, table[0] * X / 1e-3, out)
+    slope = (table[-1] - table[-2]) * (table.size - 1) / (hi - lo)
+    out = np.where(lx > hi, table[-1] + slope * (lx - hi), out)
+    return np.exp(out)

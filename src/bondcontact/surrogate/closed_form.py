@@ -368,10 +368,12 @@ def relative_errors(params, points: dict, k_fe) -> np.ndarray:
 #: the norm stage's tolerances (scipy's least_squares, trust-region reflective): it stops when the cost changes by less
 #: than ``ftol`` relative over a step, or the step is below ``xtol`` relative to the constants, or the scaled gradient
 #: below ``gtol``.  The FE values carry rtol 1e-3 and the constants are wanted to far less than that moves them: at
-#: 1e-10 the 3150 fit nodes end on ``xtol`` after 17 Jacobians (6 s here), first-order optimality 1.9e-4 of a cost
+#: 1e-12 the 3150 fit nodes end on ``ftol`` after 23 Jacobians (6 s here), first-order optimality 3.9e-6 of a cost
 #: that starts near 1/2, and a refit on data moved by 1e-9 (random signs) moves every constant inside its bounds by
-#: 3.5e-7 relative at most (uniform_fade; tests/test_closed_form_fit.py on a subset); ``max_nfev`` is only a guard
-FIT_TOLERANCES = {"ftol": 1e-10, "xtol": 1e-10, "gtol": 1e-10, "max_nfev": 2000}
+#: 2.4e-7 relative at most (tests/test_closed_form_fit.py on a subset).  At 1e-10 the stop was 6e-6 short of that in
+#: the flattest direction (phi_soft/phi_width), and two environments' fits 1.1e-5 apart; 1e-14 costs 2 Jacobians
+#: more and moves phi_width by 1e-6.  ``max_nfev`` is only a guard
+FIT_TOLERANCES = {"ftol": 1e-12, "xtol": 1e-12, "gtol": 1e-12, "max_nfev": 2000}
 
 
 def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray, dict]:

@@ -23,5 +23,6 @@ def test_the_fit_converges_and_is_stable_under_a_tiny_perturbation():
     p2, info2 = cf.fit(pts, k * (1.0 + 1e-9 * signs))
     for info in (info1, info2):
         assert info["status2"] > 0, info["stage2"]
-        assert info["optimality2"] < 1e-2  # the projected gradient of a cost starting near 1/2 (measured 1.5e-4, 2.9e-6)
+        # the projected gradient of a cost starting near 1/2 (measured 1.5e-4, 2.9e-6)
+        assert info["optimality2"] < 1e-2
     np.testing.assert_allclose(p2, p1, rtol=1e-3, atol=1e-6)  # atol: constants resting on a bound of 0 (1.2e-8)

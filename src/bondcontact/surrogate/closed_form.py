@@ -116,8 +116,8 @@ from .terms import Terms, edge, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
            "rigid_plate_factor", "loaded_radius_ratio", "confined_fast", "local_confinement", "skeleton", "kn",
-           "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "fit", "relative_errors",
-           "error_summary"]
+           "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "FIT_TOLERANCES",
+           "fit", "relative_errors", "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
 CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"

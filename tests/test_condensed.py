@@ -37,12 +37,14 @@ def test_the_condensed_reactions_are_the_direct_solves(lam, s, section):
         assert got.ndofs == want.ndofs
 
 
-def test_each_poisson_pair_is_condensed_once_and_a_moduli_ratio_is_its_own():
+def test_each_material_is_condensed_once_per_poisson_ratio_and_a_moduli_ratio_is_its_own():
+    # a material's condensed matrices depend on its own Poisson ratio alone: the sphere's one ratio and the
+    # bond's two make three condensations for the six cases
     level = ax.build_level(BondedPair(0.6, 2.0), 1.0, 2, "free", ax.MeshSizes())
     level.condensed = level.condense()
     values = [ax._solve_assembled(level, False, BondedPair(0.6, m, poisson_bond=nu), 1.0, 2)[0].value
               for nu in (0.2, 0.3) for m in (0.5, 2.0, 5.0)]
-    assert len(level.condensed.by_poisson) == 2
+    assert level.condensed.condensations == 3
     assert len(set(values)) == len(values)
     # a second solve at the same moduli is the same solve
     again = ax._solve_assembled(level, False, BondedPair(0.6, 5.0, poisson_bond=0.3), 1.0, 2)[0].value
@@ -92,5 +94,5 @@ def test_a_failed_interior_solve_is_an_error(monkeypatch):
 
     monkeypatch.setattr(cholmod, "solve", wrong)
     with pytest.raises(linalg.SolverError, match="interior solve"):
-        solver.matrices({"sphere": 0.2, "bond": 0.2})
+        solver.matrices("sphere", 0.2)
     assert np.isfinite(level.stiffness.parts.stack).all()

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..case import BondedPair, check
 from .condensed import MIN_CASES as CONDENSE_MIN_CASES
-from .condensed import condense
+from .condensed import condense, functional
 from .elements2d import LazyBasis, element, full_basis, lame_element_parts, scalar_operators
 from .linalg import Constrained, Parts, Pattern
 from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
@@ -255,8 +255,10 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_
     stiffness = assemble(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond}, element_order)
     D, loaded_z, mid_z = dirichlet(stiffness.basis, loaded_section)
     edofs, subdomains = stiffness.basis.element_dofs, {name: am.mesh.subdomains[name] for name in stiffness.poissons}
+    n = stiffness.pattern.n
     return AssembledLevel(am, stiffness, D, loaded_z, mid_z, condense=lambda: condense(
-        stiffness.pattern, stiffness.parts, edofs, subdomains, D, {"loaded": loaded_z, "midplane": mid_z}, lame))
+        stiffness.pattern, stiffness.parts, edofs, subdomains, D,
+        {"loaded": functional(n, loaded_z), "midplane": functional(n, mid_z)}, lame))
 
 
 class LevelCache:

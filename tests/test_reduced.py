@@ -82,7 +82,7 @@ def test_each_reduced_solve_is_an_upper_bound_within_its_certificate(problem):
     else:
         shared = fourier_moduli._SharedLevel(CASE, "bending", 0.5, 2, "free", ax.MeshSizes())
         stiffness = shared.stiffness
-        c, solver, _ = shared._class("bending")
+        c, solver, *_ = shared._class("bending")
         matrices = fourier.lame_matrices("mode1")
 
         def motions(case):
@@ -151,10 +151,12 @@ def test_the_shear_memo_does_not_serve_one_switch_setting_to_the_other(monkeypat
 @pytest.mark.parametrize("load", ["torsion", "bending", "shear"])
 def test_a_full_pair_sweep_on_reduced_levels_agrees_with_single_solves(monkeypatch, load):
     # The full pair's lateral sweep (three materials, six Lame parts) with the basis on every level: within
-    # the larger estimate of each case's single solve, and some level reduced.
+    # the larger estimate of each case's single solve, and some level reduced.  Condensation off (the sweep
+    # condenses where it pays: fem.condensed).
     from bondcontact.fem import fourier_pair
 
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
+    monkeypatch.setattr(fourier_pair, "CONDENSE_MIN_CASES", float("inf"))
     pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
     cases = [replace(pair, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 7)]
     swept = fourier_pair.solve_cases(cases, load, rtol=1e-2)

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..case import BondedPair, check
 from .condensed import MIN_CASES as CONDENSE_MIN_CASES
-from .condensed import condense, functional
+from .condensed import condense, condensed_if_it_pays, functional
 from .elements2d import LazyBasis, element, full_basis, lame_element_parts, scalar_operators
 from .linalg import Constrained, Parts, Pattern
 from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
@@ -489,7 +489,7 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
     def level_at_many(s: float, active: list) -> dict:
         level, _ = holder.get(cases[active[0]], s, element_order, loaded_section, sizes)
         if level.condense is not None and len(active) >= CONDENSE_MIN_CASES:
-            level.condensed = level.condense()
+            level.condensed = condensed_if_it_pays(level.condense(), [cases[k] for k in active])
         level.reduced = None if level.condensed is not None else for_sweep(
             level.constrained, level.stiffness.pattern, level.stiffness.parts, LAME_MATRICES, len(active), rtol)
         active = sweep_order(level.reduced, cases, active)

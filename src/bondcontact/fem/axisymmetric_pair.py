@@ -29,7 +29,8 @@ import time
 import numpy as np
 
 from ..case import BondedPair
-from .axisymmetric import AssembledLevel, assemble, full_basis
+from .axisymmetric import AssembledLevel, assemble, full_basis, lame
+from .condensed import condense, functional
 from .linalg import Constrained
 from .mesh2d import AxisymmetricMesh, MeshSizes
 from .mesh2d_pair import mesh_pair_model
@@ -71,7 +72,11 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int = 2, loa
         am = mesh_pair_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
     stiffness = assemble(am.mesh, {name: nu for name, (_, nu) in materials(case).items()}, am.element_order)
     D, zi, zj = dirichlet(stiffness.basis, loaded_section)
-    return AssembledLevel(am, stiffness, Constrained(stiffness.pattern, D), zj, zi)
+    edofs, subdomains = stiffness.basis.element_dofs, {name: am.mesh.subdomains[name] for name in stiffness.poissons}
+    n = stiffness.pattern.n
+    return AssembledLevel(am, stiffness, Constrained(stiffness.pattern, D), zj, zi, condense=lambda: condense(
+        stiffness.pattern, stiffness.parts, edofs, subdomains, D,
+        {"loaded_j": functional(n, zj), "loaded_i": functional(n, zi)}, lame))
 
 
 def _forces(level: AssembledLevel, case_or_moduli, u_i: float, u_j: float):
@@ -80,6 +85,9 @@ def _forces(level: AssembledLevel, case_or_moduli, u_i: float, u_j: float):
     t0 = time.perf_counter()
     mats = materials(case_or_moduli) if isinstance(case_or_moduli, BondedPair) else case_or_moduli
     moduli, poissons = {name: E for name, (E, _) in mats.items()}, {name: nu for name, (_, nu) in mats.items()}
+    if level.condensed is not None:  # a sweep's condensed level (bondcontact.fem.condensed): the reactions only
+        out = level.condensed.reactions(moduli, poissons, {"loaded_i": u_i, "loaded_j": -u_j})
+        return -out["loaded_j"], out["loaded_i"], None, time.perf_counter() - t0
     x = np.zeros(level.stiffness.pattern.n)
     zj, zi = level.loaded_z, level.mid_z
     x[zi], x[zj] = u_i, -u_j

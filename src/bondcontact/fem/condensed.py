@@ -39,16 +39,35 @@ import numpy as np
 from .blas import numpy_one_thread
 from .linalg import Parts, Pattern, SolverError
 
-__all__ = ["MAX_INTERFACE", "MIN_CASES", "Condensed", "condense", "functional"]
+__all__ = ["MAX_INTERFACE", "MIN_CASES", "POISSON_FIELDS", "Condensed", "condense", "condensed_if_it_pays",
+           "functional"]
 
-#: Levels whose interface has more free dofs than this are solved by :class:`~bondcontact.fem.linalg.Constrained`.
-MAX_INTERFACE = 600
-#: A sweep's level is condensed when it solves at least this many cases: condensing costs about two of the
-#: level's direct solves (the interface ordered last fills the factor: 350k nonzeros against AMD's 193k at the
-#: 5k-dof level of Rb/Rp 0.6), each case after it a dense solve of the interface's size.  Measured over Rb/Rp
-#: 0.2, 0.6, 1 (alternated in one process, loaded machine): 2, 3, 4 and 5 moduli cost 1.08, 1.02, 0.96 and 0.91
-#: times the direct sweep's CPU.
+#: Levels whose interface has more free dofs than this are solved by :class:`~bondcontact.fem.linalg.Constrained`
+#: (or a sweep's reduced basis).  The dense solve grows as the interface's cube, a level's factorisation about as
+#: fast (both as the dofs^1.5 in 2D), so the break-even is an interface size.  Measured on the full pair's
+#: default-grid sweeps at Rj/Ri 2 (81 cases, against the certified reduced basis the levels had, in one run):
+#: an interface of 464 and 632 dofs cost 0.4-0.7 times the reduced basis's CPU, 914 0.75, 1260 0.97-1.04.
+MAX_INTERFACE = 1000
+#: A sweep's level is condensed when it solves at least this many cases per Poisson-ratio pair: condensing costs
+#: about two of the level's direct solves (the interface ordered last fills the factor: 350k nonzeros against
+#: AMD's 193k at the 5k-dof level of Rb/Rp 0.6), each case after it a dense solve of the interface's size.
+#: Measured over Rb/Rp 0.2, 0.6, 1 (alternated in one process, loaded machine): 2, 3, 4 and 5 moduli cost
+#: 1.08, 1.02, 0.96 and 0.91 times the direct sweep's CPU.  With several Poisson ratios each material is
+#: condensed once per ratio of its own (:meth:`Condensed.pays`).
 MIN_CASES = 4
+
+
+#: each material's Poisson ratio among a case's fields (the half model's materials and the full pair's)
+POISSON_FIELDS = {"sphere": "poisson", "sphere_i": "poisson", "sphere_j": "partner_poisson", "bond": "poisson_bond"}
+
+
+def condensed_if_it_pays(condensed: Condensed | None, cases) -> Condensed | None:
+    """``condensed`` (a level's solver, or None) if it pays for a sweep of ``cases``
+    (:class:`~bondcontact.case.BondedPair`, :meth:`Condensed.pays`), else None."""
+    if condensed is None:
+        return None
+    ok = condensed.pays([{name: getattr(c, POISSON_FIELDS[name]) for name in condensed.materials} for c in cases])
+    return condensed if ok else None
 
 
 def functional(n: int, dofs: np.ndarray, values=1.0) -> np.ndarray:
@@ -105,6 +124,9 @@ class _Material:
         on = interface[self.keep]
         self.shared, self.inner = np.flatnonzero(on), np.flatnonzero(~on)
         self.slots = slots[self.keep[self.shared]]  # each shared dof's place in the level's interface
+        rr = r[mine]
+        self.shifted = np.flatnonzero((rr == c[mine]) & on[np.maximum(rr, 0)])  # the interface's diagonal entries
+        self.shift_order = np.argsort(np.argsort(rr[self.shifted]))  # ... in the order of self.shared
         self.n, self.lam_part = self.keep.size, lam_part
         # the pattern's rows in order, each row's columns sorted: the triplets come column by column, as cvxopt
         # stores them (checked), so the factor's numbers are the data there
@@ -148,6 +170,15 @@ class Condensed:
                                           bool(np.any(parts[(name, "lambda")])))
                           for name, mask in touched.items()}
 
+    def pays(self, poissons: list[dict]) -> bool:
+        """Whether condensing pays for a sweep of cases with these Poisson ratios (material -> nu, one dict per
+        case): at least :data:`MIN_CASES` cases per level's worth of condensations (the rule measured on the half
+        model's normal sweeps at one Poisson pair), each material condensed once per Poisson ratio of its own
+        (once if it has no lambda part), the level's materials together one level's worth."""
+        needed = sum(len({float(p[name]) for p in poissons}) if m.lam_part else 1
+                     for name, m in self.materials.items())
+        return len(poissons) >= MIN_CASES * needed / len(self.materials)
+
     @property
     def condensations(self) -> int:
         """How many material matrices were condensed (one per material and Poisson ratio that needs one)."""
@@ -171,7 +202,14 @@ class Condensed:
 
         data = self.parts.combine({(name, "lambda"): ratio, (name, "mu"): 1.0})
         C = self.pattern.matrix(data) @ self.W  # each functional's column of the material's matrix
-        m.A.V = matrix(data[m.positions])
+        values = data[m.positions]
+        # the interface's diagonal shifted by delta: a material alone may have rigid motions that only the
+        # other materials hold (the full pair's bond: its axial translation), so that S_m is singular; the
+        # shift changes only the factor's last block, L_22 L_22^T = S_m + delta I, and is taken off again
+        # (round-off of delta's size, that of S_m's own entries: delta is M_II's largest diagonal entry)
+        delta = values[m.shifted].copy()
+        values[m.shifted] += delta
+        m.A.V = matrix(values)
         p = m.ordering()
         n_int, nq = m.n - m.shared.size, self.W.shape[1]  # the interior's dofs are eliminated first
         saved = dict(cholmod.options)
@@ -209,7 +247,9 @@ class Condensed:
         L22[rows[start:stop] - n_int, cols] = values[start:stop]
         G = C[m.keep[m.shared]] - AY[m.shared]
         H = self.W.T @ C - local[m.inner].T @ Y[m.inner]
-        return numpy_one_thread(lambda: L22 @ L22.T), G, 0.5 * (H + H.T)
+        S = numpy_one_thread(lambda: L22 @ L22.T)
+        S[np.diag_indices_from(S)] -= delta[m.shift_order]
+        return S, G, 0.5 * (H + H.T)
 
     def forces(self, moduli: dict, poissons: dict, X: np.ndarray) -> np.ndarray:
         """``R[q, s]``: the reaction of functional q (:attr:`names`' order) for the lift ``W X[:, s]`` (the

@@ -9,9 +9,13 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
-from .axisymmetric import intorder, lame_parts, spread, sweep_cases
+from .axisymmetric import intorder, lame, lame_parts, spread, sweep_cases
+from .condensed import MIN_CASES as CONDENSE_MIN_CASES
+from .condensed import condense, condensed_if_it_pays
 from .fourier import (
     CLASSES,
     FOURIER_LOADS,
@@ -31,7 +35,7 @@ from .reduced import REDUCED_KEYS, for_sweep, reduced_info, sweep_order
 from .refinement import Budget
 from .result import Level, check_choice
 
-__all__ = ["assemble_parts", "solve_moduli", "solve_cases"]
+__all__ = ["assemble_parts", "condense_level", "condensed_forces", "solve_moduli", "solve_cases"]
 
 
 def assemble_parts(mesh, poissons: dict[str, float], problem: str, element_order: int = 2):
@@ -69,6 +73,7 @@ class _SharedLevel:
         # (load, cases, rtol) of a sweep whose load's class may solve in a reduced basis (its bound goes into that
         # load's estimates; the other class, which completes a lateral matrix, is factorised case by case)
         self.sweep: tuple[str, int, float] | None = None
+        self.swept: list = []  # that sweep's cases on this level (whether condensing its class pays)
         self._classes: dict = {}
         self._factored: dict = {}  # class -> the Lame coefficients of its solver's factorisation
 
@@ -76,10 +81,15 @@ class _SharedLevel:
         if problem not in self._classes:
             c = constraints(self.stiffness.basis, problem, self.loaded_section)
             solver = Constrained(self.stiffness.pattern, c.D)
-            reduced = None if self.sweep is None or self.sweep[0] != problem else for_sweep(
+            swept = self.sweep is not None and self.sweep[0] == problem
+            functionals = {**{("motion", i): m for i, m in c.motions.items()},
+                           **{("midplane", i): m for i, m in c.midplane.items()}}
+            condensed = (condensed_if_it_pays(condense_level(self.stiffness, self.am.mesh, c.D, functionals),
+                                              self.swept) if swept and self.sweep[1] >= CONDENSE_MIN_CASES else None)
+            reduced = None if not swept or condensed is not None else for_sweep(
                 solver, self.stiffness.pattern, self.stiffness.parts,
                 lame_matrices("torsion" if problem == "torsion" else "mode1"), *self.sweep[1:])
-            self._classes[problem] = (c, solver, reduced)
+            self._classes[problem] = (c, solver, reduced, condensed)
         return self._classes[problem]
 
     def reduced(self, problem: str):
@@ -89,6 +99,8 @@ class _SharedLevel:
     def solve(self, case: BondedPair, problems) -> dict:
         """:func:`solve_class`'s ``forces`` and ``midplane`` of each of ``problems`` at ``case``'s moduli.
 
+        A class condensed onto the materials' interface (:mod:`bondcontact.fem.condensed`: a sweep's class of
+        at least :data:`~bondcontact.fem.condensed.MIN_CASES` cases) is a dense solve per case.
         A class whose solver was factorised at other moduli is given the spectral spread between the two:
         ``K = sum_m (lambda_m K_m^lambda + mu_m K_m^mu)`` with every part positive semi-definite, so the
         eigenvalues of ``K'^-1 K`` lie between the smallest and the largest ratio of the coefficients
@@ -100,7 +112,10 @@ class _SharedLevel:
         data = None if self.sweep is not None else self.stiffness.data(moduli, poissons)
         out = {}
         for problem in problems:
-            c, solver, reduced = self._class(problem)
+            c, solver, reduced, condensed = self._class(problem)
+            if condensed is not None:
+                out[problem] = condensed_forces(condensed, moduli, poissons, c)
+                continue
             if reduced is not None:
                 solved = reduced.solve_many(coefficients, list(c.motions.values()))
             else:
@@ -117,6 +132,27 @@ class _SharedLevel:
                     midplane[(i, j)] = float(m @ reaction)
             out[problem] = {"forces": forces, "midplane": midplane, **reduced_info(reduced)}
         return out
+
+
+def condense_level(stiffness, mesh, prescribed, functionals: dict):
+    """:func:`bondcontact.fem.condensed.condense` of a level's ``stiffness`` (its materials the subdomains of
+    ``mesh``) with the ``prescribed`` dofs and ``functionals`` (name -> weights), or None where it does not apply."""
+    subdomains = {name: mesh.subdomains[name] for name in stiffness.poissons}
+    return condense(stiffness.pattern, stiffness.parts, stiffness.basis.element_dofs, subdomains, prescribed,
+                    functionals, lame)
+
+
+def condensed_forces(condensed, moduli: dict, poissons: dict, c) -> dict:
+    """:func:`solve_class`'s ``forces`` and ``midplane`` of a class's constraints ``c`` by its condensed
+    solver (functionals ``("motion", i)`` and ``("midplane", i)``, one lift per motion)."""
+    index = {name: k for k, name in enumerate(condensed.names)}
+    X = np.zeros((len(condensed.names), len(c.motions)))
+    for s, j in enumerate(c.motions):
+        X[index[("motion", j)], s] = 1.0
+    R = condensed.forces(moduli, poissons, X)
+    forces = {(i, j): float(R[index[("motion", i)], s]) for s, j in enumerate(c.motions) for i in c.motions}
+    midplane = {(i, j): float(R[index[("midplane", i)], s]) for s, j in enumerate(c.motions) for i in c.midplane}
+    return {"forces": forces, "midplane": midplane}
 
 
 def solve_moduli(case: BondedPair, load: str, modulus_ratios, rtol: float = 1e-3, **options) -> list:
@@ -155,6 +191,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
     def level_at_many(s: float, active: list) -> dict:
         level = current["level"] = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
         level.sweep = (load, len(active), rtol)  # the class of each load is named after it
+        level.swept = [cases[k] for k in active]
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}
         active = sweep_order(level.reduced(load), cases, active)

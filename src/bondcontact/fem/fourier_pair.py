@@ -67,6 +67,8 @@ import numpy as np
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
+from .condensed import MIN_CASES as CONDENSE_MIN_CASES
+from .condensed import condensed_if_it_pays
 from .fourier import FOURIER_LOADS, Constraints, assemble, lame_matrices, solve_columns
 from .lateral import record, rigid_body_residual
 from .mesh2d import MeshSizes
@@ -332,15 +334,28 @@ class _SharedLevel:
                                         "torsion" if load == "torsion" else "bending", element_order)
         self.constraints = constraints(self.stiffness.basis, self.problem)
         self.solver = Constrained(self.stiffness.pattern, self.constraints.D)
+        self.weights = np.column_stack(list(sweep_motions(load, self.problem).values()))  # (motion, solved)
         self.lifts = [sum(c * self.constraints.motions[m] for c, m in zip(w, MOTIONS[self.problem]))
-                      for w in sweep_motions(load, self.problem).values()]
-        self.reduced = None  # a sweep's ReducedBasis (bondcontact.fem.reduced), set by solve_cases
+                      for w in self.weights.T]
+        # a sweep's condensed solver (bondcontact.fem.condensed) or else its ReducedBasis
+        # (bondcontact.fem.reduced), set by solve_cases
+        self.condensed = self.reduced = None
+
+    def condense(self):
+        """This level's :class:`~bondcontact.fem.condensed.Condensed` solver (functionals: the motions of
+        :data:`MOTIONS`), or None where condensation does not apply."""
+        from .fourier_moduli import condense_level
+
+        return condense_level(self.stiffness, self.am.mesh, self.constraints.D,
+                              {m: self.constraints.motions[m] for m in MOTIONS[self.problem]})
 
     def forces(self, case: BondedPair) -> np.ndarray:
         """``F[m, s]``: the force conjugate to motion m of :data:`MOTIONS` for the solved motion s of
         :func:`sweep_motions`, at ``case``'s moduli and Poisson ratios."""
         mats = materials(case)
         moduli, poissons = {n: E for n, (E, _) in mats.items()}, {n: nu for n, (_, nu) in mats.items()}
+        if self.condensed is not None:
+            return self.condensed.forces(moduli, poissons, self.weights)
         if self.reduced is not None:
             solved = self.reduced.solve_many(self.stiffness.coefficients(moduli, poissons), self.lifts)
         else:
@@ -375,8 +390,11 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
 
     def level_at_many(s: float, active: list) -> dict:
         level = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
-        level.reduced = for_sweep(level.solver, level.stiffness.pattern, level.stiffness.parts,
-                                  lame_matrices("torsion" if load == "torsion" else "mode1"), len(active), rtol)
+        if len(active) >= CONDENSE_MIN_CASES:
+            level.condensed = condensed_if_it_pays(level.condense(), [cases[k] for k in active])
+        level.reduced = None if level.condensed is not None else for_sweep(
+            level.solver, level.stiffness.pattern, level.stiffness.parts,
+            lame_matrices("torsion" if load == "torsion" else "mode1"), len(active), rtol)
         active = sweep_order(level.reduced, cases, active)
         t_mesh, t_assemble = level.am.meshing_time_s, level.stiffness.t_assemble_s
         out = {}

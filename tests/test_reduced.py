@@ -12,7 +12,7 @@ import pytest
 
 from bondcontact.case import BondedPair
 from bondcontact.fem import axisymmetric as ax
-from bondcontact.fem import fourier, fourier_moduli, reduced
+from bondcontact.fem import condensed, fourier, fourier_moduli, reduced
 from bondcontact.fem.linalg import Constrained
 
 CASE = BondedPair(0.3, 1.0, 0.05)
@@ -112,7 +112,7 @@ def test_a_sweep_on_reduced_levels_agrees_with_single_solves_within_its_estimate
     # half model's sweeps use the basis only where they cannot condense (fem.condensed: no CHOLMOD, or an
     # interface of more than MAX_INTERFACE dofs).
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
-    monkeypatch.setattr(ax, "CONDENSE_MIN_CASES", float("inf"))
+    monkeypatch.setattr(condensed, "MIN_CASES", float("inf"))
     cases = [replace(CASE, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 9)]
     swept = ax.solve_cases(cases, rtol=1e-2)
     used = [lv["info"].get("solved_by") for r in swept for lv in r.levels]
@@ -151,12 +151,10 @@ def test_the_shear_memo_does_not_serve_one_switch_setting_to_the_other(monkeypat
 @pytest.mark.parametrize("load", ["torsion", "bending", "shear"])
 def test_a_full_pair_sweep_on_reduced_levels_agrees_with_single_solves(monkeypatch, load):
     # The full pair's lateral sweep (three materials, six Lame parts) with the basis on every level: within
-    # the larger estimate of each case's single solve, and some level reduced.  Condensation off (the sweep
-    # condenses where it pays: fem.condensed).
+    # the larger estimate of each case's single solve, and some level reduced.
     from bondcontact.fem import fourier_pair
 
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
-    monkeypatch.setattr(fourier_pair, "CONDENSE_MIN_CASES", float("inf"))
     pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
     cases = [replace(pair, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 7)]
     swept = fourier_pair.solve_cases(cases, load, rtol=1e-2)

@@ -26,8 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import BondedPair, check
-from .condensed import MIN_CASES as CONDENSE_MIN_CASES
-from .condensed import condense, condensed_if_it_pays, functional
+from .condensed import condense, condense_sweep, functional
 from .elements2d import LazyBasis, element, full_basis, lame_element_parts, scalar_operators
 from .linalg import Constrained, Parts, Pattern
 from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
@@ -468,9 +467,9 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
     One refinement ladder for the geometry (:func:`~bondcontact.fem.refinement.refine_many`): each level is
     meshed and assembled once (per material and Lame part: every modulus and Poisson ratio) and solved
     for every case whose own ladder has not yet been accepted; refinement goes on until every case meets
-    ``rtol`` (or its budget is spent).  A level solving at least :data:`~bondcontact.fem.condensed.MIN_CASES`
-    cases is condensed onto the materials' interface (:mod:`bondcontact.fem.condensed`): each case is a dense
-    solve, its values the direct solve's to round-off (tests/test_condensed.py).  Otherwise, on levels of fewer
+    ``rtol`` (or its budget is spent).  A level where it pays is condensed onto the materials' interface
+    (:func:`~bondcontact.fem.condensed.condense_sweep`): each case is a dense solve, its values the direct
+    solve's to round-off (tests/test_condensed.py).  Otherwise, on levels of fewer
     than :data:`~bondcontact.fem.reduced.REDUCED_MIN_NNZ` nonzeros each result is what :func:`solve` gives for that
     case alone, bit for bit (tests/test_speed.py); on larger ones the cases are solved in a certified reduced
     basis (:mod:`bondcontact.fem.reduced`: within ``rtol/100``, the bound added to the estimate), unless
@@ -488,8 +487,9 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
 
     def level_at_many(s: float, active: list) -> dict:
         level, _ = holder.get(cases[active[0]], s, element_order, loaded_section, sizes)
-        if level.condense is not None and len(active) >= CONDENSE_MIN_CASES:
-            level.condensed = condensed_if_it_pays(level.condense(), [cases[k] for k in active])
+        if level.condense is not None:  # the half model's as before, also on levels it would reduce
+            level.condensed = condense_sweep(level.condense, level.stiffness.pattern, [cases[k] for k in active],
+                                             reduced_levels=build is build_level)
         level.reduced = None if level.condensed is not None else for_sweep(
             level.constrained, level.stiffness.pattern, level.stiffness.parts, LAME_MATRICES, len(active), rtol)
         active = sweep_order(level.reduced, cases, active)

@@ -39,15 +39,10 @@ import numpy as np
 from .blas import numpy_one_thread
 from .linalg import Parts, Pattern, SolverError
 
-__all__ = ["MAX_INTERFACE", "MIN_CASES", "POISSON_FIELDS", "Condensed", "condense", "condensed_if_it_pays",
-           "functional"]
+__all__ = ["MAX_INTERFACE", "MIN_CASES", "POISSON_FIELDS", "Condensed", "condense", "condense_sweep", "functional"]
 
-#: Levels whose interface has more free dofs than this are solved by :class:`~bondcontact.fem.linalg.Constrained`
-#: (or a sweep's reduced basis).  The dense solve grows as the interface's cube, a level's factorisation about as
-#: fast (both as the dofs^1.5 in 2D), so the break-even is an interface size.  Measured on the full pair's
-#: default-grid sweeps at Rj/Ri 2 (81 cases, against the certified reduced basis the levels had, in one run):
-#: an interface of 464 and 632 dofs cost 0.4-0.7 times the reduced basis's CPU, 914 0.75, 1260 0.97-1.04.
-MAX_INTERFACE = 1000
+#: Levels whose interface has more free dofs than this are solved by :class:`~bondcontact.fem.linalg.Constrained`.
+MAX_INTERFACE = 600
 #: A sweep's level is condensed when it solves at least this many cases per Poisson-ratio pair: condensing costs
 #: about two of the level's direct solves (the interface ordered last fills the factor: 350k nonzeros against
 #: AMD's 193k at the 5k-dof level of Rb/Rp 0.6), each case after it a dense solve of the interface's size.
@@ -61,9 +56,24 @@ MIN_CASES = 4
 POISSON_FIELDS = {"sphere": "poisson", "sphere_i": "poisson", "sphere_j": "partner_poisson", "bond": "poisson_bond"}
 
 
-def condensed_if_it_pays(condensed: Condensed | None, cases) -> Condensed | None:
-    """``condensed`` (a level's solver, or None) if it pays for a sweep of ``cases``
-    (:class:`~bondcontact.case.BondedPair`, :meth:`Condensed.pays`), else None."""
+def condense_sweep(make, pattern: Pattern, cases, reduced_levels: bool = False) -> Condensed | None:
+    """A sweep's condensed solver of a level (``make()``, the level's :func:`condense`), or None: below
+    :data:`MIN_CASES` cases (:class:`~bondcontact.case.BondedPair`), where :meth:`Condensed.pays` says it does
+    not pay, and on a level the sweep would solve in a certified reduced basis
+    (:func:`bondcontact.fem.reduced.applies`) unless ``reduced_levels``: the values there are the basis's,
+    within its certificate (rtol/100) of the exact solve, and the packaged atlases were made of them, so
+    condensing there would move them by up to that much (5.6e-6 measured), not by round-off.  The half model's
+    normal sweep condenses those levels too (``reduced_levels``), as it did when the atlases were checked
+    against it, and from :data:`MIN_CASES` cases, whatever their Poisson ratios."""
+    from .reduced import applies
+
+    if len(cases) < MIN_CASES:
+        return None
+    if reduced_levels:
+        return make()
+    if applies(pattern, len(cases)):
+        return None
+    condensed = make()
     if condensed is None:
         return None
     ok = condensed.pays([{name: getattr(c, POISSON_FIELDS[name]) for name in condensed.materials} for c in cases])

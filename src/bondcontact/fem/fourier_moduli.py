@@ -14,8 +14,7 @@ import numpy as np
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric import intorder, lame, lame_parts, spread, sweep_cases
-from .condensed import MIN_CASES as CONDENSE_MIN_CASES
-from .condensed import condense, condensed_if_it_pays
+from .condensed import condense, condense_sweep
 from .fourier import (
     CLASSES,
     FOURIER_LOADS,
@@ -84,8 +83,8 @@ class _SharedLevel:
             swept = self.sweep is not None and self.sweep[0] == problem
             functionals = {**{("motion", i): m for i, m in c.motions.items()},
                            **{("midplane", i): m for i, m in c.midplane.items()}}
-            condensed = (condensed_if_it_pays(condense_level(self.stiffness, self.am.mesh, c.D, functionals),
-                                              self.swept) if swept and self.sweep[1] >= CONDENSE_MIN_CASES else None)
+            condensed = condense_sweep(lambda: condense_level(self.stiffness, self.am.mesh, c.D, functionals),
+                                       self.stiffness.pattern, self.swept) if swept else None
             reduced = None if not swept or condensed is not None else for_sweep(
                 solver, self.stiffness.pattern, self.stiffness.parts,
                 lame_matrices("torsion" if problem == "torsion" else "mode1"), *self.sweep[1:])

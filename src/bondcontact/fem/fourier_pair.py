@@ -67,8 +67,7 @@ import numpy as np
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
 from .axisymmetric_pair import materials
-from .condensed import MIN_CASES as CONDENSE_MIN_CASES
-from .condensed import condensed_if_it_pays
+from .condensed import condense_sweep
 from .fourier import FOURIER_LOADS, Constraints, assemble, lame_matrices, solve_columns
 from .lateral import record, rigid_body_residual
 from .mesh2d import MeshSizes
@@ -390,8 +389,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
 
     def level_at_many(s: float, active: list) -> dict:
         level = _SharedLevel(cases[active[0]], load, s, element_order, loaded_section, sizes)
-        if len(active) >= CONDENSE_MIN_CASES:
-            level.condensed = condensed_if_it_pays(level.condense(), [cases[k] for k in active])
+        level.condensed = condense_sweep(level.condense, level.stiffness.pattern, [cases[k] for k in active])
         level.reduced = None if level.condensed is not None else for_sweep(
             level.solver, level.stiffness.pattern, level.stiffness.parts,
             lame_matrices("torsion" if load == "torsion" else "mode1"), len(active), rtol)

@@ -48,8 +48,8 @@ import numpy as np
 
 from .linalg import Constrained, Pattern
 
-__all__ = ["ENABLED", "REDUCED_FRACTION", "REDUCED_KEYS", "REDUCED_MIN_NNZ", "ReducedBasis", "case_coefficients",
-           "coercivity_ratio", "for_sweep", "order", "reduced_info", "sweep_order", "trace_constant"]
+__all__ = ["ENABLED", "REDUCED_FRACTION", "REDUCED_KEYS", "REDUCED_MIN_NNZ", "ReducedBasis", "applies",
+           "case_coefficients", "coercivity_ratio", "for_sweep", "order", "reduced_info", "sweep_order", "trace_constant"]
 
 #: A reduced solution is accepted when the bound on each motion's energy error, relative to its stiffness,
 #: is at most this fraction of the sweep's rtol (1e-5 at the atlas's 1e-3): two decades below the
@@ -84,9 +84,14 @@ def for_sweep(constrained: Constrained, pattern: Pattern, parts: dict, lame_matr
     """A :class:`ReducedBasis` for a sweep of ``cases`` cases to ``rtol`` on a level (its solver, pattern, Lame
     parts and their ``(D_lambda, D_mu)``), or None where case-by-case factorisation is as cheap: fewer than
     two cases, a pattern of fewer than :data:`REDUCED_MIN_NNZ` nonzeros, or ``BONDCONTACT_REDUCED_BASIS=off``."""
-    if not (ENABLED and cases > 1 and pattern.nnz >= REDUCED_MIN_NNZ):
+    if not applies(pattern, cases):
         return None
     return ReducedBasis(constrained, pattern, parts, trace_constant(*lame_matrices), REDUCED_FRACTION * rtol)
+
+
+def applies(pattern: Pattern, cases: int) -> bool:
+    """Whether a sweep of ``cases`` cases solves a level of ``pattern`` in a reduced basis (:func:`for_sweep`)."""
+    return ENABLED and cases > 1 and pattern.nnz >= REDUCED_MIN_NNZ
 
 
 def sweep_order(reduced: ReducedBasis | None, cases, active: list) -> list:

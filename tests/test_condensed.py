@@ -1,5 +1,7 @@
 """A sweep's condensed levels (bondcontact.fem.condensed) compute what the direct solve computes, to round-off."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -96,3 +98,141 @@ def test_a_failed_interior_solve_is_an_error(monkeypatch):
     with pytest.raises(linalg.SolverError, match="interior solve"):
         solver.matrices("sphere", 0.2)
     assert np.isfinite(level.stiffness.parts.stack).all()
+
+
+# --- the Fourier loads and the full pair (fem.fourier_moduli, fem.fourier_pair, fem.axisymmetric_pair) ---
+
+#: (Ep/Eb, nu_p, nu_b): four decades of Ep/Eb each way, Poisson ratios from 0 to 0.45
+MATERIALS = ((2.0, 0.2, 0.2), (0.5, 0.3, 0.25), (1e-3, 0.2, 0.45), (1e3, 0.45, 0.0))
+#: (Rb/Ri, Lc/Ri, mesh scale): a bond of moderate size, a cusp and a thin layer (the structured one)
+GEOMETRIES = ((0.3, 0.07, 1.0), (1.0, 0.07, 1.0), (0.3, 0.003, 1.0))
+
+
+def _agree(got: float, want: float, check: float) -> None:
+    # The two solvers' round-off apart: within 1e-9 relative, or within ten times the direct solve's own
+    # round-off where that is larger, measured by its equilibrium (its two reactions of one stiffness,
+    # ``check``, which agree in exact arithmetic; at Ep/Eb 1e3 up to 4e-9 here): the reactions are differences
+    # of large nodal forces whose rounding grows with the moduli's contrast, in either solver.
+    own = abs(check - want) / abs(want)
+    assert got == pytest.approx(want, rel=1e-9 + 10.0 * own)
+
+
+@pytest.mark.parametrize("lam,gap,s", GEOMETRIES)
+@pytest.mark.parametrize("load", ["torsion", "bending", "shear"])
+@pytest.mark.parametrize("section", ["free", "clamped"])
+def test_the_half_models_condensed_fourier_classes_are_the_direct_solves(lam, gap, s, load, section):
+    # The load's stiffness and its mid-plane check by the condensed solver (functionals: the section motions
+    # and their mid-plane counterparts) and by the class's factorisation on the same level.  (The clamped
+    # bending class's translation is a rigid motion: its forces are round-off in both, not compared.)
+    from bondcontact.fem import fourier, fourier_moduli as fm
+
+    level = fm._SharedLevel(BondedPair(lam, 1.0, gap_ratio=gap), load, s, 2, section, fm.MeshSizes())
+    c, *_ = level._class(load)
+    functionals = {**{("motion", i): m for i, m in c.motions.items()},
+                   **{("midplane", i): m for i, m in c.midplane.items()}}
+    solver = fm.condense_level(level.stiffness, level.am.mesh, c.D, functionals)
+    assert solver is not None
+    for m, nu_p, nu_b in MATERIALS:
+        case = BondedPair(lam, m, gap_ratio=gap, poisson=nu_p, poisson_bond=nu_b)
+        got = fm.condensed_forces(solver, {"sphere": case.Ep, "bond": case.Eb}, {"sphere": nu_p, "bond": nu_b}, c)
+        want = level.solve(case, (load,))[load]
+        (value, check), (v_want, c_want) = fourier.own_force(load, got), fourier.own_force(load, want)
+        _agree(value, v_want, c_want)
+        _agree(check, c_want, v_want)
+
+
+def _pair(lam, gap, m=1.0, nu_p=0.25, nu_b=0.25):
+    return BondedPair(lam, m, gap_ratio=gap, poisson=nu_p, poisson_bond=nu_b, partner_poisson=nu_p,
+                      partner_radius_ratio=2.0)
+
+
+@pytest.mark.parametrize("lam,gap,s", GEOMETRIES)
+@pytest.mark.parametrize("load", ["torsion", "bending", "shear"])
+def test_the_full_pairs_condensed_fourier_forces_are_the_direct_solves(lam, gap, s, load):
+    # Three materials, the bond alone free to rotate and translate (its interface's diagonal shifted for its
+    # factorisation, fem.condensed): the stiffness, its check from the other section and the coupling.
+    from bondcontact.fem import fourier_pair as fp
+
+    level = fp._SharedLevel(_pair(lam, gap), load, s, 2, "free", fp.MeshSizes())
+    solver = level.condense()
+    assert solver is not None and len(solver.materials) == 3
+    z = fp.centres(_pair(lam, gap))
+    for m, nu_p, nu_b in MATERIALS:
+        case = _pair(lam, gap, m, nu_p, nu_b)
+        level.condensed = solver
+        got = fp.sweep_values(load, level.problem, level.forces(case), z, galerkin=False)
+        level.condensed = None
+        want = fp.sweep_values(load, level.problem, level.forces(case), z, galerkin=False)
+        _agree(got[0], want[0], want[1])
+        _agree(got[1], want[1], want[0])
+        if load == "shear":
+            _agree(got[2], want[2], want[2] * (want[1] / want[0]))
+
+
+@pytest.mark.parametrize("lam,gap,s", GEOMETRIES)
+@pytest.mark.parametrize("section", ["free", "clamped"])
+def test_the_full_pairs_condensed_normal_force_is_the_direct_solve(lam, gap, s, section):
+    from bondcontact.fem import axisymmetric_pair as ap
+
+    level = ap.build_level(_pair(lam, gap), s, 2, section)
+    solver = level.condense()
+    assert solver is not None
+    for m, nu_p, nu_b in MATERIALS:
+        case = _pair(lam, gap, m, nu_p, nu_b)
+        level.condensed = solver
+        got, _ = ap.solve_assembled(level, False, case, s, 2)
+        level.condensed = None
+        want, _ = ap.solve_assembled(level, False, case, s, 2)
+        _agree(got.value, want.value, want.check_value)
+        _agree(got.check_value, want.check_value, want.value)
+
+
+def test_condensing_pays_per_poisson_ratio_of_each_material():
+    # each material is condensed once per Poisson ratio of its own, once without a lambda part (torsion);
+    # MIN_CASES cases per level's worth of condensations (all materials once)
+    level = ax.build_level(BondedPair(0.6, 2.0), 2.0, 2, "free", ax.MeshSizes())
+    solver = level.condense()
+    one = [{"sphere": 0.2, "bond": 0.3}] * condensed.MIN_CASES
+    assert solver.pays(one) and not solver.pays(one[:-1])
+    two = [{"sphere": 0.2, "bond": nu} for nu in (0.1, 0.3)] * condensed.MIN_CASES
+    assert solver.pays(two[:6]) and not solver.pays(two[:5])
+    for material in solver.materials.values():
+        material.lam_part = False
+    assert solver.pays(two[:4])
+
+
+@pytest.mark.parametrize("model,load", [("half", "torsion"), ("half", "bending"), ("half", "shear"),
+                                        ("pair", "normal"), ("pair", "torsion"), ("pair", "bending"),
+                                        ("pair", "shear")])
+def test_a_condensed_sweep_gets_the_single_solves(model, load, monkeypatch):
+    # Six moduli at one Poisson pair: the sweep condenses its levels (those it would factorise case by case),
+    # and each case gets the levels, the value (to round-off) and the estimate (its round-off absolute, as a
+    # difference of levels' values over the value) of its solve alone.
+    from bondcontact.fem import axisymmetric_pair, fourier, fourier_moduli, fourier_pair
+
+    calls = []
+    real = condensed.Condensed.forces
+    monkeypatch.setattr(condensed.Condensed, "forces", lambda self, *a: calls.append(1) or real(self, *a))
+    ratios = [0.3, 0.6, 1.0, 2.0, 5.0, 10.0]
+    base = _pair(0.3, 0.07) if model == "pair" else BondedPair(0.3, 1.0, gap_ratio=0.07)
+    cases = [replace(base, modulus_ratio=m) for m in ratios]
+    if model == "pair" and load == "normal":
+        swept, alone = axisymmetric_pair.solve_cases(cases, rtol=1e-2), [axisymmetric_pair.solve(c, rtol=1e-2)
+                                                                         for c in cases]
+    elif model == "pair":
+        swept = fourier_pair.solve_cases(cases, load, rtol=1e-2)
+        alone = [fourier_pair.solve(c, load, rtol=1e-2, lateral=False) for c in cases]
+    else:
+        swept = fourier_moduli.solve_cases(cases, load, rtol=1e-2, lateral=False)
+        alone = [fourier.solve(c, load, rtol=1e-2, lateral=False) for c in cases]
+    # (a level the sweep solves in its reduced basis is not condensed: its values are within their certificate,
+    # tests/test_reduced.py)
+    assert calls
+    for result, single in zip(swept, alone):
+        assert [lv["ndofs"] for lv in result.levels] == [lv["ndofs"] for lv in single.levels]
+        exact = [k for k, lv in enumerate(result.levels) if "solved_by" not in lv["info"]]
+        assert len(exact) >= 2
+        assert [result.levels[k]["value"] for k in exact] == pytest.approx(
+            [single.levels[k]["value"] for k in exact], rel=1e-9)
+        if len(exact) == len(result.levels):
+            assert result.estimated_rel_error == pytest.approx(single.estimated_rel_error, rel=1e-6, abs=1e-9)

@@ -282,9 +282,13 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
     # fe_stiffness_cases): one mesh, pattern and strain operators per level, the element matrices assembled
     # at each Poisson ratio. Each case must get what it gets alone, bit for bit: the same levels, the same
     # arrays, the same operations (the parts at a Poisson ratio are those a mesh of that ratio alone gets) --
-    # were it not that a sweep of four cases condenses its levels onto the materials' interface (fem.condensed,
-    # from MIN_CASES cases per Poisson pair), so the two agree to round-off (1e-9, as for the sweeps over moduli
-    # above). The coupling has no estimate (NaN).
+    # for the full pair's normal load; a Fourier load's single solve scales the element matrices by the moduli
+    # and its sweep the assembled ones, and the half model's normal sweep of four cases and the full pair's
+    # torsion (no Lame-lambda part: one condensation per material) condense their levels onto the interface
+    # (fem.condensed.condense_sweep), so there the two agree to round-off (1e-9, as for the sweeps over moduli
+    # above). An estimate is a difference of levels' values over the value, so its round-off is absolute, the
+    # values' (1e-9): 1e-11 in a value moves an estimate of 5e-6 by 1e-6 of itself (the full pair's torsion
+    # here, 5.3e-12 absolute). The coupling has no estimate (NaN).
     from dataclasses import replace
 
     from bondcontact.fem import loads
@@ -296,12 +300,11 @@ def test_a_sweep_over_poisson_pairs_and_moduli_is_the_single_solves(model, load)
              for p, b in pairs for m in ratios]
     swept = loads.fe_stiffness_cases(cases, load, 1e-2)
     alone = [loads.fe_stiffness(c, load, 1e-2) for c in cases]
-    # every sweep here condenses its levels (fem.condensed: four cases, two Poisson ratios per material): its
-    # values are the single solves' to round-off.  An estimate is a difference of levels' values over the value,
-    # so its round-off is absolute, that of the values (1e-9): a rounding of 1e-11 in a value moves an estimate
-    # of 5e-6 by 1e-6 of itself (the full pair's torsion here: 5.3e-12 absolute)
-    assert [v for v, _ in swept] == pytest.approx([v for v, _ in alone], rel=1e-9)
-    assert [e for _, e in swept] == pytest.approx([e for _, e in alone], rel=1e-6, abs=1e-9, nan_ok=True)
+    if load == "normal" and model == "pair":
+        assert swept == alone
+    else:  # the full pair's Fourier sweep: Cholesky on assembled parts against condensation (measured <= 7e-12)
+        assert [v for v, _ in swept] == pytest.approx([v for v, _ in alone], rel=1e-9)
+        assert [e for _, e in swept] == pytest.approx([e for _, e in alone], rel=1e-6, abs=1e-9, nan_ok=True)
     assert len({value for value, _ in swept}) == len(cases)  # the Poisson ratios and moduli did reach the solves
 
 

@@ -200,7 +200,8 @@ class Condensed:
         return (lam / mu, lam / mu) if self.materials[name].lam_part else (None, 0.0)
 
     def matrices(self, name: str, nu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(S, G, H)`` of material ``name`` at ``mu = 1`` and its Poisson ratio ``nu`` (made once)."""
+        """``(S, G, H)`` of material ``name`` at ``mu = 1`` and its Poisson ratio ``nu`` (made once), ``S`` and
+        ``G`` on the level's whole interface (zero outside the material's part of it)."""
         key, ratio = self._ratio(name, nu)
         material = self.materials[name]
         if key not in material.by_ratio:
@@ -255,10 +256,13 @@ class Condensed:
         cols = np.repeat(np.arange(m.n - n_int), np.diff(colptr[n_int:]))
         L22 = np.zeros((m.n - n_int, m.n - n_int))
         L22[rows[start:stop] - n_int, cols] = values[start:stop]
-        G = C[m.keep[m.shared]] - AY[m.shared]
+        Sm = numpy_one_thread(lambda: L22 @ L22.T)
+        Sm[np.diag_indices_from(Sm)] -= delta[m.shift_order]
         H = self.W.T @ C - local[m.inner].T @ Y[m.inner]
-        S = numpy_one_thread(lambda: L22 @ L22.T)
-        S[np.diag_indices_from(S)] -= delta[m.shift_order]
+        # S and G on the whole interface (the material's rows and columns of it), so that a case only adds
+        S, G = np.zeros((self.n_shared, self.n_shared)), np.zeros((self.n_shared, nq))
+        S[np.ix_(m.slots, m.slots)] = Sm
+        G[m.slots] = C[m.keep[m.shared]] - AY[m.shared]
         return S, G, 0.5 * (H + H.T)
 
     def forces(self, moduli: dict, poissons: dict, X: np.ndarray) -> np.ndarray:
@@ -267,15 +271,16 @@ class Condensed:
         from scipy.linalg import cho_factor, cho_solve
 
         X = np.asarray(X, dtype=float).reshape(len(self.names), -1)
-        S = np.zeros((self.n_shared, self.n_shared))
-        G = np.zeros((self.n_shared, len(self.names)))
-        R = np.zeros((len(self.names), len(self.names)))
-        for name, material in self.materials.items():
+        S = G = R = None
+        for name in self.materials:
             Sm, Gm, Hm = self.matrices(name, poissons[name])
             mu = self.lame(moduli[name], poissons[name])[1]
-            S[np.ix_(material.slots, material.slots)] += mu * Sm
-            G[material.slots] += mu * Gm
-            R += mu * Hm
+            if S is None:
+                S, G, R = mu * Sm, mu * Gm, mu * Hm
+            else:
+                S += mu * Sm
+                G += mu * Gm
+                R += mu * Hm
         b = -(G @ X)
         try:
             x = numpy_one_thread(lambda: cho_solve(cho_factor(S, lower=True, check_finite=False), b,

@@ -124,7 +124,8 @@ def test_the_half_models_condensed_fourier_classes_are_the_direct_solves(lam, ga
     # The load's stiffness and its mid-plane check by the condensed solver (functionals: the section motions
     # and their mid-plane counterparts) and by the class's factorisation on the same level.  (The clamped
     # bending class's translation is a rigid motion: its forces are round-off in both, not compared.)
-    from bondcontact.fem import fourier, fourier_moduli as fm
+    from bondcontact.fem import fourier
+    from bondcontact.fem import fourier_moduli as fm
 
     level = fm._SharedLevel(BondedPair(lam, 1.0, gap_ratio=gap), load, s, 2, section, fm.MeshSizes())
     c, *_ = level._class(load)

@@ -12,7 +12,7 @@ import pytest
 
 from bondcontact.case import BondedPair
 from bondcontact.fem import axisymmetric as ax
-from bondcontact.fem import fourier, fourier_moduli, reduced
+from bondcontact.fem import condensed, fourier, fourier_moduli, reduced
 from bondcontact.fem.linalg import Constrained
 
 CASE = BondedPair(0.3, 1.0, 0.05)
@@ -82,7 +82,7 @@ def test_each_reduced_solve_is_an_upper_bound_within_its_certificate(problem):
     else:
         shared = fourier_moduli._SharedLevel(CASE, "bending", 0.5, 2, "free", ax.MeshSizes())
         stiffness = shared.stiffness
-        c, solver, _ = shared._class("bending")
+        c, solver, *_ = shared._class("bending")
         matrices = fourier.lame_matrices("mode1")
 
         def motions(case):
@@ -112,7 +112,7 @@ def test_a_sweep_on_reduced_levels_agrees_with_single_solves_within_its_estimate
     # half model's sweeps use the basis only where they cannot condense (fem.condensed: no CHOLMOD, or an
     # interface of more than MAX_INTERFACE dofs).
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
-    monkeypatch.setattr(ax, "CONDENSE_MIN_CASES", float("inf"))
+    monkeypatch.setattr(condensed, "MIN_CASES", float("inf"))
     cases = [replace(CASE, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 9)]
     swept = ax.solve_cases(cases, rtol=1e-2)
     used = [lv["info"].get("solved_by") for r in swept for lv in r.levels]

@@ -17,9 +17,9 @@ atlas:
   rtol: 1.0e-3
   loads: [torsion, bending, shear, coupling]
   bond_radius_ratios: [0.02, 0.03, 0.045, 0.065, 0.09, 0.12, 0.16, 0.21, 0.27, 0.35, 0.45, 0.57, 0.7, 0.82, 0.92, 0.98, 0.993, 0.9985, 0.9999, 1.0]
-  modulus_ratios: [0.01, 0.0316, 0.1, 0.316, 0.562, 1.0, 1.78, 3.16, 10.0, 31.6, 100.0]
+  modulus_ratios: [0.01, 0.0178, 0.0316, 0.1, 0.316, 0.562, 1.0, 1.78, 3.16, 10.0, 31.6, 56.2, 100.0]
   gap_ratios: [0.001, 0.00188, 0.00355, 0.00669, 0.0126, 0.0238, 0.0448, 0.0845, 0.159, 0.3]
-  poisson: [0.1, 0.25, 0.4]
+  poisson: [0.1, 0.2, 0.25, 0.3, 0.4]
   poisson_pairs: [[0.2, 0.3], [0.3, 0.2], [0.25, 0.4], [0.25, 0.1]]
   radius_ratios: [1]
   # 100, not 24 as before: the largest error of 24 points fell short of what 40 fresh points found (shear 0.37 %

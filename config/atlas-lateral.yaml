@@ -2,16 +2,16 @@
 # (src/bondcontact/surrogate/data/stiffness_atlas_lateral.nc) and the lateral closed forms' fit: an overlay on
 # config/config.yaml,
 #   make atlas ATLAS_CONFIG=config/atlas-lateral.yaml
-# 20 x 11 x 10 x 7 = 15,400 cases per load and 100 check points: the default grid's (and the normal atlas's) 20 Rb/Rp;
+# 20 x 13 x 10 x 9 = 23,400 cases per load and 100 check points: the default grid's (and the normal atlas's) 20 Rb/Rp;
 # its nine Ep/Eb and 0.562 and 1.78, the log-midpoints either side of the spline's break at Ep = Eb (bending's largest
-# evaluator error, 0.64 % on the check points with nine, sat next to it: docs/atlas.md); ten gaps log-spaced (the
-# default grid's seven, ratio 2.59, left bending's and shear's evaluators 0.53-0.68 % off on fresh points against the
-# 0.5 % goal, and leaving one gap out, the interpolation error of doubled spacing, gave them 2.3-2.8 % in the median
-# over nodes, the largest of the axes: ratio 1.88 now; docs/atlas.md), nu = nu_b = 0.1, 0.25, 0.4 and the default grid's
-# four pairs with nu_b != nu_p (the evaluator's nu_b - nu_p terms). Fewer Poisson ratios than the normal load's
-# (config/atlas-normal.yaml) because bending costs ~5x the normal load (stiff bonds at small Rb/Rp need 200k-dof
-# levels); dropping the normal atlas's nu = 0.2 and 0.3 nodes moves its evaluator's error on its check points by 0.01 %,
-# dropping every other Rb/Rp by 1.1 % (the grid this atlas had before, 9 x 9 x 5).
+# evaluator error, 0.64 % on the check points with nine, sat next to it), and 0.0178 and 56.2, the log-midpoints of the
+# end cells (FE scans through fresh points next to the equator put torsion's 0.5-0.6 % and shear's 0.3 % along Ep/Eb
+# there); ten gaps log-spaced (the default grid's seven, ratio 2.59, left bending's and shear's evaluators 0.53-0.68 %
+# off on fresh points against the 0.5 % goal, and leaving one gap out, the interpolation error of doubled spacing, gave
+# them 2.3-2.8 % in the median over nodes, the largest of the axes: ratio 1.88 now); nu = nu_b = 0.1, 0.2, 0.25, 0.3,
+# 0.4, the normal atlas's and the default grid's (with three, bending's 0.43 % at Ep/Eb 54, nu 0.356 next to the equator
+# lay along nu), and the default grid's four pairs with nu_b != nu_p (the evaluator's nu_b - nu_p terms). docs/atlas.md
+# has the measurements.
 atlas:
   build: true
   rtol: 1.0e-3

@@ -7,7 +7,7 @@ import xarray as xr
 
 from bondcontact import stiffness
 from bondcontact.surrogate.evaluator import PACKAGED_LATERAL_ATLAS, Atlas, OutsideDomain, load_atlas
-from bondcontact.surrogate.stacked import evaluate_many, stacked
+from bondcontact.surrogate.stacked import _same_grid, evaluate_many, stacked
 from bondcontact.surrogate.unequal import load_factor
 
 LOADS = ("normal", "torsion", "bending", "shear", "coupling")
@@ -58,8 +58,10 @@ def test_the_lateral_loads_and_the_factors_arestacked():
     assert len(stacked(lateral, "main").t[axis]) == len(lateral[0]._main_spline.t[axis]) + 2
     assert stacked(factors, "main").c.shape[-1] == 5
     assert stacked((load_atlas(None, "normal"),), "pairs").c.shape[-1] == 3  # one atlas's three pair corrections
-    # the normal atlas has its own grid (and knots: the break at Ep = Eb): not stacked with the lateral loads
-    assert stacked((load_atlas(None, "normal"), lateral[0]), "main") is None
+    # the normal atlas has its own grid (its nodes: 9 Ep/Eb and 7 gaps against the lateral's 13 and 10), so
+    # evaluate_many does not group it with the lateral loads (both now cubic in nu, their splines alone would stack)
+    assert not _same_grid(load_atlas(None, "normal"), lateral[0])
+    assert all(_same_grid(lateral[0], other) for other in lateral[1:])
 
 
 def test_evaluate_many_is_each_atlas_and_factor_call():

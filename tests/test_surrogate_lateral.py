@@ -137,19 +137,25 @@ def _slope_jump_at_equal_moduli(reference, lam, gap, nu, h=1e-4):
 
 @pytest.mark.parametrize("load", ["normal", "torsion", "bending", "shear", "coupling"])
 def test_the_evaluator_breaks_its_spline_where_the_reference_is_kinked(load):
-    # evaluator.KINKED_AT_EQUAL_MODULI says which references change slope at Ep = Eb: the listed ones by more
-    # than 5e-3 at a bond near the equator (Rb/Rp 0.98, measured 2026-12-18 on the packaged references: normal
-    # 0.034-0.041, torsion 0.016-0.019, bending 0.010-0.016; their rims' powers are at most 1, so the slope
-    # jumps), the others by less than 1e-3 (shear: 4.8e-4-6.7e-4, from its rim's power above 1: smooth)
+    # evaluator.KINKED_AT_EQUAL_MODULI says which references change slope at Ep = Eb enough for a smooth spline
+    # to miss it. A slope jump s (of ln k in ln(Ep/Eb)) left inside a smooth interpolant of cell h (the atlas's
+    # Ep/Eb cells next to 1) costs it about s h / 4 (a linear interpolant's error at a kink mid-cell; a cubic's
+    # is of the same order): the listed references must jump by enough to cost more than 5e-4, a tenth of the
+    # evaluator's 0.5 % goal (measured 2026-12-18 at Rb/Rp 0.98: normal 0.024-0.030 over h = 1.15, torsion
+    # 0.017-0.020 and bending 0.012-0.018 over 0.58), the others by so little that it costs less (shear and
+    # the coupling 9.3e-4-1.3e-3, from a rim power just above 1: 1.9e-4 at most)
     from bondcontact.surrogate import evaluator
 
     reference, _ = evaluator._reference(None, load)
     jumps = [abs(_slope_jump_at_equal_moduli(reference, 0.98, gap, nu)) for gap in (0.001, 0.0173, 0.3)
              for nu in (0.1, 0.25, 0.4)]
+    ln_beta = np.sort(evaluator.load_atlas(None, load)._nodes[1])
+    at = int(np.argmin(np.abs(ln_beta)))
+    h = max(ln_beta[at] - ln_beta[at - 1], ln_beta[at + 1] - ln_beta[at])
     if load in evaluator.KINKED_AT_EQUAL_MODULI:
-        assert min(jumps) > 5e-3, jumps
+        assert min(jumps) * h / 4 > 5e-4, (jumps, h)
     else:
-        assert max(jumps) < 1e-3, jumps
+        assert max(jumps) * h / 4 < 5e-4, (jumps, h)
 
 
 def test_the_rim_power_floor_raises_the_lower_bound_and_the_start_only():

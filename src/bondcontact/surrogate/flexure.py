@@ -1,0 +1,149 @@
+r"""The flexure of the shear load's core held at both ends (:func:`flexure_compliance`), split from
+:mod:`bondcontact.surrogate.closed_form_lateral` (which re-exports it): the caps' part by 48-point Gauss-Legendre in
+:math:`x`, or, for a soft bond, in :math:`\varphi` with :math:`x = \epsilon\tan\varphi`, the tangent at the nodes by
+:func:`_tan_double` (round-off of ``np.tan``'s, at about half its cost).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .confinement import shaped
+from .terms import edge
+
+__all__ = ["flexure_compliance"]
+
+#: where :func:`flexure_compliance` passes from the substituted to the plain Gauss rule (x = 0.02: the caps'
+#: radius r_*^2 = x (2 - x) is 2x to 1 %, so the substitution x = eps tan(phi) fits the peak there)
+_SPLIT = 0.02
+#: Gauss-Legendre nodes and weights on [0, 1] for :func:`flexure_compliance`
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
+_GL_X, _GL_W = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
+#: the weights times 1, xi, xi^2 (rows, for :func:`_gauss_x`), the nodes as a column, and the quartic Bernstein basis
+#: C(4, k) xi^k (1 - xi)^(4 - k) at the nodes (columns k = 0..4: :func:`_gauss_x`'s denominator, one matrix product)
+_GL_WX = np.stack([_GL_W, _GL_W * _GL_X, _GL_W * _GL_X**2])
+_GL_XC = _GL_X[:, None]
+_GL_BERNSTEIN = np.stack([math.comb(4, k) * _GL_X**k * (1.0 - _GL_X) ** (4 - k) for k in range(5)], axis=1)
+
+
+def flexure_compliance(lam, gap, Eb) -> np.ndarray:
+    r"""Flexural compliance of the core held at both ends (E_p = 1): :math:`2\int_0^{L_c/2}\zeta^2\,d\zeta/EI(\zeta)`.
+
+    A translation with both ends' rotations held bends the core antisymmetrically about the mid-plane
+    (moment :math:`Q\zeta` at height :math:`\zeta`), so each layer's flexure weighs with :math:`\zeta^2` (for a
+    uniform beam, :math:`L^3/(12EI)`).  At height :math:`\zeta` the section (radius :math:`\lambda`) is bond
+    outside the caps' radius :math:`r_*`, :math:`r_*^2 = x(2-x)`, :math:`x = \zeta - g/2` (the sphere's surface):
+    :math:`EI = \tfrac\pi4 (E_b\lambda^4 + (1 - E_b) r_*^4)`; below :math:`g/2` it is bond alone.  The caps'
+    part by 48-point Gauss-Legendre, in :math:`x` (a polynomial over a quartic: exact for the homogeneous
+    cylinder) or, for a soft bond, in :math:`\varphi` with :math:`x = \epsilon\tan\varphi` up to :data:`_SPLIT`,
+    :math:`\epsilon = \lambda^2\sqrt{E_b/(1-E_b)}/2`, which resolves the bond-dominated peak at the caps' tips
+    (against adaptive quadrature: 7e-6 at worst over the atlas's box).
+    """
+    lam, gap, Eb = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, gap, Eb)))
+    _, _, w = edge(np.ravel(lam))
+    return shaped(_flexure(np.ravel(lam), w, np.ravel(gap), np.ravel(Eb)), lam.shape)
+
+
+#: pairs per sub-block of :func:`_gauss_x` and the substituted rule: (48, _SUB) temporaries stay in the cache
+_SUB = 1024
+
+
+def _gauss_x(lo, h, a, b, half):
+    r"""48-point Gauss-Legendre of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`, :math:`q = x(2-x)`, on
+    [lo, lo + h] (``lo`` None for 0), the nodes of a sub-block of pairs at once.
+
+    With :math:`x = l + \xi h` (:math:`\xi` the nodes on [0, 1], :math:`H = g/2 + l`) the numerator is
+    :math:`H^2 + 2Hh\,\xi + h^2\xi^2`, so only :math:`1/(a + b q^2)` is evaluated node by node and the rule is
+    three weighted sums of it, :math:`\sum w\,\xi^k/(a + bq^2)` (k = 0, 1, 2), one matrix product.  The
+    denominator is a quartic in :math:`\xi`, so it too is one matrix product, of the nodes' Bernstein basis
+    :math:`B_k(\xi)` with its coefficients: :math:`q = c_0 B_0 + c_1 B_1 + c_2 B_2` (degree 2: :math:`c_0 = q(l)`,
+    :math:`c_1 = c_0 + h(1 - l)`, :math:`c_2 = q(l + h)`), so :math:`q^2` has :math:`d = (c_0^2, c_0c_1, (2c_1^2 +
+    c_0c_2)/3, c_1c_2, c_2^2)` and, the basis summing to 1, :math:`a + bq^2 = \sum_k (a + b d_k) B_k`.  Every
+    :math:`d_k` lies in [0, :math:`q(l+h)^2`] and :math:`a + b\,q^2 = E_b(\lambda^4 - q^2) + q^2` with :math:`q \le
+    \lambda^2` in the caps, so every term of both products is positive: no cancellation beyond that of
+    :math:`a + b\,d_k` itself (the same as the node-by-node :math:`a + b\,q^2`'s)."""
+    c0 = 0.0 if lo is None else lo * (2.0 - lo)
+    c1 = h if lo is None else c0 + h * (1.0 - lo)
+    end = h if lo is None else lo + h
+    c2 = end * (2.0 - end)
+    coef = np.empty((5, h.size))
+    for k, d in enumerate((c0 * c0, c0 * c1, (2.0 * c1 * c1 + c0 * c2) / 3.0, c1 * c2, c2 * c2)):
+        np.multiply(b, d, out=coef[k])
+        coef[k] += a
+    out = np.empty(h.size)
+    m = min(_SUB, h.size)
+    den, sums = np.empty((_GL_X.size, m)), np.empty((3, m))
+    H = half if lo is None else half + lo
+    for s in range(0, h.size, _SUB):
+        e = min(s + _SUB, h.size)
+        ds, ss = den[:, :e - s], sums[:, :e - s]
+        np.matmul(_GL_BERNSTEIN, coef[:, s:e], out=ds)
+        np.reciprocal(ds, out=ds)
+        np.matmul(_GL_WX, ds, out=ss)
+        hh, Hh = h[s:e], H[s:e]
+        # H^2 S0 + 2 H h S1 + h^2 S2, times h
+        ss[0] *= Hh * Hh
+        ss[1] *= 2.0 * Hh * hh
+        ss[2] *= hh * hh
+        np.sum(ss, axis=0, out=out[s:e])
+    out *= h
+    return out
+
+
+def _flexure(lam, w, gap, Eb):
+    """:func:`flexure_compliance` on flat arrays, with w = 1 - s_a given."""
+    I0 = np.pi / 4.0
+    a, b = Eb * lam**4, 1.0 - Eb
+    bond = 2.0 * (0.5 * gap) ** 3 / (3.0 * I0 * a)
+    soft = np.flatnonzero(b > 0)  # eps = inf elsewhere
+    eps = 0.5 * np.sqrt(a[soft] / b[soft])
+    peaked = np.flatnonzero(eps < np.minimum(w[soft], _SPLIT))
+    pk = soft[peaked]
+    half = 0.5 * gap
+    caps = np.empty(lam.shape)
+    if pk.size < lam.size:
+        if pk.size:
+            rest = np.ones(lam.shape, dtype=bool)
+            rest[pk] = False
+            rest = np.flatnonzero(rest)
+            caps[rest] = _gauss_x(None, w[rest], a[rest], b[rest], half[rest])
+        else:
+            caps = _gauss_x(None, w, a, b, half)
+    if pk.size:  # a soft bond: x = eps tan(phi) on [0, x_split], where the peak is; Gauss in x above it
+        w_, half_, a_, b_ = (v[pk] for v in (w, half, a, b))
+        e_ = eps[peaked]
+        split = np.minimum(w_, _SPLIT)
+        top = np.arctan(split / e_)
+        # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as
+        # 4 b eps^2 = a, a + b q^2 = a (1 + (t - (eps/2) t^2)^2): the integrand over eps^3/a
+        r, c = half_ / e_, 0.5 * e_
+        sub = np.empty(top.shape)
+        buf = np.empty((3, _GL_X.size, min(_SUB, top.size)))
+        for s in range(0, top.size, _SUB):
+            e = min(s + _SUB, top.size)
+            t, t2, num = buf[:, :, :e - s]
+            np.multiply(_GL_XC, top[s:e], out=t)
+            np.tan(t, out=t)
+            np.multiply(t, t, out=t2)
+            np.add(t2, 1.0, out=num)  # 1/cos^2 = 1 + tan^2
+            t2 *= c[s:e]
+            np.subtract(t, t2, out=t2)
+            t2 *= t2
+            t2 += 1.0
+            t += r[s:e]
+            t *= t
+            num *= t
+            num /= t2
+            np.matmul(_GL_W, num, out=sub[s:e])
+        sub *= top
+        sub *= e_**3 / a_
+        up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
+        if up.size:
+            sub[up] += _gauss_x(split[up], w_[up] - split[up], a_[up], b_[up], half_[up])
+        caps[pk] = sub
+    caps *= 2.0
+    caps /= I0
+    caps += bond
+    return caps

@@ -25,6 +25,7 @@ _GL_X, _GL_W = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
 #: C(4, k) xi^k (1 - xi)^(4 - k) at the nodes (columns k = 0..4: :func:`_gauss_x`'s denominator, one matrix product)
 _GL_WX = np.stack([_GL_W, _GL_W * _GL_X, _GL_W * _GL_X**2])
 _GL_XC = _GL_X[:, None]
+_GL_XC_HALF = 0.5 * _GL_XC
 _GL_BERNSTEIN = np.stack([math.comb(4, k) * _GL_X**k * (1.0 - _GL_X) ** (4 - k) for k in range(5)], axis=1)
 
 
@@ -92,6 +93,38 @@ def _gauss_x(lo, h, a, b, half):
     return out
 
 
+#: Cephes' tan.c (S. L. Moshier) rational tan(h) = h + h z P(z)/Q(z), z = h^2, on [0, pi/4] (Q monic): relative
+#: error 2.2e-16 there
+_TAN_P = (-1.30936939181383777646e4, 1.15351664838587416140e6, -1.79565251976484877988e7)
+_TAN_Q = (1.36812963470692954678e4, -1.32089234440210967447e6, 2.50083801823357915839e7, -5.38695755929454629881e7)
+
+
+def _tan_double(h, z, p, q) -> None:
+    r""":math:`\tan 2h` in place of ``h`` (in [0, pi/4); ``z``, ``p``, ``q`` scratch of its shape): from :math:`\tan h
+    = A/Q`, :math:`A = h(Q + zP)` (:data:`_TAN_P`, :data:`_TAN_Q`), as :math:`2AQ/((Q - A)(Q + A))`, one division
+    and no range reduction for the substituted rule's angles :math:`2h` in [0, pi/2), at less than half the cost
+    of ``np.tan`` (which has no SIMD loop for float64 on AVX2).  Within 4e-14 of ``np.tan`` at the nodes: the
+    doubling's conditioning :math:`1/(\pi/2 - 2h)`, the top node's :math:`\pi/2 - 2h \ge 9\cdot10^{-4}`,
+    ``np.tan``'s own there for an argument rounded to the last bit."""
+    np.multiply(h, h, out=z)
+    np.add(z, _TAN_Q[0], out=q)  # Q(z), by Horner
+    for c in _TAN_Q[1:]:
+        q *= z
+        q += c
+    np.multiply(z, _TAN_P[0], out=p)  # z P(z)
+    for c in _TAN_P[1:]:
+        p += c
+        p *= z
+    p += q
+    p *= h  # A
+    np.add(q, p, out=z)
+    np.multiply(p, q, out=h)
+    q -= p
+    q *= z
+    h += h
+    h /= q
+
+
 def _flexure(lam, w, gap, Eb):
     """:func:`flexure_compliance` on flat arrays, with w = 1 - s_a given."""
     I0 = np.pi / 4.0
@@ -120,12 +153,12 @@ def _flexure(lam, w, gap, Eb):
         # 4 b eps^2 = a, a + b q^2 = a (1 + (t - (eps/2) t^2)^2): the integrand over eps^3/a
         r, c = half_ / e_, 0.5 * e_
         sub = np.empty(top.shape)
-        buf = np.empty((3, _GL_X.size, min(_SUB, top.size)))
+        buf = np.empty((4, _GL_X.size, min(_SUB, top.size)))
         for s in range(0, top.size, _SUB):
             e = min(s + _SUB, top.size)
-            t, t2, num = buf[:, :, :e - s]
-            np.multiply(_GL_XC, top[s:e], out=t)
-            np.tan(t, out=t)
+            t, t2, num, scratch = buf[:, :, :e - s]
+            np.multiply(_GL_XC_HALF, top[s:e], out=t)  # phi/2 (exactly half of phi = xi top)
+            _tan_double(t, t2, num, scratch)  # tan(phi)
             np.multiply(t, t, out=t2)
             np.add(t2, 1.0, out=num)  # 1/cos^2 = 1 + tan^2
             t2 *= c[s:e]

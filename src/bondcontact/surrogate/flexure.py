@@ -27,6 +27,7 @@ _GL_WX = np.stack([_GL_W, _GL_W * _GL_X, _GL_W * _GL_X**2])
 _GL_XC = _GL_X[:, None]
 _GL_XC_HALF = 0.5 * _GL_XC
 _GL_BERNSTEIN = np.stack([math.comb(4, k) * _GL_X**k * (1.0 - _GL_X) ** (4 - k) for k in range(5)], axis=1)
+_GL_BERNSTEIN_T = np.ascontiguousarray(_GL_BERNSTEIN.T)
 
 
 def flexure_compliance(lam, gap, Eb) -> np.ndarray:
@@ -69,20 +70,21 @@ def _gauss_x(lo, h, a, b, half):
     c1 = h if lo is None else c0 + h * (1.0 - lo)
     end = h if lo is None else lo + h
     c2 = end * (2.0 - end)
-    coef = np.empty((5, h.size))
+    # the pairs along the rows: (pairs, 5) @ (5, 48) runs ~3 times faster in BLAS than (48, 5) @ (5, pairs)
+    coef = np.empty((h.size, 5))
     for k, d in enumerate((c0 * c0, c0 * c1, (2.0 * c1 * c1 + c0 * c2) / 3.0, c1 * c2, c2 * c2)):
-        np.multiply(b, d, out=coef[k])
-        coef[k] += a
+        np.multiply(b, d, out=coef[:, k])
+        coef[:, k] += a
     out = np.empty(h.size)
     m = min(_SUB, h.size)
-    den, sums = np.empty((_GL_X.size, m)), np.empty((3, m))
+    den, sums = np.empty((m, _GL_X.size)), np.empty((3, m))
     H = half if lo is None else half + lo
     for s in range(0, h.size, _SUB):
         e = min(s + _SUB, h.size)
-        ds, ss = den[:, :e - s], sums[:, :e - s]
-        np.matmul(_GL_BERNSTEIN, coef[:, s:e], out=ds)
-        np.reciprocal(ds, out=ds)
-        np.matmul(_GL_WX, ds, out=ss)
+        ds, ss = den[:e - s], sums[:, :e - s]
+        np.matmul(coef[s:e], _GL_BERNSTEIN_T, out=ds)
+        np.divide(1.0, ds, out=ds)  # the same quotients as np.reciprocal's, at half its cost
+        np.matmul(_GL_WX, ds.T, out=ss)
         hh, Hh = h[s:e], H[s:e]
         # H^2 S0 + 2 H h S1 + h^2 S2, times h
         ss[0] *= Hh * Hh
@@ -128,13 +130,16 @@ def _tan_double(h, z, p, q) -> None:
 def _flexure(lam, w, gap, Eb):
     """:func:`flexure_compliance` on flat arrays, with w = 1 - s_a given."""
     I0 = np.pi / 4.0
-    a, b = Eb * lam**4, 1.0 - Eb
-    bond = 2.0 * (0.5 * gap) ** 3 / (3.0 * I0 * a)
+    # integer powers as products: np.power's float64 loop costs ~18 ns a point here, a product 0.4
+    lam4 = lam * lam
+    lam4 *= lam4
+    a, b = Eb * lam4, 1.0 - Eb
+    half = 0.5 * gap
+    bond = 2.0 * (half * half * half) / (3.0 * I0 * a)
     soft = np.flatnonzero(b > 0)  # eps = inf elsewhere
     eps = 0.5 * np.sqrt(a[soft] / b[soft])
     peaked = np.flatnonzero(eps < np.minimum(w[soft], _SPLIT))
     pk = soft[peaked]
-    half = 0.5 * gap
     caps = np.empty(lam.shape)
     if pk.size < lam.size:
         if pk.size:
@@ -171,7 +176,7 @@ def _flexure(lam, w, gap, Eb):
             num /= t2
             np.matmul(_GL_W, num, out=sub[s:e])
         sub *= top
-        sub *= e_**3 / a_
+        sub *= e_ * e_ * e_ / a_
         up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
         if up.size:
             sub[up] += _gauss_x(split[up], w_[up] - split[up], a_[up], b_[up], half_[up])

@@ -377,10 +377,16 @@ def _scale(load: str, x: dict, cache: dict | None = None):
     """E_i R_i^p, the unit of ``load``'s normalised stiffness (``cache``: {p: value} of these inputs, filled)."""
     power = {"normal": 1, "shear": 1, "coupling": 2, "torsion": 3, "bending": 3}[load]
     if cache is None:
-        return x["modulus_i"] * x["radius_i"] ** power
+        return x["modulus_i"] * _int_power(x["radius_i"], power)
     if power not in cache:
-        cache[power] = x["modulus_i"] * x["radius_i"] ** power
+        cache[power] = x["modulus_i"] * _int_power(x["radius_i"], power)
     return cache[power]
+
+
+def _int_power(r, power: int):
+    """``r ** power`` (1 to 3) by products: np.power's float64 loop costs ~18 ns a point."""
+    r = np.asarray(r, dtype=float)
+    return r if power == 1 else r * r if power == 2 else r * r * r
 
 
 def _missing(load: str, reason: str) -> dict:

@@ -112,7 +112,7 @@ from .confinement import (
     rigid_plate_factor,
     shaped,
 )
-from .terms import Terms, edge, shape_factor
+from .terms import Terms, edge, power_from_log, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
            "rigid_plate_factor", "loaded_radius_ratio", "confined_fast", "local_confinement", "skeleton", "kn",
@@ -263,7 +263,8 @@ def kn_block(p, t: Terms) -> np.ndarray:
     u = 1.0 / np.cosh(np.log(beta) / p[15])
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
     # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
-    psi = one_lam ** np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05) * (1.0 + p[1] * lam * one_lam)
+    psi = power_from_log(t.log_one_lam, np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05))
+    psi *= 1.0 + p[1] * lam * one_lam
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .confinement import confined_ratio, shaped
 
-__all__ = ["Terms", "edge", "shape_factor"]
+__all__ = ["Terms", "edge", "power_from_log", "shape_factor"]
 
 
 def edge(lam):
@@ -65,8 +65,18 @@ class Terms:
         return 1.0 - self.lam
 
     @cached_property
+    def log_one_lam(self):  # ln(1 - lam), -inf at lam = 1: the normal's and the shear's psi, by power_from_log
+        with np.errstate(divide="ignore"):
+            return np.log(self.one_lam)
+
+    @cached_property
+    def log_sa(self):  # ln s_a: the torsion's and the bending's psi
+        with np.errstate(divide="ignore"):
+            return np.log(self.sa)
+
+    @cached_property
     def lam3(self):
-        return self.lam**3
+        return self.lam * self.lam * self.lam  # not np.power: ~18 ns a point
 
     @cached_property
     def shape_factor(self):
@@ -112,6 +122,13 @@ class Terms:
     @cached_property
     def Gb(self):  # the bond's
         return 1.0 / (self.beta * 2.0 * (1.0 + self.nub))
+
+
+def power_from_log(log_base, exponent) -> np.ndarray:
+    """``base ** exponent`` as exp(exponent ln base) from ``log_base`` = ln base (an exponent > 0: 0 at base 0): a
+    log shared by the loads and an exp cost ~13 ns a point against np.power's ~19, each power ~1e-15 from it."""
+    out = np.multiply(log_base, exponent)
+    return np.exp(out, out=out)
 
 
 def shape_factor(lam, gap) -> np.ndarray:

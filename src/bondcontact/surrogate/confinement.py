@@ -123,6 +123,8 @@ _LOADED_RADIUS_LN = (
     -3.205171, -3.307079, -3.409776, -3.513236, -3.617437, -3.722356, -3.827972, -3.934264, -4.041212, -4.148796,
     -4.256997,)
 _LOADED_RADIUS_LNX = (float(np.log(1e-3)), float(np.log(1e7)))
+#: the table as an array, and its differences
+_LOADED_RADIUS_TABLE = (np.asarray(_LOADED_RADIUS_LN), np.diff(_LOADED_RADIUS_LN))
 
 
 def loaded_radius_ratio(X) -> np.ndarray:
@@ -139,12 +141,21 @@ def loaded_radius_ratio(X) -> np.ndarray:
     slope) and continued at its last slope beyond 1e7.
     """
     X = np.asarray(X, dtype=float)
+    shape, X = X.shape, np.ravel(X)
     lo, hi = _LOADED_RADIUS_LNX
-    table = np.asarray(_LOADED_RADIUS_LN)
-    lx = np.log(np.maximum(X, 1e-300))
-    out = np.interp(lx, np.linspace(lo, hi, table.size), table)
-    small = X < 1e-3
-    out = np.where(small, table[0] * X / 1e-3, out)
-    slope = (table[-1] - table[-2]) * (table.size - 1) / (hi - lo)
-    out = np.where(lx > hi, table[-1] + slope * (lx - hi), out)
-    return np.exp(out)
+    table, diff = _LOADED_RADIUS_TABLE
+    # the interval by its index on the equally spaced ln X (np.interp's search cost ~40 ns a point), the last one
+    # continued beyond ln X = hi at its slope; below lo the small-X line
+    pos = np.log(np.maximum(X, 1e-300))
+    pos -= lo
+    pos *= (table.size - 1) / (hi - lo)
+    with np.errstate(invalid="ignore"):  # NaN, inf: clipped, and NaN or the line's limit again below
+        i = pos.astype(np.intp)
+    np.clip(i, 0, table.size - 2, out=i)
+    pos -= i
+    pos *= diff.take(i)
+    pos += table.take(i)
+    small = np.flatnonzero(X < 1e-3)
+    if small.size:
+        pos[small] = table[0] * X[small] / 1e-3
+    return shaped(np.exp(pos, out=pos), shape)

@@ -260,7 +260,8 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # a rigid punch (stiff bond: the pressure gathers at the disc's edge) and a soft lens (at the axis).  Under a
     # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
     # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
-    u = 1.0 / np.cosh(np.log(beta) / p[15])
+    log_beta = np.log(beta)  # also Phi's soft side's and the rim's
+    u = 1.0 / np.cosh(log_beta / p[15])
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
     # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
     psi = power_from_log(t.log_one_lam, np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05))
@@ -274,7 +275,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
         phi[k] += (1.0 - beta[k]) ** p[2] * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
     k = np.flatnonzero(t.soft)
     if k.size:
-        phi[k] += np.tanh(np.log(beta[k]) / p[4]) * (p[3] - 1.0)
+        phi[k] += np.tanh(log_beta[k] / p[4]) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft
@@ -315,7 +316,12 @@ def kn_block(p, t: Terms) -> np.ndarray:
     rim = np.zeros_like(lam)
     k = t.stiff_at
     if k.size:
-        rim[k] = p[6] * t.m_nu[k] ** p[11] * (-np.log(beta[k])) ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
+        # m^p11 (-ln beta)^p8 exp(-sqrt(...)) as one exp (np.power costs ~19 ns a point, log and exp 6)
+        e = np.log(t.m_nu[k])
+        e *= p[11]
+        e += p[8] * np.log(-log_beta[k])
+        e -= np.sqrt(one_lam[k] / (p[7] * lam[k]))
+        rim[k] = p[6] * np.exp(e, out=e)
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R
     core += rim

@@ -272,7 +272,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     phi = np.ones_like(beta)
     k = t.stiff_at
     if k.size:
-        phi[k] += (1.0 - beta[k]) ** p[2] * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
+        phi[k] += power_from_log(np.log(1.0 - beta[k]), p[2]) * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
     k = np.flatnonzero(t.soft)
     if k.size:
         phi[k] += np.tanh(log_beta[k] / p[4]) * (p[3] - 1.0)
@@ -300,10 +300,15 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # ~s_a bonded to the disc on one face, is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times
     # the spheres' contrast 1 - nu_b beta/nu_p (1 - beta for nu_b = nu_p) to a power: a disc restrains the sphere
     # only once it is much the stiffer
-    Cs = (1.0 - nu * nu * (1.0 - lam2) ** np.maximum(p[14] + p[16] * u, 0.0)) / (2.0 * a_eff) * psi * phi
+    fade = np.maximum(p[14] + p[16] * u, 0.0)
+    if min(p[14], p[14] + p[16]) > 0:  # (1 - lam^2)^fade = s_a^(2 fade), by the torsion's ln s_a (u in [0, 1])
+        fade = power_from_log(t.log_sa, fade + fade)
+    else:  # a zero exponent: 0^0 = 1 at lam = 1
+        fade = (1.0 - lam2) ** fade
+    Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
     k = np.flatnonzero(t.sphere_contrast)
     if k.size:
-        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * t.sphere_contrast[k] ** p[19]
+        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * power_from_log(np.log(t.sphere_contrast[k]), p[19])
         Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where

@@ -159,7 +159,7 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
         at = None if n_below in (0, flat.size) else np.flatnonzero(mask)  # no gather, scatter for all in one part
         x = flat if at is None else flat[at]
         if part == "up":  # NaN too
-            rec = [np.log1p(x) / x]
+            rec = [np.log(1.0 + x) / x]  # |u| >= 1/2: 1 + u exact below -1/2, ln(1 + u) >= 0.4 above; log1p 2.5x slower
             for n in range(1, n_max + 1):
                 rec.append((1.0 / n - rec[-1]) / x)
         else:  # sum_i w_i x_i^n/(1 + u x_i), a sub-block of points at a time (the nodes' temporaries stay small)

@@ -112,7 +112,7 @@ from .confinement import (
     rigid_plate_factor,
     shaped,
 )
-from .terms import Terms, edge, shape_factor
+from .terms import Terms, edge, power_from_log, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
            "rigid_plate_factor", "loaded_radius_ratio", "confined_fast", "local_confinement", "skeleton", "kn",
@@ -260,20 +260,22 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # a rigid punch (stiff bond: the pressure gathers at the disc's edge) and a soft lens (at the axis).  Under a
     # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
     # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
-    u = 1.0 / np.cosh(np.log(beta) / p[15])
+    log_beta = np.log(beta)  # also Phi's soft side's and the rim's
+    u = 1.0 / np.cosh(log_beta / p[15])
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
     # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
-    psi = one_lam ** np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05) * (1.0 + p[1] * lam * one_lam)
+    psi = power_from_log(t.log_one_lam, np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05))
+    psi *= 1.0 + p[1] * lam * one_lam
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
     # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
     phi = np.ones_like(beta)
     k = t.stiff_at
     if k.size:
-        phi[k] += (1.0 - beta[k]) ** p[2] * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
+        phi[k] += power_from_log(np.log(1.0 - beta[k]), p[2]) * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
     k = np.flatnonzero(t.soft)
     if k.size:
-        phi[k] += np.tanh(np.log(beta[k]) / p[4]) * (p[3] - 1.0)
+        phi[k] += np.tanh(log_beta[k] / p[4]) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft
@@ -298,10 +300,15 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # ~s_a bonded to the disc on one face, is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times
     # the spheres' contrast 1 - nu_b beta/nu_p (1 - beta for nu_b = nu_p) to a power: a disc restrains the sphere
     # only once it is much the stiffer
-    Cs = (1.0 - nu * nu * (1.0 - lam2) ** np.maximum(p[14] + p[16] * u, 0.0)) / (2.0 * a_eff) * psi * phi
+    fade = np.maximum(p[14] + p[16] * u, 0.0)
+    if min(p[14], p[14] + p[16]) > 0:  # (1 - lam^2)^fade = s_a^(2 fade), by the torsion's ln s_a (u in [0, 1])
+        fade = power_from_log(t.log_sa, fade + fade)
+    else:  # a zero exponent: 0^0 = 1 at lam = 1
+        fade = (1.0 - lam2) ** fade
+    Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
     k = np.flatnonzero(t.sphere_contrast)
     if k.size:
-        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * t.sphere_contrast[k] ** p[19]
+        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * power_from_log(np.log(t.sphere_contrast[k]), p[19])
         Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
@@ -314,7 +321,12 @@ def kn_block(p, t: Terms) -> np.ndarray:
     rim = np.zeros_like(lam)
     k = t.stiff_at
     if k.size:
-        rim[k] = p[6] * t.m_nu[k] ** p[11] * (-np.log(beta[k])) ** p[8] * np.exp(-np.sqrt(one_lam[k] / (p[7] * lam[k])))
+        # m^p11 (-ln beta)^p8 exp(-sqrt(...)) as one exp (np.power costs ~19 ns a point, log and exp 6)
+        e = np.log(t.m_nu[k])
+        e *= p[11]
+        e += p[8] * np.log(-log_beta[k])
+        e -= np.sqrt(one_lam[k] / (p[7] * lam[k]))
+        rim[k] = p[6] * np.exp(e, out=e)
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R
     core += rim

@@ -16,6 +16,7 @@ import bondcontact
 from bondcontact.surrogate import api
 from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate import closed_form_lateral as cl
+from bondcontact.surrogate import flexure as fx
 
 #: (lam, beta, gap, nu, nub): a stiff and a soft bond, thin and thick gaps, a bond at the equator, nu != nu_b; two
 #: of them take the flexure's substituted rule (a soft bond, eps < min(w, 0.02)), one the stiff bond's rim
@@ -166,10 +167,10 @@ def test_caps_rule_is_the_48_point_gauss_rule(from_zero):
     a, b = Eb * lam**4, 1.0 - Eb
     lo = np.zeros(n) if from_zero else np.minimum(w, 0.02)
     h = w - lo
-    x = lo + cl._GL_X[:, None] * h
+    x = lo + fx._GL_X[:, None] * h
     q = x * (2.0 - x)
-    exact = h * np.sum(cl._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
-    got = cl._gauss_x(None if from_zero else lo, h, a, b, half)
+    exact = h * np.sum(fx._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
+    got = fx._gauss_x(None if from_zero else lo, h, a, b, half)
     np.testing.assert_allclose(got, exact, rtol=1e-13, atol=0)
 
 

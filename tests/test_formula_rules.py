@@ -8,6 +8,7 @@ the form it replaced, to round-off.
 import numpy as np
 
 from bondcontact.surrogate import closed_form_lateral as cl
+from bondcontact.surrogate import flexure as fx
 from bondcontact.surrogate.terms import Terms
 
 
@@ -39,22 +40,22 @@ def test_substituted_flexure_rule_is_its_definition():
     w = lam**2 / (1.0 + np.sqrt(1.0 - lam**2))
     a, b, half = Eb * lam**4, 1.0 - Eb, 0.5 * gap
     eps = 0.5 * np.sqrt(a / b)
-    keep = eps < np.minimum(w, cl._SPLIT)
-    assert keep.sum() > 1000 and (w[keep] > cl._SPLIT).any() and (w[keep] <= cl._SPLIT).any()
+    keep = eps < np.minimum(w, fx._SPLIT)
+    assert keep.sum() > 1000 and (w[keep] > fx._SPLIT).any() and (w[keep] <= fx._SPLIT).any()
     lam, gap, Eb, w, a, b, half, eps = (v[keep] for v in (lam, gap, Eb, w, a, b, half, eps))
-    split = np.minimum(w, cl._SPLIT)
+    split = np.minimum(w, fx._SPLIT)
     top = np.arctan(split / eps)
-    t = np.tan(cl._GL_X[:, None] * top)
+    t = np.tan(fx._GL_X[:, None] * top)
     x = eps * t
     q = x * (2.0 - x)
-    sub = top * eps * np.sum(cl._GL_W[:, None] * (1.0 + t * t) * (x + half) ** 2 / (a + b * q * q), axis=0)
+    sub = top * eps * np.sum(fx._GL_W[:, None] * (1.0 + t * t) * (x + half) ** 2 / (a + b * q * q), axis=0)
     h = w - split
-    x = split + cl._GL_X[:, None] * h
+    x = split + fx._GL_X[:, None] * h
     q = x * (2.0 - x)
-    sub += h * np.sum(cl._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
+    sub += h * np.sum(fx._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
     I0 = np.pi / 4.0
     expected = 2.0 * sub / I0 + 2.0 * half**3 / (3.0 * I0 * a)
-    np.testing.assert_allclose(cl._flexure(lam, w, gap, Eb), expected, rtol=1e-13, atol=0)
+    np.testing.assert_allclose(fx.flexure_flat(lam, w, gap, Eb), expected, rtol=1e-13, atol=0)
 
 
 def test_shared_poisson_terms_are_the_general_ones():

@@ -69,7 +69,7 @@ from pathlib import Path
 import numpy as np
 
 from .confinement import confinement, shaped
-from .flexure import _GL_W, _GL_X, _SPLIT, _flexure, _gauss_x, flexure_compliance  # noqa: F401 (re-exported)
+from .flexure import flexure_compliance, flexure_flat
 from .terms import Terms, edge, power_from_log
 
 __all__ = ["LOADS", "CONSTANTS_FILE", "constants", "reference_constants", "REFERENCE_RIM_POWER_FLOOR", "bounds",
@@ -279,7 +279,7 @@ def _cores(load, p, t: Terms):
     kp = kappa(t.nu)
     kb, psi = (kp, _torsion_psi(t)) if t.same_poisson else (kappa(t.nub), None)
     shear_cols = 2.0 * np.pi * _core_integral(t.lam2, t.sa, t.w, t.gap, p[2] * kp * t.Gp, p[2] * kb * t.Gb, 0, psi)
-    return 1.0 / (1.0 / shear_cols + _flexure(t.lam, t.w, t.gap, 1.0 / t.beta))
+    return 1.0 / (1.0 / shear_cols + flexure_flat(t.lam, t.w, t.gap, 1.0 / t.beta))
 
 
 def rim(load: str, p, lam, beta, nu) -> np.ndarray:

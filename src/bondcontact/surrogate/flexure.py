@@ -13,7 +13,7 @@ import numpy as np
 from .confinement import shaped
 from .terms import edge
 
-__all__ = ["flexure_compliance"]
+__all__ = ["flexure_compliance", "flexure_flat"]
 
 #: where :func:`flexure_compliance` passes from the substituted to the plain Gauss rule (x = 0.02: the caps'
 #: radius r_*^2 = x (2 - x) is 2x to 1 %, so the substitution x = eps tan(phi) fits the peak there)
@@ -45,7 +45,7 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
     """
     lam, gap, Eb = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, gap, Eb)))
     _, _, w = edge(np.ravel(lam))
-    return shaped(_flexure(np.ravel(lam), w, np.ravel(gap), np.ravel(Eb)), lam.shape)
+    return shaped(flexure_flat(np.ravel(lam), w, np.ravel(gap), np.ravel(Eb)), lam.shape)
 
 
 #: pairs per sub-block of :func:`_gauss_x` and the substituted rule: (48, _SUB) temporaries stay in the cache
@@ -127,7 +127,7 @@ def _tan_double(h, z, p, q) -> None:
     h /= q
 
 
-def _flexure(lam, w, gap, Eb):
+def flexure_flat(lam, w, gap, Eb):
     """:func:`flexure_compliance` on flat arrays, with w = 1 - s_a given."""
     I0 = np.pi / 4.0
     # integer powers as products: np.power's float64 loop costs ~18 ns a point here, a product 0.4

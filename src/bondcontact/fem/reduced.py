@@ -49,7 +49,8 @@ import numpy as np
 from .linalg import Constrained, Pattern
 
 __all__ = ["ENABLED", "REDUCED_FRACTION", "REDUCED_KEYS", "REDUCED_MIN_NNZ", "ReducedBasis", "applies",
-           "case_coefficients", "coercivity_ratio", "for_sweep", "order", "reduced_info", "sweep_order", "trace_constant"]
+           "case_coefficients", "coercivity_ratio", "for_sweep", "order", "reduced_info", "sweep_order",
+           "trace_constant"]
 
 #: A reduced solution is accepted when the bound on each motion's energy error, relative to its stiffness,
 #: is at most this fraction of the sweep's rtol (1e-5 at the atlas's 1e-3): two decades below the

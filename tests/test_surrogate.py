@@ -132,6 +132,33 @@ def test_rigid_plate_factor_is_the_bessel_ratio():
     assert float(cf.confinement(3.0, 0.3)) == pytest.approx(1 + (m - 1) * B, rel=1e-5)
 
 
+def test_plate_factor_is_the_bessel_ratio_to_round_off():
+    # confinement's B(x) = 1 - 2 I1(x)/(x I0(x)): below x = 8 by the quotient of two power series, against the same
+    # series summed exactly in fractions (to 1e-25) at 60 points log-uniform in [1e-4, 8] and at 8 itself: within
+    # 2 ulp (measured 4.4e-16); against scipy's scaled Bessel functions within 1.5e-15 absolute (their quotient's
+    # cancellation as x -> 0: they differ from the exact value by 9e-16 at worst), identical above 8
+    from fractions import Fraction
+
+    from scipy.special import i0e, i1e
+
+    from bondcontact.surrogate.confinement import plate_factor
+
+    def exact(x):
+        q, i0, i1, term = Fraction(x) ** 2 / 4, Fraction(0), Fraction(0), Fraction(1)
+        for k in range(70):
+            i0 += term
+            i1 += term / (k + 1)
+            term = term * q / ((k + 1) ** 2)
+        return float((i0 - i1) / i0)
+
+    x = np.append(np.exp(np.random.default_rng(3).uniform(np.log(1e-4), np.log(8.0), 60)), 8.0)
+    np.testing.assert_allclose(plate_factor(x), [exact(v) for v in x], rtol=4.5e-16, atol=0)
+    y = np.exp(np.random.default_rng(4).uniform(np.log(1e-4), np.log(1e4), 100000))
+    bessel = 1.0 - 2.0 * i1e(y) / (y * i0e(y))
+    np.testing.assert_allclose(plate_factor(y), bessel, rtol=0, atol=1.5e-15)
+    assert np.array_equal(plate_factor(y[y > 8]), bessel[y > 8])
+
+
 def test_no_confinement_where_the_bond_is_not_softer():
     # beta <= 1, nu_b = nu_p: f = 1 and R = 1 exactly (the homogeneous cylinder and the neck limits rely on it),
     # with the default contrast 1 - 1/beta and with kn_block's 1 - nu_p/(nu_b beta), the same here

@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["bonded_punch_ratio", "confined_fast", "confined_ratio", "confinement", "loaded_radius_ratio",
-           "rigid_plate_factor", "shaped"]
+           "plate_factor", "rigid_plate_factor", "shaped"]
 
 
 def shaped(value: np.ndarray, shape: tuple):
@@ -49,10 +49,8 @@ def confinement(S, nu, m=None) -> np.ndarray:
     :math:`1 + 2 S^2 (1 - E/M)\cdot 3G/E`, the incompressible :math:`1 + 2S^2` as :math:`\nu \to 1/2`,
     and :math:`M/E` (uniaxial strain) for a thin layer.  ``m``: :func:`confined_ratio` of ``nu`` if known.  The
     Bessel functions only where x > 1e-4 (a bond at least as stiff as the particles is not confined: S = 0, and
-    the result is 1 exactly).
+    the result is 1 exactly), by :func:`plate_factor`.
     """
-    from scipy.special import i0e, i1e
-
     m = confined_ratio(nu) if m is None else m
     S, nu, m = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (S, nu, m)))
     shape = S.shape
@@ -63,11 +61,61 @@ def confinement(S, nu, m=None) -> np.ndarray:
     B /= 8.0
     big = np.flatnonzero(x > 1e-4)
     if big.size:
-        xs = x[big]
-        B[big] = 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs))
+        B[big] = plate_factor(x[big])
     B *= m - 1.0
     B += 1.0
     return shaped(B, shape)
+
+
+def _series_coefficients(n: int) -> np.ndarray:
+    """Horner's coefficients (highest degree first, one column per series) of :func:`plate_factor`'s two power
+    series in q = x^2/4 to degree ``n``: I0's sum q^k/(k!)^2 and sum_k>=1 k q^(k-1)/(k! (k+1)!), each rounded once
+    from its exact fraction (the latter's degree-n coefficient is 0)."""
+    from fractions import Fraction
+    from math import factorial
+
+    i0 = [Fraction(1, factorial(k) ** 2) for k in range(n + 1)]
+    rest = [Fraction(k + 1, factorial(k + 1) * factorial(k + 2)) for k in range(n)] + [Fraction(0)]
+    return np.array([[float(a), float(b)] for a, b in zip(i0[::-1], rest[::-1])])[:, :, None]
+
+
+#: where :func:`plate_factor` passes from its power series to scipy's scaled Bessel functions (Cephes' own split)
+_SERIES_MAX = 8.0
+#: the series to q^22: at q = 16 (x = 8) the first term left out is 1.7e-20 of I0's sum and 2.2e-20 of the other
+_SERIES = _series_coefficients(22)
+
+
+def plate_factor(x) -> np.ndarray:
+    r""":func:`confinement`'s :math:`B(x) = 1 - 2 I_1(x)/(x I_0(x))` (x > 0, flat).  Up to x = 8 as the quotient of
+    two power series in :math:`q = x^2/4` with positive terms, :math:`B = q\sum_{k\ge1} k q^{k-1}/(k!(k+1)!) \big/
+    \sum_k q^k/(k!)^2` (the difference of :math:`I_0`'s and :math:`2I_1/x`'s series, so it does not cancel as x -> 0),
+    one Horner's scheme for both (scipy's i0e and i1e cost ~50 ns a point each here, the series ~12 together);
+    above, by scipy's i0e and i1e.  Within 4e-16 of the Bessel functions' quotient (tests/test_surrogate.py)."""
+    from scipy.special import i0e, i1e
+
+    x = np.asarray(x, dtype=float)
+    low = x <= _SERIES_MAX
+    n_low = int(np.count_nonzero(low))
+    if n_low < x.size:
+        out = np.empty(x.shape)
+        at = np.flatnonzero(~low)
+        xs = x[at]
+        out[at] = 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs))
+        if not n_low:
+            return out
+        at = np.flatnonzero(low)
+        out[at] = plate_factor(x[at])
+        return out
+    q = x * x
+    q *= 0.25
+    acc = np.empty((2, x.size))
+    acc[...] = _SERIES[0]
+    for c in _SERIES[1:]:
+        acc *= q
+        acc += c
+    out = np.multiply(q, acc[1], out=q)
+    out /= acc[0]
+    return out
 
 
 @lru_cache(maxsize=1)

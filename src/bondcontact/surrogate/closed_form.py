@@ -190,6 +190,10 @@ def lens_columns(lam, gap) -> np.ndarray:
 #: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at about 1.3 and 1.7 times the cost
 #: (tests/test_surrogate.py holds it to adaptive quadrature)
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+#: the nodes on [0, 1], u = (x + 1)/2, symmetric about 1/2 (leggauss's nodes are antisymmetric): the last half's
+#: (1 + X)^u are (1 + X) over the first half's, mirrored, one division instead of an exp (~5.5 ns a point here)
+_GAUSS_U = 0.5 * (_GAUSS_X + 1.0)
+_HALF = _GAUSS_X.size // 2
 
 
 def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) -> tuple[np.ndarray, np.ndarray]:
@@ -214,8 +218,12 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     lam, beta, gap, m, sa, lam2, c = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast))
     eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape).take(k)
     inv_shape = 2.0 / (shape * c)
-    e = np.multiply.outer(0.5 * (_GAUSS_X + 1.0), np.log1p(lam2 / gap))
-    np.exp(e, out=e)                               # 1 + r^2/g at the nodes
+    X = lam2 / gap
+    e = np.empty((_GAUSS_X.size, k.size))
+    np.multiply.outer(_GAUSS_U[:_HALF], np.log1p(X), out=e[:_HALF])
+    np.exp(e[:_HALF], out=e[:_HALF])               # 1 + r^2/g at the nodes: (1 + X)^u on the first half,
+    X += 1.0
+    np.divide(X, e[_HALF - 1::-1], out=e[_HALF:])  # (1 + X)^(1 - u) on the mirrored half (u_j + u_5-j = 1)
     r2 = e - 1.0
     r2 *= gap
     s = 1.0 - r2
@@ -275,7 +283,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
         phi[k] += power_from_log(np.log(1.0 - beta[k]), p[2]) * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
     k = np.flatnonzero(t.soft)
     if k.size:
-        phi[k] += np.tanh(log_beta[k] / p[4]) * (p[3] - 1.0)
+        # tanh(y) = (1 - e^-2y)/(1 + e^-2y), y > 0: one exp (np.tanh costs ~15 ns a point here, exp ~5.5)
+        e = log_beta[k] * (-2.0 / p[4])
+        np.exp(e, out=e)
+        phi[k] += (1.0 - e) / (1.0 + e) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft

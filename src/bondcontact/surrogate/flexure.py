@@ -102,8 +102,9 @@ _TAN_Q = (1.36812963470692954678e4, -1.32089234440210967447e6, 2.500838018233579
 
 
 def _tan_double(h, z, p, q) -> None:
-    r""":math:`\tan 2h` in place of ``h`` (in [0, pi/4); ``z``, ``p``, ``q`` scratch of its shape): from :math:`\tan h
-    = A/Q`, :math:`A = h(Q + zP)` (:data:`_TAN_P`, :data:`_TAN_Q`), as :math:`2AQ/((Q - A)(Q + A))`, one division
+    r""":math:`\tan(2h)/2` in place of ``h`` (in [0, pi/4); ``z``, ``p``, ``q`` scratch of its shape): from :math:`\tan h
+    = A/Q`, :math:`A = h(Q + zP)` (:data:`_TAN_P`, :data:`_TAN_Q`), as :math:`AQ/((Q - A)(Q + A))` (half the
+    tangent: :func:`flexure_flat` takes the 2 into its scale, exactly, a pass fewer), one division
     and no range reduction for the substituted rule's angles :math:`2h` in [0, pi/2), at less than half the cost
     of ``np.tan`` (which has no SIMD loop for float64 on AVX2).  Within 4e-14 of ``np.tan`` at the nodes: the
     doubling's conditioning :math:`1/(\pi/2 - 2h)`, the top node's :math:`\pi/2 - 2h \ge 9\cdot10^{-4}`,
@@ -123,7 +124,6 @@ def _tan_double(h, z, p, q) -> None:
     np.multiply(p, q, out=h)
     q -= p
     q *= z
-    h += h
     h /= q
 
 
@@ -156,27 +156,29 @@ def flexure_flat(lam, w, gap, Eb):
         top = np.arctan(split / e_)
         # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as
         # 4 b eps^2 = a, a + b q^2 = a (1 + (t - (eps/2) t^2)^2): the integrand over eps^3/a
-        r, c = half_ / e_, 0.5 * e_
+        # the integrand over 4, in tau = t/2 (the halves, quarters and 4 below are exact: the same values, in one pass
+        # fewer): (1 + t^2)/4 = tau^2 + 1/4, (t - c t^2)/2 = tau - e tau^2 (c = eps/2), (t + r)/2 = tau + r/2
+        r_half = 0.5 * (half_ / e_)
         sub = np.empty(top.shape)
         buf = np.empty((4, _GL_X.size, min(_SUB, top.size)))
         for s in range(0, top.size, _SUB):
             e = min(s + _SUB, top.size)
             t, t2, num, scratch = buf[:, :, :e - s]
             np.multiply(_GL_XC_HALF, top[s:e], out=t)  # phi/2 (exactly half of phi = xi top)
-            _tan_double(t, t2, num, scratch)  # tan(phi)
+            _tan_double(t, t2, num, scratch)  # tau = tan(phi)/2
             np.multiply(t, t, out=t2)
-            np.add(t2, 1.0, out=num)  # 1/cos^2 = 1 + tan^2
-            t2 *= c[s:e]
+            np.add(t2, 0.25, out=num)  # (1/cos^2)/4 = (1 + tan^2)/4
+            t2 *= e_[s:e]
             np.subtract(t, t2, out=t2)
             t2 *= t2
-            t2 += 1.0
-            t += r[s:e]
+            t2 += 0.25
+            t += r_half[s:e]
             t *= t
             num *= t
             num /= t2
             np.matmul(_GL_W, num, out=sub[s:e])
         sub *= top
-        sub *= e_ * e_ * e_ / a_
+        sub *= 4.0 * (e_ * e_ * e_ / a_)
         up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
         if up.size:
             sub[up] += _gauss_x(split[up], w_[up] - split[up], a_[up], b_[up], half_[up])

@@ -348,9 +348,11 @@ def _times_factor(values: dict, a, path, own: bool) -> None:
         values[load] = values[load] * full
 
 
-#: pairs per block of :func:`formula_values`: its temporaries (256 KB each) stay near the cache, and few blocks keep the
-#: Python cost of each ufunc call small (on 1e6 benchmark pairs 32768 was the fastest of 8192 to 65536, by 4-10 %)
-BLOCK = 32768
+#: pairs per block of :func:`formula_values`: its temporaries (512 KB each) stay near the cache, and few blocks keep the
+#: Python cost of each ufunc call small (each block costs ~1.1 ms besides its pairs).  On 1e6 benchmark pairs, in-run
+#: alternated: 65536 was 3-6 % faster than 32768 (the fastest of 8192 to 65536 before the Bessel series and the
+#: lens's halved exps), 2-3 % faster than 98304-131072, 15 % faster than 262144
+BLOCK = 65536
 
 
 def formula_values(params: dict, lam, beta, gap, nu, nub, block: int = BLOCK) -> dict:

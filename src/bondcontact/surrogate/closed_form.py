@@ -269,7 +269,14 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
     # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
     log_beta = np.log(beta)  # also Phi's soft side's and the rim's
-    u = 1.0 / np.cosh(log_beta / p[15])
+    # 1/cosh(y) = 2 e^-|y|/(1 + e^-2|y|): one exp (np.cosh and its reciprocal cost ~8 ns a point here, exp ~5.5)
+    u = np.abs(log_beta)
+    u /= -p[15]  # -|y|, y = ln(beta)/p15 as before
+    np.exp(u, out=u)
+    e2 = u * u
+    e2 += 1.0
+    u += u
+    u /= e2
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
     # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
     psi = power_from_log(t.log_one_lam, np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05))
@@ -284,7 +291,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     k = np.flatnonzero(t.soft)
     if k.size:
         # tanh(y) = (1 - e^-2y)/(1 + e^-2y), y > 0: one exp (np.tanh costs ~15 ns a point here, exp ~5.5)
-        e = log_beta[k] * (-2.0 / p[4])
+        e = log_beta[k] / (-0.5 * p[4])  # -2y, y = ln(beta)/p4 as before
         np.exp(e, out=e)
         phi[k] += (1.0 - e) / (1.0 + e) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)

@@ -37,6 +37,8 @@ def bonded_punch_ratio(nu) -> np.ndarray:
     """
     nu = np.asarray(nu, dtype=float)
     x = 1.0 - 2.0 * nu
+    if x.size and float(x.min()) > 1e-9:  # every nu below 1/2 (a NaN fails): the same quotients, without np.where
+        return (1.0 - nu) * np.log1p(2.0 * x) / x
     return np.where(x > 1e-9, (1.0 - nu) * np.log1p(2.0 * x) / np.where(x > 1e-9, x, 1.0), 2.0 * (1.0 - nu))
 
 

@@ -287,11 +287,11 @@ def kn_block(p, t: Terms) -> np.ndarray:
     phi = np.ones_like(beta)
     k = t.stiff_at
     if k.size:
-        phi[k] += power_from_log(np.log(1.0 - beta[k]), p[2]) * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
+        phi[k] += power_from_log(np.log(1.0 - beta.take(k)), p[2]) * (1.0 / bonded_punch_ratio(nu.take(k)) - 1.0)
     k = np.flatnonzero(t.soft)
     if k.size:
         # tanh(y) = (1 - e^-2y)/(1 + e^-2y), y > 0: one exp (np.tanh costs ~15 ns a point here, exp ~5.5)
-        e = log_beta[k] / (-0.5 * p[4])  # -2y, y = ln(beta)/p4 as before
+        e = log_beta.take(k) / (-0.5 * p[4])  # -2y, y = ln(beta)/p4 as before
         np.exp(e, out=e)
         phi[k] += (1.0 - e) / (1.0 + e) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
@@ -326,8 +326,8 @@ def kn_block(p, t: Terms) -> np.ndarray:
     Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
     k = np.flatnonzero(t.sphere_contrast)
     if k.size:
-        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * power_from_log(np.log(t.sphere_contrast[k]), p[19])
-        Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
+        S = lam.take(k) / (4.0 * np.maximum(t.sa.take(k), 1e-300)) * power_from_log(np.log(t.sphere_contrast.take(k)), p[19])
+        Cs[k] /= confined_fast(S, nu.take(k), t.m_nu.take(k))
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
     # the bond is not stiffer (computed only where it is).  It grows as a power of ln(Eb/Ep): the FE at Rb/Rp = 1,
@@ -340,10 +340,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
     k = t.stiff_at
     if k.size:
         # m^p11 (-ln beta)^p8 exp(-sqrt(...)) as one exp (np.power costs ~19 ns a point, log and exp 6)
-        e = np.log(t.m_nu[k])
+        e = np.log(t.m_nu.take(k))
         e *= p[11]
-        e += p[8] * np.log(-log_beta[k])
-        e -= np.sqrt(one_lam[k] / (p[7] * lam[k]))
+        e += p[8] * np.log(-log_beta.take(k))
+        e -= np.sqrt(one_lam.take(k) / (p[7] * lam.take(k)))
         rim[k] = p[6] * np.exp(e, out=e)
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R

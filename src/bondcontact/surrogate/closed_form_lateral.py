@@ -157,7 +157,7 @@ def psi_n(u, n_max: int = 3) -> list[np.ndarray]:
         if not any_:
             continue
         at = None if n_below in (0, flat.size) else np.flatnonzero(mask)  # no gather, scatter for all in one part
-        x = flat if at is None else flat[at]
+        x = flat if at is None else flat.take(at)
         if part == "up":  # NaN too
             rec = [np.log(1.0 + x) / x]  # |u| >= 1/2: 1 + u exact below -1/2, ln(1 + u) >= 0.4 above; log1p 2.5x slower
             for n in range(1, n_max + 1):
@@ -297,9 +297,9 @@ def rim(load: str, p, lam, beta, nu) -> np.ndarray:
 def _rim_factors(lam, stiff, Gp, k) -> tuple:
     """What the loads' rims share on the pairs ``k`` where the bond is stiffer (``stiff`` = (1/beta - 1)_+ > 0):
     ``(size, k, G_p lam^6, ln stiff, sqrt(1 - lam))``, for :func:`_rim`."""
-    lam_k = lam[k]
+    lam_k = lam.take(k)
     lam_k2 = lam_k * lam_k
-    return lam.size, k, Gp[k] * (lam_k2 * lam_k2 * lam_k2), np.log(stiff[k]), np.sqrt(np.maximum(1.0 - lam_k, 0.0))
+    return lam.size, k, Gp.take(k) * (lam_k2 * lam_k2 * lam_k2), np.log(stiff.take(k)), np.sqrt(np.maximum(1.0 - lam_k, 0.0))
 
 
 def _rim(p, factors) -> np.ndarray:

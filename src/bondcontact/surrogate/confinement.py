@@ -63,7 +63,7 @@ def confinement(S, nu, m=None) -> np.ndarray:
     B /= 8.0
     big = np.flatnonzero(x > 1e-4)
     if big.size:
-        B[big] = plate_factor(x[big])
+        B[big] = plate_factor(x.take(big))
     B *= m - 1.0
     B += 1.0
     return shaped(B, shape)
@@ -88,7 +88,7 @@ _SERIES = _series_coefficients(22)
 
 
 def plate_factor(x) -> np.ndarray:
-    r""":func:`confinement`'s :math:`B(x) = 1 - 2 I_1(x)/(x I_0(x))` (x > 0, flat).  Up to x = 8 as the quotient of
+    r""":func:`confinement`'s :math:`B(x) = 1 - 2 I_1(x)/(x I_0(x))` (x > 0, any shape).  Up to x = 8 as the quotient of
     two power series in :math:`q = x^2/4` with positive terms, :math:`B = q\sum_{k\ge1} k q^{k-1}/(k!(k+1)!) \big/
     \sum_k q^k/(k!)^2` (the difference of :math:`I_0`'s and :math:`2I_1/x`'s series, so it does not cancel as x -> 0),
     one Horner's scheme for both (scipy's i0e and i1e cost ~50 ns a point each here, the series ~12 together);
@@ -96,17 +96,19 @@ def plate_factor(x) -> np.ndarray:
     from scipy.special import i0e, i1e
 
     x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        return plate_factor(np.ravel(x)).reshape(x.shape)
     low = x <= _SERIES_MAX
     n_low = int(np.count_nonzero(low))
     if n_low < x.size:
         out = np.empty(x.shape)
         at = np.flatnonzero(~low)
-        xs = x[at]
+        xs = x.take(at)
         out[at] = 1.0 - 2.0 * i1e(xs) / (xs * i0e(xs))
         if not n_low:
             return out
         at = np.flatnonzero(low)
-        out[at] = plate_factor(x[at])
+        out[at] = plate_factor(x.take(at))
         return out
     q = x * x
     q *= 0.25

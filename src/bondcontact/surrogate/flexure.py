@@ -137,21 +137,21 @@ def flexure_flat(lam, w, gap, Eb):
     half = 0.5 * gap
     bond = 2.0 * (half * half * half) / (3.0 * I0 * a)
     soft = np.flatnonzero(b > 0)  # eps = inf elsewhere
-    eps = 0.5 * np.sqrt(a[soft] / b[soft])
-    peaked = np.flatnonzero(eps < np.minimum(w[soft], _SPLIT))
-    pk = soft[peaked]
+    eps = 0.5 * np.sqrt(a.take(soft) / b.take(soft))
+    peaked = np.flatnonzero(eps < np.minimum(w.take(soft), _SPLIT))
+    pk = soft.take(peaked)
     caps = np.empty(lam.shape)
     if pk.size < lam.size:
         if pk.size:
             rest = np.ones(lam.shape, dtype=bool)
             rest[pk] = False
             rest = np.flatnonzero(rest)
-            caps[rest] = _gauss_x(None, w[rest], a[rest], b[rest], half[rest])
+            caps[rest] = _gauss_x(None, w.take(rest), a.take(rest), b.take(rest), half.take(rest))
         else:
             caps = _gauss_x(None, w, a, b, half)
     if pk.size:  # a soft bond: x = eps tan(phi) on [0, x_split], where the peak is; Gauss in x above it
-        w_, half_, a_, b_ = (v[pk] for v in (w, half, a, b))
-        e_ = eps[peaked]
+        w_, half_, a_, b_ = (v.take(pk) for v in (w, half, a, b))
+        e_ = eps.take(peaked)
         split = np.minimum(w_, _SPLIT)
         top = np.arctan(split / e_)
         # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as
@@ -181,7 +181,8 @@ def flexure_flat(lam, w, gap, Eb):
         sub *= 4.0 * (e_ * e_ * e_ / a_)
         up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
         if up.size:
-            sub[up] += _gauss_x(split[up], w_[up] - split[up], a_[up], b_[up], half_[up])
+            split_up = split.take(up)
+            sub[up] += _gauss_x(split_up, w_.take(up) - split_up, a_.take(up), b_.take(up), half_.take(up))
         caps[pk] = sub
     caps *= 2.0
     caps /= I0

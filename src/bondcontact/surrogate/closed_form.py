@@ -211,7 +211,7 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     R = np.ones_like(t.lam)
     f_mean = np.ones_like(t.lam)
     contrast = t.soft if contrast is None else contrast
-    k = np.flatnonzero(contrast)
+    k = np.flatnonzero(contrast != 0)  # on a float array np.flatnonzero costs ~15 ns a point here, on a mask ~1.4
     if not k.size:
         return R, f_mean
     # the nodes along the rows, the pairs along the columns: a pair's terms broadcast along contiguous rows
@@ -288,7 +288,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     k = t.stiff_at
     if k.size:
         phi[k] += power_from_log(np.log(1.0 - beta.take(k)), p[2]) * (1.0 / bonded_punch_ratio(nu.take(k)) - 1.0)
-    k = np.flatnonzero(t.soft)
+    k = np.flatnonzero(t.soft != 0)
     if k.size:
         # tanh(y) = (1 - e^-2y)/(1 + e^-2y), y > 0: one exp (np.tanh costs ~15 ns a point here, exp ~5.5)
         e = log_beta.take(k) / (-0.5 * p[4])  # -2y, y = ln(beta)/p4 as before
@@ -324,9 +324,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
     else:  # a zero exponent: 0^0 = 1 at lam = 1
         fade = (1.0 - lam2) ** fade
     Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
-    k = np.flatnonzero(t.sphere_contrast)
+    k = np.flatnonzero(t.sphere_contrast != 0)
     if k.size:
-        S = lam.take(k) / (4.0 * np.maximum(t.sa.take(k), 1e-300)) * power_from_log(np.log(t.sphere_contrast.take(k)), p[19])
+        contrast = power_from_log(np.log(t.sphere_contrast.take(k)), p[19])
+        S = lam.take(k) / (4.0 * np.maximum(t.sa.take(k), 1e-300)) * contrast
         Cs[k] /= confined_fast(S, nu.take(k), t.m_nu.take(k))
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where

@@ -291,7 +291,7 @@ def rim(load: str, p, lam, beta, nu) -> np.ndarray:
     shape = np.broadcast_shapes(*(np.shape(x) for x in (lam, beta, nu)))
     lam, beta, nu = (np.ravel(np.broadcast_to(np.asarray(x, dtype=float), shape)) for x in (lam, beta, nu))
     stiff = np.maximum(1.0 / beta - 1.0, 0.0)
-    return shaped(_rim(p, _rim_factors(lam, stiff, 1.0 / (2.0 * (1.0 + nu)), np.flatnonzero(stiff))), shape)
+    return shaped(_rim(p, _rim_factors(lam, stiff, 1.0 / (2.0 * (1.0 + nu)), np.flatnonzero(stiff != 0))), shape)
 
 
 def _rim_factors(lam, stiff, Gp, k) -> tuple:
@@ -299,7 +299,8 @@ def _rim_factors(lam, stiff, Gp, k) -> tuple:
     ``(size, k, G_p lam^6, ln stiff, sqrt(1 - lam))``, for :func:`_rim`."""
     lam_k = lam.take(k)
     lam_k2 = lam_k * lam_k
-    return lam.size, k, Gp.take(k) * (lam_k2 * lam_k2 * lam_k2), np.log(stiff.take(k)), np.sqrt(np.maximum(1.0 - lam_k, 0.0))
+    root = np.sqrt(np.maximum(1.0 - lam_k, 0.0))
+    return lam.size, k, Gp.take(k) * (lam_k2 * lam_k2 * lam_k2), np.log(stiff.take(k)), root
 
 
 def _rim(p, factors) -> np.ndarray:

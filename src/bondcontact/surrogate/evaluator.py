@@ -288,7 +288,7 @@ class Atlas:
         a :class:`~.closed_form.Terms` of ``a`` for the reference (:meth:`_ClosedForm.on`)."""
         lam, mr, gap, nu, nub = a
         d = np.ravel(nub - nu)
-        k = np.flatnonzero(d)  # the nu_b - nu_p terms vanish where the pair is equal: only the others pay for them
+        k = np.flatnonzero(d != 0)  # the nu_b - nu_p terms vanish where the pair is equal: only the others pay for them
         if self._pairs is not None and k.size:
             d = d[k]
             m = np.ravel(0.5 * (nu + nub))[k] - 0.25

@@ -102,9 +102,9 @@ _TAN_Q = (1.36812963470692954678e4, -1.32089234440210967447e6, 2.500838018233579
 
 
 def _tan_double(h, z, p, q) -> None:
-    r""":math:`\tan(2h)/2` in place of ``h`` (in [0, pi/4); ``z``, ``p``, ``q`` scratch of its shape): from :math:`\tan h
-    = A/Q`, :math:`A = h(Q + zP)` (:data:`_TAN_P`, :data:`_TAN_Q`), as :math:`AQ/((Q - A)(Q + A))` (half the
-    tangent: :func:`flexure_flat` takes the 2 into its scale, exactly, a pass fewer), one division
+    r""":math:`\tan(2h)/2` in place of ``h`` (in [0, pi/4); ``z``, ``p``, ``q`` scratch of its shape): from
+    :math:`\tan h = A/Q`, :math:`A = h(Q + zP)` (:data:`_TAN_P`, :data:`_TAN_Q`), as :math:`AQ/((Q - A)(Q + A))`
+    (half the tangent: :func:`flexure_flat` takes the 2 into its scale, exactly, a pass fewer), one division
     and no range reduction for the substituted rule's angles :math:`2h` in [0, pi/2), at less than half the cost
     of ``np.tan`` (which has no SIMD loop for float64 on AVX2).  Within 4e-14 of ``np.tan`` at the nodes: the
     doubling's conditioning :math:`1/(\pi/2 - 2h)`, the top node's :math:`\pi/2 - 2h \ge 9\cdot10^{-4}`,

@@ -92,7 +92,7 @@ class Terms:
 
     @cached_property
     def stiff_at(self):  # the pairs whose bond is stiffer than the particles (the normal's Phi and rim, the rims)
-        return np.flatnonzero(self.stiff)
+        return np.flatnonzero(self.stiff != 0)  # a mask: np.flatnonzero of floats costs ~10x more
 
     @cached_property
     def bond_contrast(self):  # the bond's lateral strain in excess of the spheres', over its own: 1 - nu_p/(nu_b beta)

@@ -1,8 +1,8 @@
 """The closed forms' rules as rearranged for speed, against their definitions (round-off only).
 
 ``psi_n`` below |u| = 1/2 by a 12-point Gauss rule, the flexure's substituted rule with 4 b eps^2 = a folded in,
-and the shear sharing the torsion's psi_n where nu_b = nu_p (``Terms.same_poisson``): each the same function as
-the form it replaced, to round-off.
+and the shear sharing the torsion's psi_n where nu_b = nu_p (``Terms.same_poisson``), the lens's nodes by their
+symmetry: each the same function as the form it replaced, to round-off.
 """
 
 import numpy as np
@@ -75,3 +75,31 @@ def test_shared_poisson_terms_are_the_general_ones():
         p = np.asarray(p)
         np.testing.assert_allclose(cl.evaluate_block(load, p, shared), cl.evaluate_block(load, p, general),
                                    rtol=1e-13, atol=0)
+
+
+def test_lens_nodes_by_symmetry_are_the_exps():
+    # local_confinement's nodes 1 + r^2/g = (1 + X)^u, X = lam^2/g: the last three as (1 + X) over the first three,
+    # mirrored (u_j + u_5-j = 1), against the same function with every node's exp (the code before), on soft pairs
+    # of the whole domain with nu_b != nu_p: round-off only (measured 4.4e-16; 1e-13 as the other rearranged rules)
+    from bondcontact.surrogate import closed_form as cf
+    from bondcontact.surrogate.confinement import confined_fast
+
+    rng = np.random.default_rng(29)
+    lam, beta, gap = (log_uniform(rng, lo, hi, 5000) for lo, hi in ((0.02, 1.0), (1.0, 100.0), (0.001, 0.3)))
+    nu, nub = rng.uniform(0.1, 0.4, 5000), rng.uniform(0.1, 0.4, 5000)
+    t = Terms(lam, beta, gap, nu, nub)
+    shape, gradient, spheres, eta = 1.3, 0.4, 2.0, 0.8
+    R, f_mean = cf.local_confinement(shape, gradient, spheres, t, eta, t.bond_contrast)
+    k = np.flatnonzero(t.bond_contrast != 0)
+    assert 1000 < k.size < 5000 and np.all(R[np.flatnonzero(t.bond_contrast == 0)] == 1.0)
+    lam, beta, gap, m, sa, c, nub = (v[k] for v in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.bond_contrast, t.nub))
+    e = np.exp(np.multiply.outer(0.5 * (cf._GAUSS_X + 1.0), np.log1p(lam**2 / gap)))
+    r2 = (e - 1.0) * gap
+    s = np.sqrt(1.0 - r2)
+    th = gap + 2.0 * r2 / (1.0 + s)
+    inv_S = (2.0 * gradient * np.sqrt(r2) / s + th / lam) * 2.0 / (shape * c) + spheres * m / beta
+    f = confined_fast(1.0 / inv_S, nub, m)
+    caps = 2.0 * eta * (s - sa)
+    free, held = e / (caps + beta * th), e / (caps + beta * th / f)
+    np.testing.assert_allclose(R[k], (cf._GAUSS_W @ held) / (cf._GAUSS_W @ free), rtol=1e-13, atol=0)
+    np.testing.assert_allclose(f_mean[k], (cf._GAUSS_W @ (held * f)) / (cf._GAUSS_W @ held), rtol=1e-13, atol=0)

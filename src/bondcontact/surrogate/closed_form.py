@@ -190,6 +190,10 @@ def lens_columns(lam, gap) -> np.ndarray:
 #: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at about 1.3 and 1.7 times the cost
 #: (tests/test_surrogate.py holds it to adaptive quadrature)
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+#: the nodes on [0, 1], u = (x + 1)/2, symmetric about 1/2 (leggauss's nodes are antisymmetric): the last half's
+#: (1 + X)^u are (1 + X) over the first half's, mirrored, one division instead of an exp (~5.5 ns a point here)
+_GAUSS_U = 0.5 * (_GAUSS_X + 1.0)
+_HALF = _GAUSS_X.size // 2
 
 
 def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) -> tuple[np.ndarray, np.ndarray]:
@@ -207,15 +211,19 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     R = np.ones_like(t.lam)
     f_mean = np.ones_like(t.lam)
     contrast = t.soft if contrast is None else contrast
-    k = np.flatnonzero(contrast)
+    k = np.flatnonzero(contrast != 0)  # on a float array np.flatnonzero costs ~15 ns a point here, on a mask ~1.4
     if not k.size:
         return R, f_mean
     # the nodes along the rows, the pairs along the columns: a pair's terms broadcast along contiguous rows
     lam, beta, gap, m, sa, lam2, c = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast))
     eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape).take(k)
     inv_shape = 2.0 / (shape * c)
-    e = np.multiply.outer(0.5 * (_GAUSS_X + 1.0), np.log1p(lam2 / gap))
-    np.exp(e, out=e)                               # 1 + r^2/g at the nodes
+    X = lam2 / gap
+    e = np.empty((_GAUSS_X.size, k.size))
+    np.multiply.outer(_GAUSS_U[:_HALF], np.log1p(X), out=e[:_HALF])
+    np.exp(e[:_HALF], out=e[:_HALF])               # 1 + r^2/g at the nodes: (1 + X)^u on the first half,
+    X += 1.0
+    np.divide(X, e[_HALF - 1::-1], out=e[_HALF:])  # (1 + X)^(1 - u) on the mirrored half (u_j + u_5-j = 1)
     r2 = e - 1.0
     r2 *= gap
     s = 1.0 - r2
@@ -261,7 +269,14 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # uniform load the truncated sphere tends to the cylinder's uniaxial stress sooner: its psi and its Poisson fade
     # change with u (FE at Ep = Eb, Rb/Rp 0.7: kn changes 3.5 % from nu 0.1 to 0.4, a (1 - lam^2)^0.4 fade gave 8 %)
     log_beta = np.log(beta)  # also Phi's soft side's and the rim's
-    u = 1.0 / np.cosh(log_beta / p[15])
+    # 1/cosh(y) = 2 e^-|y|/(1 + e^-2|y|): one exp (np.cosh and its reciprocal cost ~8 ns a point here, exp ~5.5)
+    u = np.abs(log_beta)
+    u /= -p[15]  # -|y|, y = ln(beta)/p15 as before
+    np.exp(u, out=u)
+    e2 = u * u
+    e2 += 1.0
+    u += u
+    u /= e2
     # psi: the truncated sphere's share of the punch compliance, 1 at lambda -> 0, 0 at lambda = 1 (its exponent kept
     # >= 0.05, psi_exponent's lower bound, for any constants the fit may try)
     psi = power_from_log(t.log_one_lam, np.maximum(p[0] + p[17] * u + p[18] * t.soft, 0.05))
@@ -272,10 +287,13 @@ def kn_block(p, t: Terms) -> np.ndarray:
     phi = np.ones_like(beta)
     k = t.stiff_at
     if k.size:
-        phi[k] += power_from_log(np.log(1.0 - beta[k]), p[2]) * (1.0 / bonded_punch_ratio(nu[k]) - 1.0)
-    k = np.flatnonzero(t.soft)
+        phi[k] += power_from_log(np.log(1.0 - beta.take(k)), p[2]) * (1.0 / bonded_punch_ratio(nu.take(k)) - 1.0)
+    k = np.flatnonzero(t.soft != 0)
     if k.size:
-        phi[k] += np.tanh(log_beta[k] / p[4]) * (p[3] - 1.0)
+        # tanh(y) = (1 - e^-2y)/(1 + e^-2y), y > 0: one exp (np.tanh costs ~15 ns a point here, exp ~5.5)
+        e = log_beta.take(k) / (-0.5 * p[4])  # -2y, y = ln(beta)/p4 as before
+        np.exp(e, out=e)
+        phi[k] += (1.0 - e) / (1.0 + e) * (p[3] - 1.0)
     # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft
@@ -306,10 +324,11 @@ def kn_block(p, t: Terms) -> np.ndarray:
     else:  # a zero exponent: 0^0 = 1 at lam = 1
         fade = (1.0 - lam2) ** fade
     Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
-    k = np.flatnonzero(t.sphere_contrast)
+    k = np.flatnonzero(t.sphere_contrast != 0)
     if k.size:
-        S = lam[k] / (4.0 * np.maximum(t.sa[k], 1e-300)) * power_from_log(np.log(t.sphere_contrast[k]), p[19])
-        Cs[k] /= confined_fast(S, nu[k], t.m_nu[k])
+        contrast = power_from_log(np.log(t.sphere_contrast.take(k)), p[19])
+        S = lam.take(k) / (4.0 * np.maximum(t.sa.take(k), 1e-300)) * contrast
+        Cs[k] /= confined_fast(S, nu.take(k), t.m_nu.take(k))
     # the rim: a bond reaching the equator (lambda -> 1) stiffer than the particles carries load through the
     # sphere's thin wedge next to the loaded section, the stiffer the more the sphere is confined there; 0 where
     # the bond is not stiffer (computed only where it is).  It grows as a power of ln(Eb/Ep): the FE at Rb/Rp = 1,
@@ -322,10 +341,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
     k = t.stiff_at
     if k.size:
         # m^p11 (-ln beta)^p8 exp(-sqrt(...)) as one exp (np.power costs ~19 ns a point, log and exp 6)
-        e = np.log(t.m_nu[k])
+        e = np.log(t.m_nu.take(k))
         e *= p[11]
-        e += p[8] * np.log(-log_beta[k])
-        e -= np.sqrt(one_lam[k] / (p[7] * lam[k]))
+        e += p[8] * np.log(-log_beta.take(k))
+        e -= np.sqrt(one_lam.take(k) / (p[7] * lam.take(k)))
         rim[k] = p[6] * np.exp(e, out=e)
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R

@@ -18,7 +18,9 @@
 # after this grid was chosen: seeds 14 and 15 chose the grid and the reference, seed 16's worst points the three gaps,
 # seed 17's the two Rb/Rp and the two radius ratios. Before them (8 gaps, 9 Rb/Rp, 3 Rj/Ri, 1ca9e0b): 1,945 CPU-s; on
 # seed 17 the factor within 0.39 / 0.13 / 0.09 / 0.93 / 0.79 % (normal / torsion / bending / shear / coupling;
-# docs/atlas.md).
+# docs/atlas.md). Built at 3b7d3ff: 4,170 CPU-s of solves; on seed 18 the factor within 0.16 / 0.14 / 0.86 / 0.42 /
+# 0.76 % (bending at Rb/Rj 0.009, below the equal-pair atlases; the coupling at a point with nu_b != nu_p, which this
+# atlas does not hold: -0.08 % there with equal ratios).
 atlas:
   build: true
   rtol: 1.0e-3

@@ -65,7 +65,8 @@ from .evaluator import (
 
 __all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor", "series_references", "REFERENCES"]
 
-#: the coarse atlas of Rj/Ri = 1, 1.414, 2, 2.828, 4 shipped with the package (``make atlas ATLAS_CONFIG=config/atlas-unequal.yaml``)
+#: the coarse atlas of Rj/Ri = 1, 1.414, 2, 2.828, 4 shipped with the package
+#: (``make atlas ATLAS_CONFIG=config/atlas-unequal.yaml``)
 PACKAGED_UNEQUAL_ATLAS = Path(__file__).with_name("data") / "stiffness_atlas_unequal.nc"
 
 

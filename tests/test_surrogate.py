@@ -55,11 +55,17 @@ def test_small_neck_is_the_rigid_punch_neck(gap, nu):
 
 def local_f(r, lam, gap, nub, shape, gradient, spheres=0.0, beta=np.inf, nu=None):
     # the lens's local confinement at radius r (closed_form's module docstring), from its definition:
-    # S = shape contrast ell/(2 t), 1/ell = 1/lam + gradient t'/t, t = g + 2 (1 - sqrt(1 - r^2)), reduced by the
-    # spheres; the contrast 1 - nu_p/(nu_b beta) (without nu_p: 1 - 1/beta)
+    # S = shape contrast ell/(2 t), 1/ell = 1/lam + gradient t'/t, t = g + 2 (1 - sqrt(1 - r^2)), t' = 2 r/s at
+    # sqrt(r^2 + r0^2), 1/r0^2 = 1/g + 1/lam^2, reduced by the spheres; the contrast 1 + e_p/(nu_b beta), the
+    # sphere's face's radial strain e_p = (1 - lam^2) (1 - 2 nu_p)(1 + nu_p)/2 - lam^2 nu_p (without nu_p: 1 - 1/beta)
     s = math.sqrt(1 - r * r)
-    t, slope = gap + 2 * (1 - s), 2 * r / s
-    contrast = 1 - (1 if nu is None else nu / nub) / beta
+    r0_2 = 1 / (1 / gap + 1 / lam**2)
+    t, slope = gap + 2 * (1 - s), 2 * math.sqrt(r * r + r0_2) / s
+    if nu is None:
+        contrast = 1 - 1 / beta
+    else:
+        e_p = (1 - lam**2) * (1 - 2 * nu) * (1 + nu) / 2 - lam**2 * nu
+        contrast = max(1 + e_p / (nub * beta), 0.0)
     S = shape * contrast / (2 * t * (1 / lam + gradient * slope / t))
     S /= 1 + spheres * S * float(cf.confined_ratio(nub)) / beta
     return float(cf.confinement(S, nub)), t, s
@@ -133,24 +139,33 @@ def test_rigid_plate_factor_is_the_bessel_ratio():
 
 
 def test_no_confinement_where_the_bond_is_not_softer():
-    # beta <= 1, nu_b = nu_p: f = 1 and R = 1 exactly (the homogeneous cylinder and the neck limits rely on it),
-    # with the default contrast 1 - 1/beta and with kn_block's 1 - nu_p/(nu_b beta), the same here
-    t = cf.Terms(np.array([0.3, 1.0, 0.7]), np.array([1.0, 0.5, 0.01]), 0.01, 0.3)
-    for extra in ({}, dict(contrast=t.bond_contrast)):
-        R, f_mean = cf.local_confinement(PARAMS[12], PARAMS[13], PARAMS[5], t, 1.0, **extra)
-        assert R.tolist() == [1.0] * 3 and f_mean.tolist() == [1.0] * 3
+    # beta <= 1, nu_b = nu_p: f = 1 and R = 1 exactly with the default contrast 1 - 1/beta, and with kn_block's where
+    # the sphere's face contracts at least as much as the bond (at lambda = 1, where the homogeneous cylinder relies
+    # on it, and for a stiff bond near the equator); a neck at Ep = Eb is confined by the half-space's face
+    t = cf.Terms(np.array([1.0, 1.0, 0.7, 0.3]), np.array([1.0, 0.5, 0.01, 1.0]), 0.01, 0.3)
+    R, f_mean = cf.local_confinement(PARAMS[12], PARAMS[13], PARAMS[5], t, 1.0)
+    assert R.tolist() == [1.0] * 4 and f_mean.tolist() == [1.0] * 4
+    R, f_mean = cf.local_confinement(PARAMS[12], PARAMS[13], PARAMS[5], t, 1.0, contrast=t.bond_contrast)
+    assert R[:3].tolist() == [1.0] * 3 and f_mean[:3].tolist() == [1.0] * 3
+    assert R[3] > 1.0
 
 
 def test_contrasts_are_the_lateral_strain_mismatch():
-    # bond: 1 - nu_p/(nu_b beta), spheres: 1 - nu_b beta/nu_p, each clipped at 0.  For nu_b = nu_p they are the
-    # moduli's contrasts 1 - 1/beta (Terms.soft) and 1 - beta, 0 at Ep = Eb (so the homogeneous cylinder stays
-    # exact); at Ep = Eb a bond of higher Poisson ratio is confined: 1 - 0.25/0.4 = 0.375
+    # bond: 1 + e_p/(nu_b beta), e_p the sphere's face's radial strain per unit stress, a half-space's
+    # (1 - 2 nu_p)(1 + nu_p)/2 weighted by 1 - lam^2 and a cylinder's -nu_p by lam^2; spheres: 1 - nu_b beta/nu_p,
+    # each clipped at 0.  At lambda = 1 and nu_b = nu_p they are the moduli's contrasts 1 - 1/beta (Terms.soft) and
+    # 1 - beta, 0 at Ep = Eb (so the homogeneous cylinder stays exact); at Ep = Eb a bond of higher Poisson ratio is
+    # confined: 1 - 0.25/0.4 = 0.375; the bond's tends to 1 as it softens
     beta = np.array([0.01, 0.3, 1.0, 3.0, 100.0])
-    t = cf.Terms(0.5, beta, 0.01, 0.3)
+    t = cf.Terms(1.0, beta, 0.01, 0.3)
     np.testing.assert_allclose(t.bond_contrast, t.soft, rtol=1e-15, atol=0)
     np.testing.assert_allclose(t.sphere_contrast, np.maximum(1 - beta, 0), rtol=1e-15, atol=0)
-    t = cf.Terms(0.5, 1.0, 0.01, 0.25, np.array([0.4, 0.1]))
+    t = cf.Terms(1.0, 1.0, 0.01, 0.25, np.array([0.4, 0.1]))
     assert t.bond_contrast.tolist() == pytest.approx([0.375, 0.0]) and t.sphere_contrast.tolist() == [0.0, 0.6]
+    t = cf.Terms(0.5, beta, 0.01, 0.3)
+    e_p = 0.75 * 0.4 * 1.3 / 2 - 0.25 * 0.3
+    np.testing.assert_allclose(t.bond_contrast, np.maximum(1 + e_p / (0.3 * beta), 0), rtol=1e-14)
+    assert float(cf.Terms(0.5, 1e12, 0.01, 0.3).bond_contrast[0]) == pytest.approx(1.0, rel=1e-11)
     # and it stiffens the core: kn grows with nu_b at Ep = Eb, nu_p fixed (the FE at Rb/Rp 0.02, Lc/Rp 0.0173:
     # +6 % from nu_b 0.25 to 0.4 against the form without it)
     k = cf.kn(0.3, 1.0, 0.02, 0.25, np.array([0.25, 0.4]), params=PARAMS)
@@ -186,12 +201,14 @@ def test_uniform_load_weight_is_one_at_equal_moduli_and_fades_either_way(lam):
 @pytest.mark.parametrize("beta", [0.01, 0.1])
 @pytest.mark.parametrize("nu", [0.1, 0.25, 0.4])
 def test_a_stiff_bond_stiffens_before_it_reaches_the_equator(beta, nu):
-    # the committed constants, between the atlas's last nodes (Rb/Rp 0.92 and 1): of the rise of kn from Rb/Rp 0.96
-    # to 1, most comes before 0.998, as in the FE (Lc/Rp 0.0173, rtol 1e-3, computed for this test with
-    # studies.atlas._solve_cases: 0.58, 0.61, 0.67 for Ep/Eb 0.01 and nu 0.1, 0.25, 0.4; 0.86, 0.87, 0.88 for 0.1);
-    # the closed form gives 0.66-0.96 (0.70-0.92 before branch kn-form's refit).  A rim narrower than the nodes
-    # resolve (width 1e-4, where a fit put it once) gave 0.03-0.44: a cliff at the equator.  And no dip on the way:
-    # kn grows from 0.9 to 0.999 in steps of 0.001.
+    # the committed constants, next to the equator (once between the atlas's last nodes, Rb/Rp 0.92 and 1; now
+    # fitted on nodes at 0.98, 0.993, 0.9985, 0.9999 too): of the rise of kn from Rb/Rp 0.96 to 1, most comes before
+    # 0.998, as in the FE (Lc/Rp 0.0173, rtol 1e-3, computed for this test with studies.atlas._solve_cases: 0.58,
+    # 0.61, 0.67 for Ep/Eb 0.01 and nu 0.1, 0.25, 0.4; 0.86, 0.87, 0.88 for 0.1); the closed form gives 0.57, 0.61,
+    # 0.73 and 0.76, 0.82, 0.97 with the rim's reach growing with the sphere's M/G (branch h21-kn; 0.66-0.96 with
+    # the width alone at its bound 0.05, 0.70-0.92 before branch kn-form's refit).  A rim narrower than the nodes
+    # resolved (width 1e-4, where a fit put it once without the nodes next to the equator) gave 0.03-0.44: a cliff
+    # at the equator.  And no dip on the way: kn grows from 0.9 to 0.999 in steps of 0.001.
     k = cf.kn(np.array([0.96, 0.998, 1.0]), beta, 0.0173, nu)
     assert (k[1] - k[0]) / (k[2] - k[0]) > 0.5
     assert np.all(np.diff(cf.kn(np.linspace(0.9, 0.999, 100), beta, 0.0173, nu)) > 0)

@@ -25,15 +25,20 @@ with :math:`w = 1 - s_a`, :math:`A = 2(1 - \beta/f)`, :math:`D_a = (\beta/f)(g +
 confinement of a lens is local: each column's bond is the rigid-plate layer (:func:`confinement`) at its
 own shape factor :math:`S(r) = \ell(r)/(2 t(r))`, whose lateral length :math:`\ell` is the bond's radius
 for a flat layer and the distance over which the lens thickens, :math:`t/t'`, where it thickens fast:
-:math:`1/\ell = 1/\lambda + c\,t'(r)/t(r)`.  Measured against FE with spheres 10^4 times stiffer than the
+:math:`1/\ell = 1/\lambda + c\,t'(r)/t(r)`, the slope :math:`t' = 2r/s` taken at :math:`\sqrt{r^2 + r_0^2}` with
+:math:`1/r_0^2 = 1/g + 1/\lambda^2`: the lens's thin centre (:math:`t < 2g` within :math:`r < \sqrt g`) is held by
+the columns around it, so that the axis's column is confined over that zone, not over the whole bond (a flat layer,
+:math:`\lambda^2 \ll g`, keeps the classical length :math:`\lambda`; without the floor the FE of thick lenses at
+:math:`\lambda \to 1`, :math:`E_p/E_b` 31.6--100, :math:`g = 0.3` were 3--4.5 % less stiff than the form).  Measured
+against FE with spheres 10^4 times stiffer than the
 bond (63 cases, :math:`\lambda` 0.02--1, :math:`g` 0.001--0.3, :math:`\nu_b` 0.1--0.4, rtol 1e-3; computed for
 this form, not part of the atlas), one shape factor of the lens's mean thickness (the form before) left a thin
 lens under a wide bond 26 % short of its confinement (1.36 against 1.79 at :math:`\lambda = 1`, :math:`g =
 0.001`, :math:`\nu_b = 0.4`, with its fitted shape constant 0.97); the local one, with the fitted constants, is
-9.5 % short there, its worst, and 0.8 % off in the median.  :math:`K_c` is then the constant-:math:`f` closed
-form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1, both by one 6-point
-Gauss--Legendre rule in :math:`\ln(1 + r^2/g)` (in which the free columns' weight :math:`r/t` is nearly
-uniform; :func:`local_confinement`).
+9.5 % short there, its worst, and 0.8 % off in the median (before the floor).  :math:`K_c` is then the
+constant-:math:`f` closed form with :math:`f = 1` times the ratio of the integrals with :math:`f(r)` and with 1,
+both by one 6-point Gauss--Legendre rule in :math:`\ln(1 + r^2/g)` (in which the free columns' weight :math:`r/t` is
+nearly uniform; :func:`local_confinement`).
 
 **Truncated sphere**: the rigid-punch compliance of a half-space, reduced as the disc covers more of the
 section (:math:`\psi(1) = 0`),
@@ -64,12 +69,17 @@ too much: 6 % too stiff at :math:`\lambda = 0.98`, :math:`\nu = 0.4`; the fit pu
 restrains the sphere only once it is much the stiffer.)
 
 **Contrasts.**  A bond confined by the spheres, or a sphere by a stiff bond, is held by the difference of their
-lateral strains under the same stress, :math:`\nu_b/E_b - \nu_p/E_p`: the lens's contrast is
-:math:`(1 - \nu_p/(\nu_b\beta))_+` (:attr:`Terms.bond_contrast`), the truncated sphere's :math:`(1 -
-\nu_b\beta/\nu_p)_+` (:attr:`Terms.sphere_contrast`); for :math:`\nu_b = \nu_p` these are :math:`1 - 1/\beta`
-and :math:`1 - \beta`, and at :math:`E_p = E_b` a bond of higher Poisson ratio is confined too (the FE's necks at
-:math:`\lambda = 0.02`, :math:`E_p = E_b`, :math:`\nu_p = 0.25`, :math:`\nu_b = 0.4` are up to 6 % stiffer than the
-form without it).
+lateral strains under the same stress.  The lens's contrast is its own lateral strain, :math:`\nu_b\beta`, less
+that of the sphere's face it is bonded to, over its own (:attr:`Terms.bond_contrast`): a half-space under a disc
+stretches its surface there by :math:`(1-2\nu_p)(1+\nu_p)/2` (uniform pressure; outwards under tension, where the
+bond contracts), a cylinder in uniaxial stress contracts it by :math:`\nu_p`, weighted by :math:`s_a^2` and
+:math:`\lambda^2`: :math:`(1 - \nu_p/(\nu_b\beta))_+` at :math:`\lambda = 1` (the form before, everywhere), but a
+neck is confined at :math:`E_p = E_b` and under a stiffer bond too.  That a much stiffer bond is not is the spheres'
+compliance (:func:`local_confinement`'s ``spheres``: fitted to 2e-25, a dead term, with the cylinder's contrast alone;
+0.91 now).  With the cylinder's contrast the FE's necks at :math:`\lambda = 0.02`, :math:`E_p = E_b`, :math:`g =
+0.0173` were 4.8 % stiffer than the form at :math:`\nu_p = 0.25`, :math:`\nu_b = 0.4` and 3.4 % at :math:`\nu = 0.4`,
+and 2.0 % less stiff at 0.1 (the constants before).  The truncated sphere's contrast is :math:`(1 - \nu_b\beta/\nu_p)_+`
+(:attr:`Terms.sphere_contrast`, :math:`1 - \beta` for :math:`\nu_b = \nu_p`).
 
 **Limits, exact by construction** (tests/test_surrogate.py):
 
@@ -85,10 +95,11 @@ form without it).
   half-space in series with the bond column (:math:`u`, :math:`f_s` and the rim act only at finite :math:`\lambda`).
 
 The fitted terms (:data:`PARAMETER_NAMES`, 20 constants) are :math:`\psi` (with its uniform-load and soft-bond
-exponents), :math:`\Phi`, the Poisson fade (with its uniform-load part and :math:`u`'s width), the confinement's
-shape, gradient and contrast factors, the truncated sphere's confinement power, the blend of the loaded radius
-between a stiff and a soft bond with the caps' spreading and the rim of a stiff bond reaching the equator
-(:func:`kn_block`, commented term by term);
+exponents), :math:`\Phi`, the Poisson fade under a uniform load (with :math:`u`'s width; its constant part, fitted
+to 1.6e-41, was dropped), the confinement's shape, gradient and spheres' compliance factors, the truncated sphere's
+confinement power, the blend of the loaded radius between a stiff and a soft bond with the caps' spreading and the
+rim of a stiff bond reaching the equator, its reach growing with the sphere's :math:`M/G` (:func:`kn_block`,
+commented term by term);
 their constants come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
 with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the reference the atlas
@@ -125,7 +136,7 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 #: names of the fitted constants, in the order of the parameter vector
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "rim_poisson",
-                   "conf_shape", "conf_gradient", "poisson_fade", "uniform_width", "uniform_fade",
+                   "conf_shape", "conf_gradient", "rim_reach_poisson", "uniform_width", "uniform_fade",
                    "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power")
 
 
@@ -198,9 +209,10 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
     and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
     factor ``shape`` :math:`\cdot\,\ell/(2t)` times ``contrast`` (default :math:`1 - 1/\beta`, ``Terms.soft``;
-    :func:`kn_block` passes ``Terms.bond_contrast``, the same for :math:`\nu_b = \nu_p`), reduced by the spheres'
-    compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
-    \text{gradient}\cdot t'/t`.  Both integrals by one 6-point Gauss--Legendre rule in :math:`u = \ln(1 +
+    :func:`kn_block` passes ``Terms.bond_contrast``, the lateral strain's mismatch at the sphere's face), reduced by
+    the spheres' compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
+    \text{gradient}\cdot t'/t`, :math:`t'` at :math:`\sqrt{r^2 + r_0^2}`, :math:`1/r_0^2 = 1/g + 1/\lambda^2`
+    (module docstring).  Both integrals by one 6-point Gauss--Legendre rule in :math:`u = \ln(1 +
     r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
     confinement).
     """
@@ -224,8 +236,13 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     np.divide(r2, th, out=th)
     th *= 2.0
     th += gap                                      # t(r) = g + 2 r^2/(1 + s)
-    # 1/S = 2 (t/lam + gradient t')/(shape contrast) + spheres M_b/beta, t' = 2 r/s
-    inv_S = np.sqrt(r2)
+    # 1/S = 2 (t/lam + gradient t')/(shape contrast) + spheres M_b/beta, t' = 2 r/s with r floored at r0: the lens's
+    # thin centre, where t < 2 g, r < sqrt(g), is held by the columns around it, so that the axis's column is confined
+    # over that zone, not over the whole bond (1/r0^2 = 1/g + 1/lam^2: sqrt(g), or lam for a flat layer, whose
+    # confinement is the classical one)
+    r0 = lam2 * gap
+    r0 /= lam2 + gap
+    inv_S = np.sqrt(r2 + r0)
     inv_S /= s
     inv_S *= 2.0 * gradient
     inv_S += th / lam
@@ -280,9 +297,10 @@ def kn_block(p, t: Terms) -> np.ndarray:
     chi = beta / (beta + p[9])
     eta = 1.0 - (1.0 - p[10]) * chi * t.soft
     # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
-    # pressure (S M_b/(E_p beta) against 1); the contrast is the bond's lateral strain in excess of the spheres' under
-    # the same stress, 1 - nu_p/(nu_b beta) (1 - 1/beta for nu_b = nu_p: none for beta <= 1; a bond of higher
-    # Poisson ratio is confined at Ep = Eb too).  R: its effect on the core
+    # pressure (S M_b/(E_p beta) against 1, which is what leaves a much stiffer bond unconfined); the contrast is the
+    # bond's lateral strain in excess of the sphere's face's (Terms.bond_contrast: a half-space's face stretches where
+    # the bond is small, a cylinder's contracts by nu_p at lambda = 1, where it is 1 - nu_p/(nu_b beta), 0 for the
+    # homogeneous cylinder).  R: its effect on the core
     R, _ = local_confinement(p[12], p[13], p[5], t, eta, t.bond_contrast)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load, p ~ 1/t(r) ~ 1/(g + r^2): the radius of the rigid punch as compliant as a half-space
@@ -300,11 +318,12 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # ~s_a bonded to the disc on one face, is confined at S = lam/(4 s_a) (its thin-layer limit as lam -> 1) times
     # the spheres' contrast 1 - nu_b beta/nu_p (1 - beta for nu_b = nu_p) to a power: a disc restrains the sphere
     # only once it is much the stiffer
-    fade = np.maximum(p[14] + p[16] * u, 0.0)
-    if min(p[14], p[14] + p[16]) > 0:  # (1 - lam^2)^fade = s_a^(2 fade), by the torsion's ln s_a (u in [0, 1])
-        fade = power_from_log(t.log_sa, fade + fade)
-    else:  # a zero exponent: 0^0 = 1 at lam = 1
-        fade = (1.0 - lam2) ** fade
+    # (the fade under a rigid punch or a soft lens, a constant beside p16 u, was fitted to 1.6e-41 and dropped: the
+    # half-space's factor fades only under a uniform load)
+    if p[16] > 0:  # (1 - lam^2)^fade = s_a^(2 fade), by the torsion's ln s_a (u in (0, 1]; 0^0 := 0 at lam = 1,
+        fade = power_from_log(t.log_sa, np.maximum(2.0 * p[16] * u, 1e-300))  # where psi = 0 anyway)
+    else:  # no fade
+        fade = np.ones_like(lam)
     Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
     k = np.flatnonzero(t.sphere_contrast)
     if k.size:
@@ -317,15 +336,23 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # is 0.06 ln(Eb/Ep)^2.4 within 6 %, where its ratio to Eb/Ep - 1 falls from 0.05 to 0.02 (the power of Eb/Ep - 1
     # before left -4 % and +5 % at Ep/Eb 0.316 and 0.0316 there).  Its reach is the annulus outside the bond over the
     # bond's radius, (1 - lambda)/lambda, so that it vanishes for a small bond (exp(-sqrt(1/p7)) did not: it
-    # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %); its width p7 >= 0.05 (see _LO)
+    # stiffened the core of a stiff neck at lambda = 0.02 by ~20 %); its width p7 (M_p/G_p)^p14 (p7 >= 1e-3, see _LO)
+    # grows with the sphere's confinement, as a confined layer's pressure reaches the further from its free edge the
+    # larger M/G (over t sqrt(M/(12 G)) in the rigid-plate solution): with the width alone the FE at Ep/Eb 0.01,
+    # Rb/Rp 0.98-0.993 were 4 % too stiff at nu 0.1 and 3 % too compliant at 0.4, the rim rising too soon for a
+    # sphere of low nu and too late for a nearly incompressible one
     rim = np.zeros_like(lam)
     k = t.stiff_at
     if k.size:
         # m^p11 (-ln beta)^p8 exp(-sqrt(...)) as one exp (np.power costs ~19 ns a point, log and exp 6)
-        e = np.log(t.m_nu[k])
-        e *= p[11]
+        lm = np.log(t.m_nu[k])
+        e = p[11] * lm
         e += p[8] * np.log(-log_beta[k])
-        e -= np.sqrt(one_lam[k] / (p[7] * lam[k]))
+        lm += np.log(2.0 * (1.0 + nu[k]))  # ln(M/G)
+        lm *= -0.5 * p[14]
+        np.exp(lm, out=lm)
+        lm *= np.sqrt(one_lam[k] / (p[7] * lam[k]))
+        e -= lm
         rim[k] = p[6] * np.exp(e, out=e)
     core = _core_columns(t.sa, t.w, gap, beta, eta)
     core *= R
@@ -358,14 +385,16 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 # --- the fit -------------------------------------------------------------------------------------------
 
 #: starting values and bounds of the constants (physical: exponents and gains positive)
-#: the rim's width is bounded below by 0.05: the atlas has no node between Rb/Rp 0.92 and 1 and cannot resolve it
-#: (its objective 0.0252 at 1e-4, 0.0257 at 0.05), and a narrower rim is a cliff between those nodes (FE at Rb/Rp
-#: 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4, where the fit put it with the old bound; 10.1 % at 0.05)
-_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 1.0, 1.0, 0.5, 0.5, 1.0,
+#: the rim's width is bounded below by 1e-3, the narrowest rim the atlas's nodes next to the equator resolve (Rb/Rp
+#: 0.98, 0.993, 0.9985, 0.9999, 1: at width 1e-3 the rim reaches 0.73 of its value at the last node but one, 1 -
+#: Rb/Rp = 1e-4).  It was 0.05 while the atlas had no node between Rb/Rp 0.92 and 1, where a narrower rim was a cliff
+#: between the nodes (FE at Rb/Rp 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4); with those nodes the fit puts
+#: it inside the bounds (tests/test_surrogate.py holds the rise before the equator to the FE's)
+_START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 1.0, 1.0, 0.5, 0.0, 1.0,
                    1.0, 0.0, 0.0, 1.0])
-_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 0.05, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, 0.0, 0.05,
+_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, -3.0, 0.05,
                 -0.4, -0.4, -0.4, 0.2])
-_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 10.0, 10.0, 5.0, 10.0, 20.0,
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 10.0, 10.0, 5.0, 5.0, 20.0,
                 10.0, 3.0, 3.0, 10.0])
 
 

@@ -95,8 +95,22 @@ class Terms:
         return np.flatnonzero(self.stiff)
 
     @cached_property
-    def bond_contrast(self):  # the bond's lateral strain in excess of the spheres', over its own: 1 - nu_p/(nu_b beta)
-        return np.maximum(1.0 - self.nu / (self.nub * self.beta), 0.0)
+    def bond_contrast(self):
+        r"""The bond's lateral strain in excess of the spheres' face it is bonded to, over its own: :math:`(1 +
+        e_p/(\nu_b\beta))_+`, :math:`e_p` the face's radial strain per unit stress (:math:`E_p = 1`).  A half-space
+        under a disc stretches its surface there (uniform pressure: :math:`(1-2\nu_p)(1+\nu_p)/2`, outwards under
+        tension, where the bond contracts), a cylinder in uniaxial stress contracts it by :math:`\nu_p`; the face
+        goes from one to the other as the disc covers the section, weighted by :math:`s_a^2 = 1-\lambda^2` (the
+        Poisson fade's measure): :math:`1 - \nu_p/(\nu_b\beta)` at :math:`\lambda = 1` (0 for the homogeneous
+        cylinder), 1 as :math:`\beta \to \infty`."""
+        nu, w2 = self.nu, self.sa * self.sa
+        e = 0.5 * (1.0 - 2.0 * nu) * (1.0 + nu)
+        e += nu
+        e *= w2
+        e -= nu
+        e /= self.nub * self.beta
+        e += 1.0
+        return np.maximum(e, 0.0, out=e)
 
     @cached_property
     def sphere_contrast(self):  # the spheres' in excess of the bond's, over their own: 1 - nu_b beta/nu_p

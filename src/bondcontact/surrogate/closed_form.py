@@ -43,19 +43,20 @@ nearly uniform; :func:`local_confinement`).
 **Truncated sphere**: the rigid-punch compliance of a half-space, reduced as the disc covers more of the
 section (:math:`\psi(1) = 0`),
 
-.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^{q + q_u u}}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
+.. math::  C_s = \frac{1-\nu_p^2 (1-\lambda^2)^{q_u u}}{2 a}\,\frac{\psi(\lambda)\,\Phi(\beta)}{f_s},
    \qquad \psi = (1-\lambda)^{e + e_u u + e_s (1 - 1/\beta)_+}\,(1 + c\,\lambda(1-\lambda)),
 
 with :math:`a = \lambda` under a stiff bond and under a soft one the radius of the rigid punch as compliant as a
 half-space under the lens's pressure :math:`\propto 1/(g + r^2)` (:func:`loaded_radius_ratio`, no fitted constant).
-The :math:`(1-\lambda^2)^q` lets the half-space's :math:`1-\nu_p^2` fade to the 1 of a cylinder in uniaxial
+The :math:`(1-\lambda^2)^{q_u u}` lets the half-space's :math:`1-\nu_p^2` fade to the 1 of a cylinder in uniaxial
 stress (the FE at :math:`E_p = E_b`, :math:`\lambda = 0.92` change by 0.3 % from :math:`\nu` 0.1 to 0.4, the
 half-space's factor by 18 %).  How soon it fades depends on how the disc loads the truncated sphere: a rigid punch
 gathers the pressure at its edge, a soft lens at the axis, a bond like the spheres spreads it over the disc and
 the truncated sphere is the sooner a cylinder.  :math:`u = 1/\cosh(\ln\beta / w)` (1 at :math:`E_p = E_b`, 0 towards
 either) weighs the fade's and :math:`\psi`'s extra exponents (the FE at :math:`E_p = E_b` need :math:`q` 1.2--1.8
 over :math:`\lambda` 0.35--0.98, the rigid and soft sides about 0: a single :math:`q` was fitted to 0.40, which left
-+3 to +5 % at :math:`\lambda` 0.57--0.92, :math:`E_p = E_b`, the largest broad bias of the residual).
++3 to +5 % at :math:`\lambda` 0.57--0.92, :math:`E_p = E_b`, the largest broad bias of the residual; a constant
+part beside :math:`q_u u` was fitted to 1.6e-41 and dropped).
 Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
 :math:`1/` :func:`bonded_punch_ratio`, with no fitted factor (the FE necks at :math:`\lambda = 0.02`,
 :math:`E_p/E_b = 0.01` sit within 1.3 % of it, at 0.1 within 1.2 % but for the thinnest gap, 3.6 %), and the

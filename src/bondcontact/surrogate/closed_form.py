@@ -124,6 +124,7 @@ from .confinement import (
     rigid_plate_factor,
     shaped,
 )
+from .lens import local_confinement
 from .terms import Terms, edge, power_from_log, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
@@ -195,74 +196,6 @@ def lens_columns(lam, gap) -> np.ndarray:
     sa = np.sqrt(np.maximum(1.0 - lam**2, 0.0))
     w = lam**2 / (1.0 + sa)
     return np.pi * ((1.0 + 0.5 * gap) * np.log1p(2.0 * w / gap) - w)
-
-
-#: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a
-#: 400-point rule on 1e5 random soft pairs of the domain (its worst a thin lens reaching the equator, where s(r) has
-#: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at about 1.3 and 1.7 times the cost
-#: (tests/test_surrogate.py holds it to adaptive quadrature)
-_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
-
-
-def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) -> tuple[np.ndarray, np.ndarray]:
-    r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
-
-    :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
-    and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
-    factor ``shape`` :math:`\cdot\,\ell/(2t)` times ``contrast`` (default :math:`1 - 1/\beta`, ``Terms.soft``;
-    :func:`kn_block` passes ``Terms.bond_contrast``, the lateral strain's mismatch at the sphere's face), reduced by
-    the spheres' compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
-    \text{gradient}\cdot t'/t`, :math:`t'` at :math:`\sqrt{r^2 + r_0^2}`, :math:`1/r_0^2 = 1/g + 1/\lambda^2`
-    (module docstring).  Both integrals by one 6-point Gauss--Legendre rule in :math:`u = \ln(1 +
-    r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
-    confinement).
-    """
-    R = np.ones_like(t.lam)
-    f_mean = np.ones_like(t.lam)
-    contrast = t.soft if contrast is None else contrast
-    k = np.flatnonzero(contrast)
-    if not k.size:
-        return R, f_mean
-    # the nodes along the rows, the pairs along the columns: a pair's terms broadcast along contiguous rows
-    lam, beta, gap, m, sa, lam2, c = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast))
-    eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape).take(k)
-    inv_shape = 2.0 / (shape * c)
-    e = np.multiply.outer(0.5 * (_GAUSS_X + 1.0), np.log1p(lam2 / gap))
-    np.exp(e, out=e)                               # 1 + r^2/g at the nodes
-    r2 = e - 1.0
-    r2 *= gap
-    s = 1.0 - r2
-    np.sqrt(s, out=s)
-    th = 1.0 + s
-    np.divide(r2, th, out=th)
-    th *= 2.0
-    th += gap                                      # t(r) = g + 2 r^2/(1 + s)
-    # 1/S = 2 (t/lam + gradient t')/(shape contrast) + spheres M_b/beta, t' = 2 r/s with r floored at r0: the lens's
-    # thin centre, where t < 2 g, r < sqrt(g), is held by the columns around it, so that the axis's column is confined
-    # over that zone, not over the whole bond (1/r0^2 = 1/g + 1/lam^2: sqrt(g), or lam for a flat layer, whose
-    # confinement is the classical one)
-    r0 = lam2 * gap
-    r0 /= lam2 + gap
-    inv_S = np.sqrt(r2 + r0)
-    inv_S /= s
-    inv_S *= 2.0 * gradient
-    inv_S += th / lam
-    inv_S *= inv_shape
-    inv_S += spheres * m / beta
-    f = confined_fast(1.0 / inv_S, t.nub.take(k), m)
-    caps = s - sa
-    caps *= eta2
-    bt = beta * th
-    free = caps + bt
-    np.divide(e, free, out=free)
-    bt /= f
-    bt += caps
-    held = np.divide(e, bt, out=bt)
-    hw = _GAUSS_W @ held
-    R[k] = hw / (_GAUSS_W @ free)
-    held *= f
-    f_mean[k] = (_GAUSS_W @ held) / hw
-    return R, f_mean
 
 
 def _evaluate(p, lam, beta, gap, nu, nub):

@@ -1,0 +1,91 @@
+r"""The lens's local confinement, :func:`local_confinement` (split from :mod:`bondcontact.surrogate.closed_form`,
+which re-exports it): each column of the lens of bond confined as a layer bonded between rigid plates at its own
+shape factor, and what that does to the core's columns.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .confinement import confined_fast
+from .terms import Terms
+
+__all__ = ["GAUSS_POINTS", "local_confinement"]
+
+#: the Gauss--Legendre rules of the lens's local confinement, on [-1, 1], by the bond (soft: Ep > Eb; else stiff).
+#: Soft: 6 points, the ratio R within 6.8e-4 of a 400-point rule on 1e5 random soft pairs of the domain (its worst a
+#: thin lens reaching the equator, where s(r) has a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12
+#: 3.3e-5, at about 1.3 and 1.7 times the cost (tests/test_surrogate.py holds it to adaptive quadrature).  Stiff: the
+#: spheres' compliance caps the shape factor at Ep beta/(spheres M_b), so f - 1 is small and R ~ 1, and the core is
+#: in series with the stiffer truncated spheres: 4 points change kn by 3.3e-4 at most on the atlas's nodes, 5.2e-4
+#: on 2e5 random pairs (a thin bond at the equator, Ep/Eb 0.99; 3 points 8e-4 and 1.4e-3), far below the form's
+#: own error, for ~15 % of its time (measured with the constants of branch h21-kn, 2026-12-18)
+GAUSS_POINTS = {"soft": 6, "stiff": 4}
+_RULES = {n: np.polynomial.legendre.leggauss(n) for n in set(GAUSS_POINTS.values())}
+
+def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) -> tuple[np.ndarray, np.ndarray]:
+    r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
+
+    :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
+    and the load-weighted mean of :math:`f`, where :math:`f(r)` is :func:`confinement` at the column's shape
+    factor ``shape`` :math:`\cdot\,\ell/(2t)` times ``contrast`` (default :math:`1 - 1/\beta`, ``Terms.soft``;
+    :func:`kn_block` passes ``Terms.bond_contrast``, the lateral strain's mismatch at the sphere's face), reduced by
+    the spheres' compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
+    \text{gradient}\cdot t'/t`, :math:`t'` at :math:`\sqrt{r^2 + r_0^2}`, :math:`1/r_0^2 = 1/g + 1/\lambda^2`
+    (module docstring).  Both integrals by one Gauss--Legendre rule in :math:`u = \ln(1 +
+    r^2/g)` (:data:`GAUSS_POINTS`), :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
+    confinement).
+    """
+    R = np.ones_like(t.lam)
+    f_mean = np.ones_like(t.lam)
+    contrast = t.soft if contrast is None else contrast
+    k = np.flatnonzero(contrast)
+    if not k.size:
+        return R, f_mean
+    stiff = t.beta.take(k) <= 1.0
+    for at, n in ((k[~stiff], GAUSS_POINTS["soft"]), (k[stiff], GAUSS_POINTS["stiff"])):
+        if at.size:
+            R[at], f_mean[at] = _confined(shape, gradient, spheres, t, eta, contrast, at, *_RULES[n])
+    return R, f_mean
+
+
+def _confined(shape, gradient, spheres, t: Terms, eta, contrast, k, x, weights):
+    """(R, f_mean) of :func:`local_confinement` at the pairs ``k`` by the rule of nodes ``x`` and ``weights``."""
+    # the nodes along the rows, the pairs along the columns: a pair's terms broadcast along contiguous rows
+    lam, beta, gap, m, sa, lam2, c = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast))
+    eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape).take(k)
+    inv_shape = 2.0 / (shape * c)
+    e = np.multiply.outer(0.5 * (x + 1.0), np.log1p(lam2 / gap))
+    np.exp(e, out=e)                               # 1 + r^2/g at the nodes
+    r2 = e - 1.0
+    r2 *= gap
+    s = 1.0 - r2
+    np.sqrt(s, out=s)
+    th = 1.0 + s
+    np.divide(r2, th, out=th)
+    th *= 2.0
+    th += gap                                      # t(r) = g + 2 r^2/(1 + s)
+    # 1/S = 2 (t/lam + gradient t')/(shape contrast) + spheres M_b/beta, t' = 2 r/s with r floored at r0: the lens's
+    # thin centre, where t < 2 g, r < sqrt(g), is held by the columns around it, so that the axis's column is confined
+    # over that zone, not over the whole bond (1/r0^2 = 1/g + 1/lam^2: sqrt(g), or lam for a flat layer, whose
+    # confinement is the classical one)
+    r0 = lam2 * gap
+    r0 /= lam2 + gap
+    inv_S = np.sqrt(r2 + r0)
+    inv_S /= s
+    inv_S *= 2.0 * gradient
+    inv_S += th / lam
+    inv_S *= inv_shape
+    inv_S += spheres * m / beta
+    f = confined_fast(1.0 / inv_S, t.nub.take(k), m)
+    caps = s - sa
+    caps *= eta2
+    bt = beta * th
+    free = caps + bt
+    np.divide(e, free, out=free)
+    bt /= f
+    bt += caps
+    held = np.divide(e, bt, out=bt)
+    hw = weights @ held
+    held *= f
+    return hw / (weights @ free), (weights @ held) / hw

@@ -235,7 +235,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # bond's lateral strain in excess of the sphere's face's (Terms.bond_contrast: a half-space's face stretches where
     # the bond is small, a cylinder's contracts by nu_p at lambda = 1, where it is 1 - nu_p/(nu_b beta), 0 for the
     # homogeneous cylinder).  R: its effect on the core
-    R, _ = local_confinement(p[12], p[13], p[5], t, eta, t.bond_contrast)
+    R, _ = local_confinement(p[12], p[13], p[5], t, eta, t.bond_contrast, mean=False)
     # the truncated sphere's loaded radius: the whole disc under a stiff bond; under a soft one, where the lens's
     # columns carry the load, p ~ 1/t(r) ~ 1/(g + r^2): the radius of the rigid punch as compliant as a half-space
     # under that pressure (loaded_radius_ratio, over a uniform load's: 1 for a flat layer).  The second moment of 1/t

@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["bonded_punch_ratio", "confined_fast", "confined_ratio", "confinement", "loaded_radius_ratio",
-           "rigid_plate_factor", "shaped"]
+           "rigid_plate_factor", "rigid_plate_factor_over", "shaped"]
 
 
 def shaped(value: np.ndarray, shape: tuple):
@@ -95,6 +95,21 @@ def rigid_plate_factor(x) -> np.ndarray:
     np.clip(i, 0, len(dlB) - 1, out=i)
     pos -= i
     pos *= dlB.take(i)  # take: ~2x faster than indexing with a 2-D index array
+    pos += lB.take(i)
+    return np.exp(pos, out=pos)
+
+
+def rigid_plate_factor_over(inv_x) -> np.ndarray:
+    """:func:`rigid_plate_factor` at :math:`x = 1/` ``inv_x`` (the same table, from ln of ``inv_x``: no reciprocal;
+    overwrites nothing); :func:`~bondcontact.surrogate.lens.local_confinement`'s path."""
+    l0, inv_h, lB, dlB = _rigid_plate_table()
+    pos = np.log(inv_x)
+    pos += l0
+    pos *= -inv_h
+    i = pos.astype(np.intp)
+    np.clip(i, 0, len(dlB) - 1, out=i)
+    pos -= i
+    pos *= dlB.take(i)
     pos += lB.take(i)
     return np.exp(pos, out=pos)
 

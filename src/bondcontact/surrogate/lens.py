@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .confinement import confined_fast
+from .confinement import rigid_plate_factor_over
 from .terms import Terms
 
 __all__ = ["GAUSS_POINTS", "local_confinement"]
@@ -19,11 +19,12 @@ __all__ = ["GAUSS_POINTS", "local_confinement"]
 #: spheres' compliance caps the shape factor at Ep beta/(spheres M_b), so f - 1 is small and R ~ 1, and the core is
 #: in series with the stiffer truncated spheres: 4 points change kn by 3.3e-4 at most on the atlas's nodes, 5.2e-4
 #: on 2e5 random pairs (a thin bond at the equator, Ep/Eb 0.99; 3 points 8e-4 and 1.4e-3), far below the form's
-#: own error, for ~15 % of its time (measured with the constants of branch h21-kn, 2026-12-18)
+#: own error (the packaged constants before and after their refit with this rule, 2026-12-18)
 GAUSS_POINTS = {"soft": 6, "stiff": 4}
 _RULES = {n: np.polynomial.legendre.leggauss(n) for n in set(GAUSS_POINTS.values())}
 
-def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) -> tuple[np.ndarray, np.ndarray]:
+def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None,
+                      mean: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
     r"""The lens's local confinement on a :class:`Terms` block (flat): ``(R, f_mean)``.
 
     :math:`R = \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t/f(r)) \big/ \int 2\pi r\,dr/(2\eta(s - s_a) + \beta t)`
@@ -32,12 +33,12 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     :func:`kn_block` passes ``Terms.bond_contrast``, the lateral strain's mismatch at the sphere's face), reduced by
     the spheres' compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
     \text{gradient}\cdot t'/t`, :math:`t'` at :math:`\sqrt{r^2 + r_0^2}`, :math:`1/r_0^2 = 1/g + 1/\lambda^2`
-    (module docstring).  Both integrals by one Gauss--Legendre rule in :math:`u = \ln(1 +
-    r^2/g)` (:data:`GAUSS_POINTS`), :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
-    confinement).
+    (module docstring).  Both integrals by one Gauss--Legendre rule in :math:`u = \ln(1 + r^2/g)`
+    (:data:`GAUSS_POINTS`), :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
+    confinement).  ``mean=False``: ``f_mean`` is None (not computed: :func:`kn_block` needs R alone).
     """
     R = np.ones_like(t.lam)
-    f_mean = np.ones_like(t.lam)
+    f_mean = np.ones_like(t.lam) if mean else None
     contrast = t.soft if contrast is None else contrast
     k = np.flatnonzero(contrast)
     if not k.size:
@@ -45,16 +46,25 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None) ->
     stiff = t.beta.take(k) <= 1.0
     for at, n in ((k[~stiff], GAUSS_POINTS["soft"]), (k[stiff], GAUSS_POINTS["stiff"])):
         if at.size:
-            R[at], f_mean[at] = _confined(shape, gradient, spheres, t, eta, contrast, at, *_RULES[n])
+            R[at], fm = _confined(shape, gradient, spheres, t, eta, contrast, at, *_RULES[n], mean=mean)
+            if mean:
+                f_mean[at] = fm
     return R, f_mean
 
 
-def _confined(shape, gradient, spheres, t: Terms, eta, contrast, k, x, weights):
-    """(R, f_mean) of :func:`local_confinement` at the pairs ``k`` by the rule of nodes ``x`` and ``weights``."""
+def _confined(shape, gradient, spheres, t: Terms, eta, contrast, k, x, weights, mean=True):
+    """(R, f_mean or None) of :func:`local_confinement` at the pairs ``k`` by the rule ``x``, ``weights``."""
     # the nodes along the rows, the pairs along the columns: a pair's terms broadcast along contiguous rows
-    lam, beta, gap, m, sa, lam2, c = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast))
+    lam, beta, gap, m, sa, lam2, c, nub = (a.take(k) for a in (t.lam, t.beta, t.gap, t.m_nub, t.sa, t.lam2, contrast,
+                                                                t.nub))
     eta2 = 2.0 * np.broadcast_to(eta, t.lam.shape).take(k)
+    # the rigid-plate factor's argument is x = sqrt(24/((1 + nu_b) M_b)) S (confinement): 1/x, the per-pair factors
+    # scaled by its reciprocal before they meet the nodes
+    scale = (1.0 + nub) * m
+    scale /= 24.0
+    np.sqrt(scale, out=scale)
     inv_shape = 2.0 / (shape * c)
+    inv_shape *= scale
     e = np.multiply.outer(0.5 * (x + 1.0), np.log1p(lam2 / gap))
     np.exp(e, out=e)                               # 1 + r^2/g at the nodes
     r2 = e - 1.0
@@ -71,13 +81,14 @@ def _confined(shape, gradient, spheres, t: Terms, eta, contrast, k, x, weights):
     # confinement is the classical one)
     r0 = lam2 * gap
     r0 /= lam2 + gap
-    inv_S = np.sqrt(r2 + r0)
-    inv_S /= s
-    inv_S *= 2.0 * gradient
-    inv_S += th / lam
-    inv_S *= inv_shape
-    inv_S += spheres * m / beta
-    f = confined_fast(1.0 / inv_S, t.nub.take(k), m)
+    inv_x = np.sqrt(r2 + r0)
+    inv_x /= s
+    inv_x *= (2.0 * gradient) * inv_shape
+    inv_x += th * (inv_shape / lam)
+    inv_x += (spheres * m / beta) * scale
+    f = rigid_plate_factor_over(inv_x)
+    f *= m - 1.0
+    f += 1.0                                       # confinement's 1 + (M/E - 1) B
     caps = s - sa
     caps *= eta2
     bt = beta * th
@@ -87,5 +98,8 @@ def _confined(shape, gradient, spheres, t: Terms, eta, contrast, k, x, weights):
     bt += caps
     held = np.divide(e, bt, out=bt)
     hw = weights @ held
+    R = hw / (weights @ free)
+    if not mean:
+        return R, None
     held *= f
-    return hw / (weights @ free), (weights @ held) / hw
+    return R, (weights @ held) / hw

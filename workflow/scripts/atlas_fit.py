@@ -16,11 +16,13 @@ from bondcontact.surrogate import closed_form_lateral as cl
 
 with xr.open_dataset(snakemake.input.atlas) as atlas, xr.open_dataset(snakemake.input.points) as points:
     atlas, points = atlas.load(), points.load()
-params, fit = {}, None
+params, fit, reference = {}, None, {}
 if "kn" in atlas:  # an atlas of the lateral loads alone (config/atlas-lateral.yaml) has no normal load to fit
     fit = fit_constants(atlas, points)
-    params["normal"] = [fit["constants"][n] for n in cf.PARAMETER_NAMES]
-lateral, reference = {}, {}
+    if (ref := fit_reference(atlas, points, "normal", fit)) is not None:
+        reference["normal"] = ref
+    params["normal"] = [(reference.get("normal") or fit)["constants"][n] for n in cf.PARAMETER_NAMES]
+lateral = {}
 for load in cl.LOADS:
     if SYMBOLS[load] in atlas:
         lateral[load] = fit_lateral(atlas, points, load)

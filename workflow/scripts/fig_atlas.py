@@ -16,7 +16,6 @@ from bondcontact.surrogate import closed_form_lateral as cl
 record = json.load(open(snakemake.input.surrogates))
 with xr.open_dataset(snakemake.input.atlas) as atlas, xr.open_dataset(snakemake.input.points) as points:
     atlas, points = atlas.load(), points.load()
-reference = None
 if "kn" in atlas:
     load, symbol = "normal", "kn"
     params = [record["closed_form"]["constants"][n] for n in cf.PARAMETER_NAMES]
@@ -25,8 +24,9 @@ else:  # an atlas of the lateral loads alone (config/atlas-lateral.yaml): its be
     load, symbol = "bending", "kb"
     params = [record["closed_form_lateral"][load]["constants"][n] for n in cl.PARAMETER_NAMES[load]]
     closed = lambda *a: cl.evaluate(load, params, *a)  # noqa: E731
-    own = record.get("evaluator_reference", {}).get(load)  # the evaluator's reference where it is not the closed form
-    reference = None if own is None else [own["constants"][n] for n in cl.PARAMETER_NAMES[load]]
+own = record.get("evaluator_reference", {}).get(load)  # the evaluator's reference where it is not the closed form
+names = cf.PARAMETER_NAMES if load == "normal" else cl.PARAMETER_NAMES[load]
+reference = None if own is None else [own["constants"][n] for n in names]
 save(atlas_kn(atlas, closed, symbol), snakemake.output.kn, dpi=snakemake.params.dpi)
 save(atlas_errors(surrogate_errors(snakemake.input.atlas, atlas, points, params, load, reference),
                   f"{load}: closed form (cf) and atlas evaluator (ev) on points the fit did not see"),

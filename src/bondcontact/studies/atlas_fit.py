@@ -88,13 +88,14 @@ def domain_of(atlas: xr.Dataset) -> dict:
     return domain
 
 
-def fit_constants(atlas: xr.Dataset, check: xr.Dataset | None) -> dict:
-    """Fit on the ``fit`` set; errors on every set and on all unseen points together."""
+def fit_constants(atlas: xr.Dataset, check: xr.Dataset | None, rim_width_floor: float | None = None) -> dict:
+    """Fit on the ``fit`` set; errors on every set and on all unseen points together (``rim_width_floor``: see
+    :func:`bondcontact.surrogate.closed_form.fit`)."""
     sets = split(atlas, check)
     pts, k = sets["fit"]
     if len(k) == 0:
         raise ValueError("the atlas has no converged node in the fit set")
-    params, info = cf.fit(pts, k)
+    params, info = cf.fit(pts, k, rim_width_floor=rim_width_floor)
     errors = {}
     for name, (p, v) in sets.items():
         if len(v):
@@ -161,12 +162,25 @@ def fit_lateral(atlas: xr.Dataset, check: xr.Dataset | None, load: str, power: f
 
 
 def fit_reference(atlas: xr.Dataset, check: xr.Dataset | None, load: str, closed: dict) -> dict | None:
-    """The evaluator's own reference for ``load`` (``closed``: :func:`fit_lateral`'s record of its closed form):
-    None if the closed form's rim power is at least
+    """The evaluator's own reference for ``load`` (``closed``: :func:`fit_lateral`'s record of its closed form,
+    :func:`fit_constants`' for the normal load): None if the closed form's rim power is at least
     :data:`~bondcontact.surrogate.closed_form_lateral.REFERENCE_RIM_POWER_FLOOR` (its reference is the closed
-    form), else the fit again with the power at least that, so that the reference has no cusp at Ep = Eb."""
+    form), else the fit again with the power at least that, so that the reference has no cusp at Ep = Eb.  The
+    normal load: the same with its rim width at least
+    :data:`~bondcontact.surrogate.closed_form.REFERENCE_RIM_WIDTH_FLOOR` (no rim narrower than the nodes next to the
+    equator resolve)."""
     from ..surrogate import closed_form_lateral as cl
 
+    if load == "normal":
+        floor = cf.REFERENCE_RIM_WIDTH_FLOOR
+        if closed["constants"]["rim_width"] >= floor:
+            return None
+        rec = fit_constants(atlas, check, rim_width_floor=floor)
+        rec.pop("atlas")
+        rec["why"] = (f"the closed form's rim width {closed['constants']['rim_width']:.4f} < {floor:g} puts a rise "
+                      f"between the atlas's nodes next to the equator; the evaluator's reference is fitted with the "
+                      f"rim width at least {floor:g}")
+        return rec
     floor = cl.REFERENCE_RIM_POWER_FLOOR
     if closed["constants"]["rim_power"] >= floor:
         return None

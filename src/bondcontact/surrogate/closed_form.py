@@ -103,8 +103,9 @@ rim of a stiff bond reaching the equator, its reach growing with the sphere's :m
 commented term by term);
 their constants come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
-with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the reference the atlas
-evaluator interpolates against.
+with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the atlas evaluator's reference
+where no constants are packaged (else :func:`reference_constants`: the form refitted with a rim no narrower than
+:data:`REFERENCE_RIM_WIDTH_FLOOR`).
 """
 
 from __future__ import annotations
@@ -129,8 +130,8 @@ from .terms import Terms, edge, power_from_log, shape_factor
 
 __all__ = ["Terms", "edge", "shaped", "kn_block", "core_columns", "lens_columns", "shape_factor", "confinement",
            "rigid_plate_factor", "loaded_radius_ratio", "confined_fast", "local_confinement", "skeleton", "kn",
-           "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "PARAMETER_NAMES", "FIT_TOLERANCES",
-           "fit", "relative_errors", "error_summary"]
+           "confined_ratio", "bonded_punch_ratio", "CONSTANTS_FILE", "constants", "reference_constants",
+           "PARAMETER_NAMES", "REFERENCE_RIM_WIDTH_FLOOR", "FIT_TOLERANCES", "fit", "relative_errors", "error_summary"]
 
 #: the fitted constants (written by the rule atlas_fit, copied here with its provenance)
 CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
@@ -308,6 +309,14 @@ def constants() -> dict:
     return json.loads(CONSTANTS_FILE.read_text())
 
 
+def reference_constants() -> list[float]:
+    """The constants of the atlas evaluator's reference (:data:`REFERENCE_RIM_WIDTH_FLOOR`): the record's
+    ``evaluator_reference`` ``normal`` entry where there is one, else the closed form's; in :data:`PARAMETER_NAMES`
+    order (``KeyError``/``OSError`` if neither is packaged)."""
+    rec = constants().get("evaluator_reference", {}).get("normal") or constants()["closed_form"]
+    return [rec["constants"][n] for n in PARAMETER_NAMES]
+
+
 def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
     """Normalised normal stiffness :math:`K_n/(E_p R_p)` of the closed form (broadcasts; no range check here)."""
     if params is None:
@@ -328,6 +337,18 @@ _START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 1.0
                    1.0, 0.0, 0.0, 1.0])
 _LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, -3.0, 0.05,
                 -0.4, -0.4, -0.4, 0.2])
+#: The atlas evaluator (surrogate.evaluator) interpolates ln(k_FE/reference) by cubic splines through the nodes; its
+#: reference is this form refitted with the rim's width at least this (``evaluator_reference`` in CONSTANTS_FILE,
+#: the rule atlas_fit) where the closed form's is narrower.  A reference is only something to interpolate against, not
+#: the user's formula: what it must be is smooth at the atlas's node spacing, so that the residual is.  The rim rises
+#: as exp(-sqrt((1 - lam)/(lam w))), w the width times (M_p/G_p)^p14: the closed form's fitted 0.0023 (w 0.009-0.04
+#: over nu 0.1-0.4) puts that rise between the nodes Rb/Rp 0.993 and 0.9985 (1 - lam 7e-3 and 1.5e-3), which a
+#: spline cannot follow at low nu.  0.05 is the bound of before (set while the atlas had no node between 0.92 and 1),
+#: not tuned: the refit puts p14 at -0.45, w 0.035-0.022 over nu 0.1-0.4, no rim narrower than the node gap there.
+#: Evaluator max % on the 24 FE check points in Rb/Rp 0.98-1: 0.59 with the closed form as its reference, 0.37 with
+#: this one (0.44 before branch h21-kn); on the 100 uniform ones 0.19 either way (docs/atlas.md)
+REFERENCE_RIM_WIDTH_FLOOR = 0.05
+_RIM_WIDTH = PARAMETER_NAMES.index("rim_width")
 _HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 10.0, 10.0, 5.0, 5.0, 20.0,
                 10.0, 3.0, 3.0, 10.0])
 
@@ -351,7 +372,8 @@ def relative_errors(params, points: dict, k_fe) -> np.ndarray:
 FIT_TOLERANCES = {"ftol": 1e-12, "xtol": 1e-12, "gtol": 1e-12, "max_nfev": 2000}
 
 
-def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray, dict]:
+def fit(points: dict, k_fe, start=None, power: float = 4.0,
+        rim_width_floor: float | None = None) -> tuple[np.ndarray, dict]:
     r"""Fit the constants to FE values in two stages: a soft-l1 least-squares fit of the log-ratios (robust
     start), then the minimum of their ``power``-norm (``power`` 4 leans towards the largest errors without
     giving up the median; 2 would be least squares, infinity minimax).
@@ -362,16 +384,21 @@ def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray,
     the norm's relative change per relative change of a constant still up to 6e-3 inside the bounds (stiff_power,
     psi_exponent, spread): the constants depended on where it stopped).  ``info`` holds
     each stage's status and message, the evaluations, and the first-order optimality (the largest component of the
-    gradient of the final cost projected on the bounds)."""
+    gradient of the final cost projected on the bounds).  ``rim_width_floor``: the rim width's lower bound (and
+    start, if below) raised to it (:data:`REFERENCE_RIM_WIDTH_FLOOR`)."""
     from scipy.optimize import least_squares
 
     k_fe = np.asarray(k_fe, dtype=float)
-    x0 = _START if start is None else np.asarray(start, dtype=float)
+    x0 = np.array(_START if start is None else start, dtype=float)
+    lo = _LO.copy()
+    if rim_width_floor is not None:
+        lo[_RIM_WIDTH] = rim_width_floor
+        x0[_RIM_WIDTH] = max(x0[_RIM_WIDTH], rim_width_floor)
 
     def log_ratio(p):
         return np.log1p(relative_errors(p, points, k_fe))
 
-    first = least_squares(log_ratio, x0, bounds=(_LO, _HI), loss="soft_l1", f_scale=0.01, x_scale="jac")
+    first = least_squares(log_ratio, x0, bounds=(lo, _HI), loss="soft_l1", f_scale=0.01, x_scale="jac")
     half = 0.5 * power
     # the residuals in units of the first stage's norm, over sqrt(n): the cost starts near 1/2 whatever the power and
     # the number of points, so that gtol (on the gradient, not relative to the cost) means the same for every fit
@@ -385,7 +412,7 @@ def fit(points: dict, k_fe, start=None, power: float = 4.0) -> tuple[np.ndarray,
     def norm(p):
         return float(scale * np.sum(powered(p) ** 2) ** (1.0 / power))
 
-    second = least_squares(powered, first.x, bounds=(_LO, _HI), jac="3-point", x_scale="jac", **FIT_TOLERANCES)
+    second = least_squares(powered, first.x, bounds=(lo, _HI), jac="3-point", x_scale="jac", **FIT_TOLERANCES)
     best = second.x if norm(second.x) <= norm(first.x) else first.x
     return best, {"stage1": str(first.message), "stage2": str(second.message),
                   "status1": int(first.status), "status2": int(second.status),

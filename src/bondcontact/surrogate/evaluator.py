@@ -408,7 +408,9 @@ class _ClosedForm:
 
 def _reference(params, load: str = "normal"):
     """(function, name) of the evaluator's reference: the load's closed form with ``params`` (default: the
-    packaged constants).  Normal load: the skeleton if no constants are given or packaged; torsion, bending,
+    packaged constants).  Normal load: the packaged ``evaluator_reference``'s constants where there are some
+    (:data:`~.closed_form.REFERENCE_RIM_WIDTH_FLOOR`: no rim narrower than the nodes next to the equator resolve),
+    else the closed form's, the skeleton if no constants are given or packaged; torsion, bending,
     shear: :mod:`~bondcontact.surrogate.closed_form_lateral` with the packaged ``evaluator_reference``'s
     constants where there are some (:data:`~.closed_form_lateral.REFERENCE_RIM_POWER_FLOOR`: no cusp at Ep = Eb),
     else the closed form's (its starting constants if none are packaged);
@@ -434,9 +436,13 @@ def _reference(params, load: str = "normal"):
         return _ClosedForm(which, p), name
     if params is None:
         try:
-            params = [cf.constants()["closed_form"]["constants"][n] for n in cf.PARAMETER_NAMES]
+            params = cf.reference_constants()
         except (OSError, KeyError):
             return skeleton, "skeleton (no fitted constants)"
+        own = params != [cf.constants()["closed_form"]["constants"][n] for n in cf.PARAMETER_NAMES]
+        name = "closed form" + (f", rim width at least {cf.REFERENCE_RIM_WIDTH_FLOOR:g} (evaluator_reference)"
+                                if own else "")
+        return _ClosedForm("normal", np.asarray(params, dtype=float)), name
     return _ClosedForm("normal", np.asarray(params, dtype=float)), "closed form"
 
 

@@ -12,16 +12,16 @@ from .terms import Terms
 
 __all__ = ["GAUSS_POINTS", "local_confinement"]
 
-#: the Gauss--Legendre rules of the lens's local confinement, on [-1, 1], by the bond (soft: Ep > Eb; else stiff).
-#: Soft: 6 points, the ratio R within 6.8e-4 of a 400-point rule on 1e5 random soft pairs of the domain (its worst a
-#: thin lens reaching the equator, where s(r) has a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12
-#: 3.3e-5, at about 1.3 and 1.7 times the cost (tests/test_surrogate.py holds it to adaptive quadrature).  Stiff: the
-#: spheres' compliance caps the shape factor at Ep beta/(spheres M_b), so f - 1 is small and R ~ 1, and the core is
-#: in series with the stiffer truncated spheres: 4 points change kn by 3.3e-4 at most on the atlas's nodes, 5.2e-4
-#: on 2e5 random pairs (a thin bond at the equator, Ep/Eb 0.99; 3 points 8e-4 and 1.4e-3), far below the form's
-#: own error (the packaged constants before and after their refit with this rule, 2026-12-18)
-GAUSS_POINTS = {"soft": 6, "stiff": 4}
-_RULES = {n: np.polynomial.legendre.leggauss(n) for n in set(GAUSS_POINTS.values())}
+#: the Gauss--Legendre rule of the lens's local confinement, on [-1, 1]: 6 points, the ratio R within 6.8e-4 of a
+#: 400-point rule on 1e5 random soft pairs of the domain (its worst a thin lens reaching the equator, where s(r) has
+#: a square-root end point), ~1e-6 on a disc; 8 points gave 1.1e-4, 12 3.3e-5, at about 1.3 and 1.7 times the cost
+#: (tests/test_surrogate.py holds it to adaptive quadrature).  A 4-point rule for bonds at least as stiff as the
+#: particles (their shape factor capped by the spheres' compliance) moved kn by 5.2e-4 at most on 2e5 random pairs,
+#: but the fit on a subset of the atlas (tests/test_closed_form_fit.py) then stopped at its evaluation limit and a
+#: refit on data moved by 1e-9 moved the constants by a factor 6, for a few % of the normal form's time: not taken
+GAUSS_POINTS = 6
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(GAUSS_POINTS)
+
 
 def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None,
                       mean: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
@@ -33,8 +33,8 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None,
     :func:`kn_block` passes ``Terms.bond_contrast``, the lateral strain's mismatch at the sphere's face), reduced by
     the spheres' compliance as :math:`S/(1 + \text{spheres}\cdot S M_b/(E_p\beta))`, with :math:`1/\ell = 1/\lambda +
     \text{gradient}\cdot t'/t`, :math:`t'` at :math:`\sqrt{r^2 + r_0^2}`, :math:`1/r_0^2 = 1/g + 1/\lambda^2`
-    (module docstring).  Both integrals by one Gauss--Legendre rule in :math:`u = \ln(1 + r^2/g)`
-    (:data:`GAUSS_POINTS`), :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
+    (module docstring).  Both integrals by one :data:`GAUSS_POINTS`-point Gauss--Legendre rule in :math:`u = \ln(1 +
+    r^2/g)`, :math:`B` from :func:`rigid_plate_factor`; 1 and 1 exactly where the contrast is 0 (no
     confinement).  ``mean=False``: ``f_mean`` is None (not computed: :func:`kn_block` needs R alone).
     """
     R = np.ones_like(t.lam)
@@ -43,12 +43,9 @@ def local_confinement(shape, gradient, spheres, t: Terms, eta, contrast=None,
     k = np.flatnonzero(contrast)
     if not k.size:
         return R, f_mean
-    stiff = t.beta.take(k) <= 1.0
-    for at, n in ((k[~stiff], GAUSS_POINTS["soft"]), (k[stiff], GAUSS_POINTS["stiff"])):
-        if at.size:
-            R[at], fm = _confined(shape, gradient, spheres, t, eta, contrast, at, *_RULES[n], mean=mean)
-            if mean:
-                f_mean[at] = fm
+    R[k], fm = _confined(shape, gradient, spheres, t, eta, contrast, k, _GAUSS_X, _GAUSS_W, mean=mean)
+    if mean:
+        f_mean[k] = fm
     return R, f_mean
 
 

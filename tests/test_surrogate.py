@@ -150,6 +150,22 @@ def test_no_confinement_where_the_bond_is_not_softer():
     assert R[3] > 1.0
 
 
+def test_the_evaluators_normal_reference_has_a_rim_the_nodes_resolve():
+    # the packaged record (rule atlas_fit): the closed form's rim is narrower than REFERENCE_RIM_WIDTH_FLOOR, so the
+    # evaluator's reference is the form refitted with the width at the floor (evaluator_reference), and the packaged
+    # evaluator uses it; studies.atlas_fit.fit_reference refits only a form whose rim is narrower
+    from bondcontact.studies.atlas_fit import fit_reference
+    from bondcontact.surrogate import evaluator
+
+    floor = cf.REFERENCE_RIM_WIDTH_FLOOR
+    closed = cf.constants()["closed_form"]["constants"]
+    reference = dict(zip(cf.PARAMETER_NAMES, cf.reference_constants()))
+    assert closed["rim_width"] < floor <= reference["rim_width"]
+    assert list(evaluator._reference(None, "normal")[0].p) == cf.reference_constants()
+    assert "evaluator_reference" in evaluator._reference(None, "normal")[1]
+    assert fit_reference(None, None, "normal", {"constants": {"rim_width": floor}}) is None
+
+
 def test_contrasts_are_the_lateral_strain_mismatch():
     # bond: 1 + e_p/(nu_b beta), e_p the sphere's face's radial strain per unit stress, a half-space's
     # (1 - 2 nu_p)(1 + nu_p)/2 weighted by 1 - lam^2 and a cylinder's -nu_p by lam^2; spheres: 1 - nu_b beta/nu_p,

@@ -107,9 +107,19 @@ def _confined(shape, gradient, spheres, t: Terms, eta, contrast, k, x, weights, 
     bt /= f
     bt += caps
     held = np.divide(e, bt, out=bt)
-    hw = weights @ held
-    R = hw / (weights @ free)
+    hw = _weighted_rows(weights, held)
+    R = hw / _weighted_rows(weights, free)
     if not mean:
         return R, None
     held *= f
-    return R, (weights @ held) / hw
+    return R, _weighted_rows(weights, held) / hw
+
+
+def _weighted_rows(weights, rows: np.ndarray) -> np.ndarray:
+    """``weights @ rows`` row by row: a BLAS gemv over all the pairs at once starts OpenBLAS's threads, which on
+    1e5 pairs here cost 1.35 CPU-s per wall second for no gain in wall time (bench_stiffness.py, the atlas's CPU
+    rate x0.73 with them)."""
+    out = weights[0] * rows[0]
+    for w, row in zip(weights[1:], rows[1:]):
+        out += w * row
+    return out

@@ -30,16 +30,16 @@ from .condensed import condense, condense_sweep, functional
 from .elements2d import LazyBasis, element, full_basis, lame_element_parts, scalar_operators
 from .linalg import Constrained, Parts, Pattern
 from .mesh2d import MAX_MESH_SCALE, MeshSizes, mesh_half_model
+from .mesh_reuse import sweep_mesh
 from .mesher import check_jacobians, intorder
 from .reduced import for_sweep, reduced_info, sweep_order
 from .refinement import Budget, conclude, conclude_many, refine, refine_many
 from .result import ELEMENT_ORDERS, LOADED_SECTIONS, FEResult, Level, check_choice
 
 __all__ = ["axisymmetric_elasticity", "elasticity_matrix", "strain_operators", "element_stiffness", "Stiffness",
-           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "element", "dirichlet",
-           "solve_mesh", "LevelCache", "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_cases",
-           "geometry", "SWEPT_FIELDS", "MAX_DOFS", "intorder", "LazyBasis", "full_basis", "scalar_operators",
-           "lame_element_parts"]
+           "LAME_MATRICES", "lame", "spread", "lame_parts", "assemble", "element", "dirichlet", "solve_mesh",
+           "LevelCache", "LEVELS", "solve_level", "solve", "solve_moduli", "solve_cases", "sweep_cases", "geometry",
+           "SWEPT_FIELDS", "MAX_DOFS", "intorder", "LazyBasis", "full_basis", "scalar_operators", "lame_element_parts"]
 
 
 def axisymmetric_elasticity(E: float, nu: float):
@@ -249,8 +249,9 @@ class AssembledLevel:
 
 
 def build_level(case: BondedPair, mesh_scale: float, element_order: int, loaded_section: str, sizes) -> AssembledLevel:
-    """Mesh and assemble one level of the half model (per material and Lame part) and set up its constraints."""
-    am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
+    """Mesh (:mod:`~bondcontact.fem.mesh_reuse`), assemble (per material and Lame part) and constrain a level."""
+    clamped = loaded_section == "clamped"
+    am = sweep_mesh(mesh_half_model, geometry(case), case, mesh_scale, element_order, sizes, clamped)
     stiffness = assemble(am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond}, element_order)
     D, loaded_z, mid_z = dirichlet(stiffness.basis, loaded_section)
     edofs, subdomains = stiffness.basis.element_dofs, {name: am.mesh.subdomains[name] for name in stiffness.poissons}
@@ -264,11 +265,9 @@ class LevelCache:
     """Assembled mesh levels of this process, by CAD kernel, factorisation, geometry, mesh scale, order, section
     and sizes.
 
-    A level does not depend on the moduli, the Poisson ratios (it is assembled
-    per Lame part) or the overlap, so a sweep over them on one geometry meshes
-    and assembles each level once; every case
-    then runs the one refinement loop on the cached levels and gets exactly
-    what it would get alone (the same arrays, the same operations).  At most
+    A level does not depend on the moduli, the Poisson ratios (it is assembled per Lame part) or the overlap, so
+    a sweep over them on one geometry meshes and assembles each level once; every case then runs the one
+    refinement loop on the cached levels and gets exactly what it would get alone (the same arrays).  At most
     ``max_dofs`` dofs are kept, least recently used first out: about 3 kB per dof with the Lame parts and a
     CHOLMOD factor (the process's resident memory grew by 3.1 and 3.3 kB per dof for normal-load levels of
     31k and 120k dofs, their arrays 0.9 kB), so 0.6-0.7 GB at the default.

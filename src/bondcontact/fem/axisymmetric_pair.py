@@ -29,11 +29,12 @@ import time
 import numpy as np
 
 from ..case import BondedPair
-from .axisymmetric import AssembledLevel, assemble, full_basis, lame
+from .axisymmetric import AssembledLevel, assemble, full_basis, geometry, lame
 from .condensed import condense, functional
 from .linalg import Constrained
 from .mesh2d import AxisymmetricMesh, MeshSizes
 from .mesh2d_pair import mesh_pair_model
+from .mesh_reuse import sweep_mesh
 from .reduced import reduced_info
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
@@ -69,7 +70,8 @@ def build_level(case: BondedPair, mesh_scale: float, element_order: int = 2, loa
     section), ``mid_z`` ``loaded_i`` (the check's)."""
     check_choice("loaded_section", loaded_section, LOADED_SECTIONS)
     if am is None:
-        am = mesh_pair_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=(loaded_section == "clamped"))
+        am = sweep_mesh(mesh_pair_model, geometry(case), case, mesh_scale, element_order, sizes,
+                        loaded_section == "clamped")  # shared with the geometry's other loads (fem.mesh_reuse)
     stiffness = assemble(am.mesh, {name: nu for name, (_, nu) in materials(case).items()}, am.element_order)
     D, zi, zj = dirichlet(stiffness.basis, loaded_section)
     edofs, subdomains = stiffness.basis.element_dofs, {name: am.mesh.subdomains[name] for name in stiffness.poissons}

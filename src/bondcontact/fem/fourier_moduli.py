@@ -13,7 +13,7 @@ import numpy as np
 
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
-from .axisymmetric import intorder, lame, lame_parts, spread, sweep_cases
+from .axisymmetric import geometry, intorder, lame, lame_parts, spread, sweep_cases
 from .condensed import condense, condense_sweep
 from .fourier import (
     CLASSES,
@@ -29,6 +29,7 @@ from .fourier import (
 )
 from .linalg import Constrained, Pattern
 from .mesh2d import MeshSizes, mesh_half_model
+from .mesh_reuse import sweep_mesh
 from .mesher import check_jacobians
 from .reduced import REDUCED_KEYS, for_sweep, reduced_info, sweep_order
 from .refinement import Budget
@@ -64,7 +65,8 @@ class _SharedLevel:
     def __init__(self, case: BondedPair, load: str, mesh_scale: float, element_order: int, loaded_section: str,
                  sizes: MeshSizes):
         grade = load == "shear" or (load == "bending" and loaded_section == "clamped")  # as solve_level
-        self.am = mesh_half_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=grade)
+        # the geometry's meshes are shared with its other loads' sweeps (bondcontact.fem.mesh_reuse)
+        self.am = sweep_mesh(mesh_half_model, geometry(case), case, mesh_scale, element_order, sizes, grade)
         self.problem = "torsion" if load == "torsion" else "bending"
         self.stiffness = assemble_parts(self.am.mesh, {"sphere": case.poisson, "bond": case.poisson_bond},
                                         self.problem, element_order)

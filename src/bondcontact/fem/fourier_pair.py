@@ -66,12 +66,14 @@ import numpy as np
 
 from ..case import BondedPair
 from .axisymmetric import MAX_DOFS as AXISYMMETRIC_MAX_DOFS
+from .axisymmetric import geometry
 from .axisymmetric_pair import materials
 from .condensed import condense_sweep
 from .fourier import FOURIER_LOADS, Constraints, assemble, lame_matrices, solve_columns
 from .lateral import record, rigid_body_residual
 from .mesh2d import MeshSizes
 from .mesh2d_pair import mesh_pair_model
+from .mesh_reuse import sweep_mesh
 from .reduced import for_sweep, reduced_info, sweep_order
 from .result import LOADED_SECTIONS, FEResult, Level, check_choice
 
@@ -327,7 +329,8 @@ class _SharedLevel:
         from .linalg import Constrained
 
         grade = load == "shear" or (load == "bending" and loaded_section == "clamped")  # as solve_level
-        self.am = mesh_pair_model(case, mesh_scale, element_order, sizes, grade_loaded_edge=grade)
+        # the geometry's meshes are shared with its other loads' sweeps (bondcontact.fem.mesh_reuse)
+        self.am = sweep_mesh(mesh_pair_model, geometry(case), case, mesh_scale, element_order, sizes, grade)
         self.problem = problem_of(load, loaded_section)
         self.stiffness = assemble_parts(self.am.mesh, {name: nu for name, (_, nu) in materials(case).items()},
                                         "torsion" if load == "torsion" else "bending", element_order)

@@ -152,10 +152,14 @@ _LAST_SHEAR: dict = {}
 
 
 def clear_caches() -> None:
-    """Forget the kept shear solves (:data:`_LAST_SHEAR`, :data:`_LAST_SHEAR_SWEEP`): for a benchmark that
-    changes what their keys do not hold (a meshing option) between runs."""
+    """Forget the kept shear solves (:data:`_LAST_SHEAR`, :data:`_LAST_SHEAR_SWEEP`) and the sweeps' kept meshes
+    (:mod:`bondcontact.fem.mesh_reuse`): for a benchmark that changes what their keys do not hold (a meshing
+    option) between runs."""
+    from . import mesh_reuse
+
     _LAST_SHEAR.clear()
     _LAST_SHEAR_SWEEP.clear()
+    mesh_reuse.clear()
 
 
 def _geometry(case: BondedPair) -> tuple:

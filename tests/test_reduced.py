@@ -110,7 +110,7 @@ def test_a_sweep_on_reduced_levels_agrees_with_single_solves_within_its_estimate
     # case's single solve within the larger of the two estimates, and the estimate includes the bound.  A
     # dense sweep (nine moduli within a factor 4), where the basis certifies most cases.  Condensation off: the
     # half model's sweeps use the basis only where they cannot condense (fem.condensed: no CHOLMOD, or an
-    # interface of more than MAX_INTERFACE dofs).
+    # interface too large for its cost rule).
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
     monkeypatch.setattr(condensed, "MIN_CASES", float("inf"))
     cases = [replace(CASE, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 9)]
@@ -151,10 +151,12 @@ def test_the_shear_memo_does_not_serve_one_switch_setting_to_the_other(monkeypat
 @pytest.mark.parametrize("load", ["torsion", "bending", "shear"])
 def test_a_full_pair_sweep_on_reduced_levels_agrees_with_single_solves(monkeypatch, load):
     # The full pair's lateral sweep (three materials, six Lame parts) with the basis on every level: within
-    # the larger estimate of each case's single solve, and some level reduced.
+    # the larger estimate of each case's single solve, and some level reduced.  Condensation off: seven cases
+    # at one Poisson pair condense a level of a small interface rather than reduce it (fem.condensed's rule).
     from bondcontact.fem import fourier_pair
 
     monkeypatch.setattr(reduced, "REDUCED_MIN_NNZ", 0)
+    monkeypatch.setattr(condensed, "MIN_CASES", float("inf"))
     pair = BondedPair(0.5, 1.0, 0.05, partner_radius_ratio=2.0, partner_modulus_ratio=0.5)
     cases = [replace(pair, modulus_ratio=float(m)) for m in np.geomspace(0.5, 2.0, 7)]
     swept = fourier_pair.solve_cases(cases, load, rtol=1e-2)

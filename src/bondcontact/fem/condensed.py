@@ -28,8 +28,8 @@ a single case keeps its direct solve.
 The reactions are the direct solve's to round-off (tests/test_condensed.py); the interior solves' residuals and
 the dense one's are checked as :class:`~bondcontact.fem.linalg.Constrained` checks its own.  The solution on
 the interiors is not formed.  :func:`condense` gives a level its :class:`Condensed`, or None where condensation
-does not apply: without CHOLMOD (cvxopt), with an interface of more than :data:`MAX_INTERFACE` dofs (the dense
-system's cost grows as its cube), or with fewer than two materials.
+does not apply: without CHOLMOD (cvxopt), with an interface of more than :data:`MAX_INTERFACE` dofs (the
+condensed matrices' memory grows as its square, the dense solve as its cube), or with fewer than two materials.
 """
 
 from __future__ import annotations
@@ -39,10 +39,16 @@ import numpy as np
 from .blas import numpy_one_thread
 from .linalg import Parts, Pattern, SolverError
 
-__all__ = ["MAX_INTERFACE", "MIN_CASES", "POISSON_FIELDS", "Condensed", "condense", "condense_sweep", "functional"]
+__all__ = ["DIRECT_MAX_INTERFACE", "MAX_INTERFACE", "MIN_CASES", "POISSON_FIELDS", "REDUCED_CASES_PER_CONDENSATION",
+           "Condensed", "condense", "condense_sweep", "functional"]
 
-#: Levels whose interface has more free dofs than this are solved by :class:`~bondcontact.fem.linalg.Constrained`.
-MAX_INTERFACE = 600
+#: No level with a larger interface (free dofs) is condensed: each material's condensed matrix is kept on the
+#: whole interface per Poisson ratio (8 n^2 bytes: 20 MB at 1600, 15 of them for an atlas job's full pair).
+MAX_INTERFACE = 1600
+#: A level the sweep factorises case by case (or any level of the half model's normal sweep) is condensed only
+#: up to this interface: beyond it, it is solved by :class:`~bondcontact.fem.linalg.Constrained` (or that
+#: sweep's reduced basis, where :meth:`Condensed.beats_reduced` does not hold).
+DIRECT_MAX_INTERFACE = 600
 #: A sweep's level is condensed when it solves at least this many cases per Poisson-ratio pair: condensing costs
 #: about two of the level's direct solves (the interface ordered last fills the factor: 350k nonzeros against
 #: AMD's 193k at the 5k-dof level of Rb/Rp 0.6), each case after it a dense solve of the interface's size.
@@ -50,6 +56,14 @@ MAX_INTERFACE = 600
 #: 1.08, 1.02, 0.96 and 0.91 times the direct sweep's CPU.  With several Poisson ratios each material is
 #: condensed once per ratio of its own (:meth:`Condensed.pays`).
 MIN_CASES = 4
+#: A level the sweep would solve in its certified reduced basis is condensed instead when condensing pays
+#: (:meth:`Condensed.pays`) and it has at least this many cases per condensation times ``(n / 1000)^3``, ``n``
+#: the interface's dofs (:meth:`Condensed.beats_reduced`): the condensations are a fixed cost, each case a dense
+#: solve growing as ``n^3``, against the basis's factorisations of its misses.  Measured on the 40 reduced-basis
+#: levels of nine default-grid geometries at Rj/Ri 2 (Rb/Ri 0.045, 0.27, 0.92 x Lc/Ri 0.001, 0.0173, 0.3; each
+#: level's 7-81 cases solved both ways in one process, CPU time): condensing cost 0.21-0.79 of the basis where
+#: this rule condenses (36 levels), 0.96-1.07 on the four it leaves (7-30 cases at interfaces of 750-1262 dofs).
+REDUCED_CASES_PER_CONDENSATION = 1.5
 
 
 #: each material's Poisson ratio among a case's fields (the half model's materials and the full pair's)
@@ -58,26 +72,28 @@ POISSON_FIELDS = {"sphere": "poisson", "sphere_i": "poisson", "sphere_j": "partn
 
 def condense_sweep(make, pattern: Pattern, cases, reduced_levels: bool = False) -> Condensed | None:
     """A sweep's condensed solver of a level (``make()``, the level's :func:`condense`), or None: below
-    :data:`MIN_CASES` cases (:class:`~bondcontact.case.BondedPair`), where :meth:`Condensed.pays` says it does
-    not pay, and on a level the sweep would solve in a certified reduced basis
-    (:func:`bondcontact.fem.reduced.applies`) unless ``reduced_levels``: the values there are the basis's,
-    within its certificate (rtol/100) of the exact solve, and the packaged atlases were made of them, so
-    condensing there would move them by up to that much (5.6e-6 measured), not by round-off.  The half model's
-    normal sweep condenses those levels too (``reduced_levels``), as it did when the atlases were checked
-    against it, and from :data:`MIN_CASES` cases, whatever their Poisson ratios."""
+    :data:`MIN_CASES` cases (:class:`~bondcontact.case.BondedPair`) and where :meth:`Condensed.pays` says it does
+    not pay.  On a level the sweep would solve in a certified reduced basis
+    (:func:`bondcontact.fem.reduced.applies`) only where it is cheaper (:meth:`Condensed.beats_reduced`); its
+    values there are exact (to round-off) instead of the basis's, within its certificate (rtol/100) of them, and
+    their estimates no longer carry the certificate.  The half model's normal sweep (``reduced_levels``)
+    condenses every level of at most :data:`DIRECT_MAX_INTERFACE` interface dofs from :data:`MIN_CASES` cases,
+    whatever their Poisson ratios, as it did when the packaged atlases were checked against it, and larger ones
+    by the same rule as the others."""
     from .reduced import applies
 
     if len(cases) < MIN_CASES:
         return None
-    if reduced_levels:
-        return make()
-    if applies(pattern, len(cases)):
-        return None
+    on_reduced = applies(pattern, len(cases))
     condensed = make()
     if condensed is None:
         return None
-    ok = condensed.pays([{name: getattr(c, POISSON_FIELDS[name]) for name in condensed.materials} for c in cases])
-    return condensed if ok else None
+    poissons = [{name: getattr(c, POISSON_FIELDS[name]) for name in condensed.materials} for c in cases]
+    if condensed.n_shared <= DIRECT_MAX_INTERFACE and (reduced_levels or not on_reduced):
+        return condensed if reduced_levels or condensed.pays(poissons) else None
+    if not on_reduced:
+        return None
+    return condensed if condensed.pays(poissons) and condensed.beats_reduced(poissons) else None
 
 
 def functional(n: int, dofs: np.ndarray, values=1.0) -> np.ndarray:
@@ -185,9 +201,17 @@ class Condensed:
         case): at least :data:`MIN_CASES` cases per level's worth of condensations (the rule measured on the half
         model's normal sweeps at one Poisson pair), each material condensed once per Poisson ratio of its own
         (once if it has no lambda part), the level's materials together one level's worth."""
-        needed = sum(len({float(p[name]) for p in poissons}) if m.lam_part else 1
-                     for name, m in self.materials.items())
-        return len(poissons) >= MIN_CASES * needed / len(self.materials)
+        return len(poissons) >= MIN_CASES * self.needed(poissons) / len(self.materials)
+
+    def needed(self, poissons: list[dict]) -> int:
+        """How many material matrices a sweep of cases with these Poisson ratios condenses (:meth:`pays`)."""
+        return sum(len({float(p[name]) for p in poissons}) if m.lam_part else 1 for name, m in self.materials.items())
+
+    def beats_reduced(self, poissons: list[dict]) -> bool:
+        """Whether condensing is cheaper than the certified reduced basis for a sweep of these cases (Poisson
+        ratios as :meth:`pays` takes them): :data:`REDUCED_CASES_PER_CONDENSATION` cases per condensation times
+        the cube of the interface's size in thousands of dofs."""
+        return len(poissons) >= REDUCED_CASES_PER_CONDENSATION * self.needed(poissons) * (self.n_shared / 1000.0) ** 3
 
     @property
     def condensations(self) -> int:

@@ -59,10 +59,10 @@ MIN_CASES = 4
 #: A level the sweep would solve in its certified reduced basis is condensed instead when condensing pays
 #: (:meth:`Condensed.pays`) and it has at least this many cases per condensation times ``(n / 1000)^3``, ``n``
 #: the interface's dofs (:meth:`Condensed.beats_reduced`): the condensations are a fixed cost, each case a dense
-#: solve growing as ``n^3``, against the basis's factorisations of its misses.  Measured on the 40 reduced-basis
+#: solve growing as ``n^3``, against the basis's factorisations of its misses.  Measured on the 43 reduced-basis
 #: levels of nine default-grid geometries at Rj/Ri 2 (Rb/Ri 0.045, 0.27, 0.92 x Lc/Ri 0.001, 0.0173, 0.3; each
 #: level's 7-81 cases solved both ways in one process, CPU time): condensing cost 0.21-0.79 of the basis where
-#: this rule condenses (36 levels), 0.96-1.07 on the four it leaves (7-30 cases at interfaces of 750-1262 dofs).
+#: this rule condenses (39 levels), 0.96-1.07 on the four it leaves (7-30 cases at interfaces of 750-1262 dofs).
 REDUCED_CASES_PER_CONDENSATION = 1.5
 
 

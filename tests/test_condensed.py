@@ -197,8 +197,7 @@ def test_condensing_pays_per_poisson_ratio_of_each_material():
     assert solver.pays(one) and not solver.pays(one[:-1])
     two = [{"sphere": 0.2, "bond": nu} for nu in (0.1, 0.3)] * condensed.MIN_CASES
     assert solver.pays(two[:6]) and not solver.pays(two[:5])
-    for material in solver.materials.values():
-        material.lam_part = False
+    solver.lam_parts = dict.fromkeys(solver.lam_parts, False)
     assert solver.pays(two[:4])
 
 

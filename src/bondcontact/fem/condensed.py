@@ -88,7 +88,7 @@ def condense_sweep(make, pattern: Pattern, cases, reduced_levels: bool = False) 
     condensed = make()
     if condensed is None:
         return None
-    poissons = [{name: getattr(c, POISSON_FIELDS[name]) for name in condensed.materials} for c in cases]
+    poissons = [{name: getattr(c, POISSON_FIELDS[name]) for name in condensed.lam_parts} for c in cases]
     if condensed.n_shared <= DIRECT_MAX_INTERFACE and (reduced_levels or not on_reduced):
         return condensed if reduced_levels or condensed.pays(poissons) else None
     if not on_reduced:
@@ -138,7 +138,7 @@ class _Material:
     replaced per Poisson ratio, its interface's places in the level's interface, and its elimination order."""
 
     def __init__(self, pattern: Pattern, g: np.ndarray, h: np.ndarray, upper: np.ndarray, mask: np.ndarray,
-                 free: np.ndarray, interface: np.ndarray, slots: np.ndarray, lam_part: bool):
+                 free: np.ndarray, interface: np.ndarray, slots: np.ndarray):
         from cvxopt import matrix, spmatrix
 
         self.keep = np.flatnonzero(mask & free)
@@ -153,7 +153,7 @@ class _Material:
         rr = r[mine]
         self.shifted = np.flatnonzero((rr == c[mine]) & on[np.maximum(rr, 0)])  # the interface's diagonal entries
         self.shift_order = np.argsort(np.argsort(rr[self.shifted]))  # ... in the order of self.shared
-        self.n, self.lam_part = self.keep.size, lam_part
+        self.n = self.keep.size
         # the pattern's rows in order, each row's columns sorted: the triplets come column by column, as cvxopt
         # stores them (checked), so the factor's numbers are the data there
         count = mine.size
@@ -186,26 +186,36 @@ class Condensed:
                  names: list, W: np.ndarray, lame, tol: float):
         self.pattern, self.parts, self.lame, self.tol = pattern, parts, lame, tol
         self.names, self.W = names, W
-        row = np.repeat(np.arange(pattern.n, dtype=np.int32), np.diff(pattern.indptr))
-        upper = np.flatnonzero(pattern.indices >= row)  # (row g, column h >= g): the lower triangle's (h, g)
-        g, h = row[upper], pattern.indices[upper]
         self.n_shared = int(interface.sum())
-        slots = np.full(pattern.n, -1, dtype=np.int64)
-        slots[interface] = np.arange(self.n_shared)
-        self.materials = {name: _Material(pattern, g, h, upper, mask, free, interface, slots,
-                                          bool(np.any(parts[(name, "lambda")])))
-                          for name, mask in touched.items()}
+        #: material -> whether it has a Lame-lambda part (its condensed matrices then depend on its Poisson ratio)
+        self.lam_parts = {name: bool(np.any(parts[(name, "lambda")])) for name in touched}
+        self._split, self._materials = (touched, free, interface), None
+
+    @property
+    def materials(self) -> dict:
+        """Material -> its :class:`_Material`, made when first asked for (after :meth:`pays` and
+        :meth:`beats_reduced`, which need only the interface's size and :attr:`lam_parts`)."""
+        if self._materials is None:
+            pattern, (touched, free, interface) = self.pattern, self._split
+            row = np.repeat(np.arange(pattern.n, dtype=np.int32), np.diff(pattern.indptr))
+            upper = np.flatnonzero(pattern.indices >= row)  # (row g, column h >= g): the lower triangle's (h, g)
+            g, h = row[upper], pattern.indices[upper]
+            slots = np.full(pattern.n, -1, dtype=np.int64)
+            slots[interface] = np.arange(self.n_shared)
+            self._materials = {name: _Material(pattern, g, h, upper, mask, free, interface, slots)
+                               for name, mask in touched.items()}
+        return self._materials
 
     def pays(self, poissons: list[dict]) -> bool:
         """Whether condensing pays for a sweep of cases with these Poisson ratios (material -> nu, one dict per
         case): at least :data:`MIN_CASES` cases per level's worth of condensations (the rule measured on the half
         model's normal sweeps at one Poisson pair), each material condensed once per Poisson ratio of its own
         (once if it has no lambda part), the level's materials together one level's worth."""
-        return len(poissons) >= MIN_CASES * self.needed(poissons) / len(self.materials)
+        return len(poissons) >= MIN_CASES * self.needed(poissons) / len(self.lam_parts)
 
     def needed(self, poissons: list[dict]) -> int:
         """How many material matrices a sweep of cases with these Poisson ratios condenses (:meth:`pays`)."""
-        return sum(len({float(p[name]) for p in poissons}) if m.lam_part else 1 for name, m in self.materials.items())
+        return sum(len({float(p[name]) for p in poissons}) if lam else 1 for name, lam in self.lam_parts.items())
 
     def beats_reduced(self, poissons: list[dict]) -> bool:
         """Whether condensing is cheaper than the certified reduced basis for a sweep of these cases (Poisson
@@ -221,7 +231,7 @@ class Condensed:
     def _ratio(self, name: str, nu: float) -> tuple[float | None, float]:
         """``(key, lambda / mu)`` of material ``name`` at Poisson ratio ``nu``: the key None without a lambda part."""
         lam, mu = self.lame(1.0, float(nu))
-        return (lam / mu, lam / mu) if self.materials[name].lam_part else (None, 0.0)
+        return (lam / mu, lam / mu) if self.lam_parts[name] else (None, 0.0)
 
     def matrices(self, name: str, nu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(S, G, H)`` of material ``name`` at ``mu = 1`` and its Poisson ratio ``nu`` (made once), ``S`` and
@@ -296,7 +306,7 @@ class Condensed:
 
         X = np.asarray(X, dtype=float).reshape(len(self.names), -1)
         S = G = R = None
-        for name in self.materials:
+        for name in self.lam_parts:
             Sm, Gm, Hm = self.matrices(name, poissons[name])
             mu = self.lame(moduli[name], poissons[name])[1]
             if S is None:

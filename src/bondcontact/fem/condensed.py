@@ -138,7 +138,9 @@ class _Material:
     replaced per Poisson ratio, its interface's places in the level's interface, and its elimination order."""
 
     def __init__(self, pattern: Pattern, g: np.ndarray, h: np.ndarray, upper: np.ndarray, mask: np.ndarray,
-                 free: np.ndarray, interface: np.ndarray, slots: np.ndarray):
+                 free: np.ndarray, interface: np.ndarray, slots: np.ndarray, row: np.ndarray, stack: np.ndarray,
+                 support: np.ndarray):
+        import scipy.sparse as sp
         from cvxopt import matrix, spmatrix
 
         self.keep = np.flatnonzero(mask & free)
@@ -161,6 +163,26 @@ class _Material:
         if not np.array_equal(np.asarray(A.V).ravel(), np.arange(1.0, count + 1.0)):
             raise SolverError("condensation: cvxopt reordered a material's entries")
         self.A = A
+        # the level's entries the material's matrix needs: its lower triangle's (positions) and the columns of
+        # the functionals' support (dofs where W has weights), so that a Poisson ratio combines the material's
+        # two Lame parts on those entries only and its functionals' columns are K[:, support] W[support]: the
+        # same products summed in the same order as the whole level's K W (the other terms are exact zeros)
+        cols = pattern.indices
+        on_support = np.zeros(pattern.n, dtype=bool)
+        on_support[support] = True
+        by_column = np.flatnonzero(on_support[cols] & mask[row] & mask[cols])
+        needed = np.zeros(pattern.nnz, dtype=bool)
+        needed[self.positions] = True
+        needed[by_column] = True
+        rank = np.cumsum(needed) - 1  # an entry's place among the needed ones
+        self.stack = np.ascontiguousarray(stack[:, needed])  # (lambda, mu) parts on those entries
+        self.at_positions, self.at_columns = rank[self.positions], rank[by_column]
+        local_column = np.full(pattern.n, -1, dtype=np.int64)
+        local_column[support] = np.arange(support.size)
+        indptr = np.zeros(pattern.n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(row[by_column], minlength=pattern.n), out=indptr[1:])
+        self.columns = sp.csr_matrix((np.zeros(by_column.size), local_column[cols[by_column]], indptr),
+                                     shape=(pattern.n, support.size))
         self._ordering = None
         self.by_ratio: dict = {}  # lambda / mu (None without a lambda part) -> (S, G, H) at mu = 1
 
@@ -190,6 +212,7 @@ class Condensed:
         #: material -> whether it has a Lame-lambda part (its condensed matrices then depend on its Poisson ratio)
         self.lam_parts = {name: bool(np.any(parts[(name, "lambda")])) for name in touched}
         self._split, self._materials = (touched, free, interface), None
+        self._work = None  # forces()'s arrays
 
     @property
     def materials(self) -> dict:
@@ -202,8 +225,12 @@ class Condensed:
             g, h = row[upper], pattern.indices[upper]
             slots = np.full(pattern.n, -1, dtype=np.int64)
             slots[interface] = np.arange(self.n_shared)
-            self._materials = {name: _Material(pattern, g, h, upper, mask, free, interface, slots)
-                               for name, mask in touched.items()}
+            support = np.flatnonzero(np.any(self.W != 0.0, axis=1))
+            self._materials = {
+                name: _Material(pattern, g, h, upper, mask, free, interface, slots, row,
+                                np.stack([self.parts[(name, "lambda")], self.parts[(name, "mu")]]), support)
+                for name, mask in touched.items()}
+            self._support = support
         return self._materials
 
     def pays(self, poissons: list[dict]) -> bool:
@@ -245,9 +272,10 @@ class Condensed:
     def _condense(self, name: str, m: _Material, ratio: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         from cvxopt import base, cholmod, matrix
 
-        data = self.parts.combine({(name, "lambda"): ratio, (name, "mu"): 1.0})
-        C = self.pattern.matrix(data) @ self.W  # each functional's column of the material's matrix
-        values = data[m.positions]
+        data = numpy_one_thread(lambda: np.array([ratio, 1.0]) @ m.stack)  # the material's entries (_Material)
+        m.columns.data = data[m.at_columns]
+        C = m.columns @ self.W[self._support]  # each functional's column of the material's matrix
+        values = data[m.at_positions]
         # the interface's diagonal shifted by delta: a material alone may have rigid motions that only the
         # other materials hold (the full pair's bond: its axial translation), so that S_m is singular; the
         # shift changes only the factor's last block, L_22 L_22^T = S_m + delta I, and is taken off again
@@ -301,30 +329,49 @@ class Condensed:
 
     def forces(self, moduli: dict, poissons: dict, X: np.ndarray) -> np.ndarray:
         """``R[q, s]``: the reaction of functional q (:attr:`names`' order) for the lift ``W X[:, s]`` (the
-        other prescribed dofs at 0), materials of ``moduli`` and ``poissons`` (material -> E, nu)."""
-        from scipy.linalg import cho_factor, cho_solve
+        other prescribed dofs at 0), materials of ``moduli`` and ``poissons`` (material -> E, nu).
+
+        The interface's matrix is summed and factorised in arrays kept across cases (a level's sweep solves
+        hundreds of them; the same products and LAPACK calls as fresh arrays would take)."""
+        from scipy.linalg.lapack import dpotrf, dpotrs
 
         X = np.asarray(X, dtype=float).reshape(len(self.names), -1)
-        S = G = R = None
-        for name in self.lam_parts:
+        if self._work is None:
+            n = self.n_shared
+            self._work = (np.empty((n, n)), np.empty((n, n)), np.empty((n, n), order="F"))
+        S, scaled, factor = self._work
+        G = R = None
+        for k, name in enumerate(self.lam_parts):
             Sm, Gm, Hm = self.matrices(name, poissons[name])
             mu = self.lame(moduli[name], poissons[name])[1]
-            if S is None:
-                S, G, R = mu * Sm, mu * Gm, mu * Hm
+            if k == 0:
+                np.multiply(Sm, mu, out=S)
+                G, R = mu * Gm, mu * Hm
             else:
-                S += mu * Sm
+                np.multiply(Sm, mu, out=scaled)
+                S += scaled
                 G += mu * Gm
                 R += mu * Hm
         b = -(G @ X)
+
+        def solve():
+            np.copyto(factor, S)  # Fortran order, as LAPACK takes it (cho_factor copied S so)
+            c, info = dpotrf(factor, lower=1, clean=0, overwrite_a=1)
+            if info != 0:
+                raise np.linalg.LinAlgError(f"{info}-th leading minor not positive definite")
+            x, info = dpotrs(c, b, lower=1)
+            if info != 0:
+                raise ValueError(f"illegal value in {-info}-th argument of dpotrs")
+            return x, S @ x - b
+
         try:
-            x = numpy_one_thread(lambda: cho_solve(cho_factor(S, lower=True, check_finite=False), b,
-                                                   check_finite=False))
+            x, residual = numpy_one_thread(solve)
         except np.linalg.LinAlgError as exc:
             raise SolverError(f"condensation: the interface's matrix is not positive definite ({exc})") from exc
+        nb = np.linalg.norm(b, axis=0)
+        res = np.linalg.norm(residual, axis=0)
         for k in range(b.shape[1]):
-            nb = float(np.linalg.norm(b[:, k]))
-            res = float(np.linalg.norm(S @ x[:, k] - b[:, k]))
-            rel = res / nb if nb > 0.0 else res
+            rel = res[k] / nb[k] if nb[k] > 0.0 else res[k]
             if not rel <= self.tol:
                 raise SolverError(f"relative residual {rel:.2e} > {self.tol:.0e} after the condensed solve")
         return G.T @ x + R @ X

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 
 from ..case import ParameterError
 
@@ -82,7 +82,10 @@ class Level:
         return self.t_mesh_s + self.t_assemble_s + self.t_solve_s
 
     def as_dict(self) -> dict:
-        out = asdict(self)
+        # the fields as they are (numbers) and info copied one level deep: what asdict() gave once its deep copy
+        # of info was replaced by this one, without that deep copy (section forces' nested lists: 0.5 of a
+        # default-grid geometry's 10 CPU-s)
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
         out["info"] = dict(self.info)
         return out
 

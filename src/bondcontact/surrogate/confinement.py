@@ -143,6 +143,11 @@ def rigid_plate_factor(x) -> np.ndarray:
     pos = np.log(x)
     pos -= l0
     pos *= inv_h
+    return _at_position(pos, lB, dlB)
+
+
+def _at_position(pos: np.ndarray, lB: np.ndarray, dlB: np.ndarray) -> np.ndarray:
+    """B from the table at ``pos``, the position in ln x in table steps (overwritten: the result)."""
     i = pos.astype(np.intp)
     np.clip(i, 0, len(dlB) - 1, out=i)
     pos -= i
@@ -158,12 +163,7 @@ def rigid_plate_factor_over(inv_x) -> np.ndarray:
     pos = np.log(inv_x)
     pos += l0
     pos *= -inv_h
-    i = pos.astype(np.intp)
-    np.clip(i, 0, len(dlB) - 1, out=i)
-    pos -= i
-    pos *= dlB.take(i)
-    pos += lB.take(i)
-    return np.exp(pos, out=pos)
+    return _at_position(pos, lB, dlB)
 
 
 def confined_fast(S, nu, m) -> np.ndarray:

@@ -75,8 +75,26 @@ def atlas_errors(sets: dict, title: str = ""):
             ax.set_ylabel("relative error [%]")
         if title:
             fig.suptitle(title)
-        axes[1].legend(frameon=False)
+        # below the panels: inside them the legend hid the points it names
+        handles, labels = axes[1].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncols=min(3, len(labels)), frameon=False)
     return fig
+
+
+def _coincident(sub, mrs) -> dict:
+    """{code: legend label} of the codes to draw: a code whose ratios equal an earlier one's on every panel (the
+    same formula and parameter choice, e.g. PFC's and LIGGGHTS' parallel bonds) is drawn once, both named, so that
+    no named line lies hidden under another."""
+    out: dict = {}
+    for code in sub.code.values:
+        v = sub.ratio.sel(code=code, modulus_ratio=mrs).values
+        same = next((c for c in out if np.allclose(v, sub.ratio.sel(code=c, modulus_ratio=mrs).values,
+                                                   rtol=1e-12, atol=0.0, equal_nan=True)), None)
+        if same is None:
+            out[str(code)] = str(code)
+        else:
+            out[same] += f" = {code}"
+    return out
 
 
 def atlas_dem(ratios, gap: float = 0.0173, nu: float = 0.25, modulus_ratios=(0.1, 1.0, 10.0)):
@@ -89,11 +107,14 @@ def atlas_dem(ratios, gap: float = 0.0173, nu: float = 0.25, modulus_ratios=(0.1
         mrs = [float(sub.modulus_ratio.values[_nearest_index(sub.modulus_ratio, m)]) for m in modulus_ratios]
         mrs = list(dict.fromkeys(mrs))
         fig, axes, spare = panel_grid(len(mrs))
+        codes = _coincident(sub, mrs)
+        markers = ("o", "s", "^", "D", "v", "P", "X", "*")
         for ax, mr in zip(axes, mrs):
-            for c, code in enumerate(sub.code.values):
+            for c, (code, label) in enumerate(codes.items()):
                 v = sub.ratio.sel(code=code, modulus_ratio=mr)
                 if np.isfinite(v).any():
-                    ax.loglog(sub.bond_radius_ratio, v, "o-", ms=2.5, lw=0.8, color=f"C{c % 10}", label=str(code))
+                    ax.loglog(sub.bond_radius_ratio, v, markers[c % len(markers)] + "-", ms=3, mfc="none", lw=0.8,
+                              color=f"C{c % 10}", label=label)
             ax.axhline(1.0, color="k", lw=0.6)
             ax.set_title(f"Ep/Eb = {mr:g}, Lc/Rp = {float(sub.gap_ratio):g}")
             ax.set_xlabel("Rb/Rp [-]")

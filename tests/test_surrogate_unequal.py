@@ -74,11 +74,14 @@ def test_factor_reproduces_its_space_and_is_one_at_equal_radii(load, reference):
 
 
 def kappa(load, lam, mr, gap, nu):
-    # the packaged equal-pair atlas, continued outside its box by its closed form's ratio (series_references)
+    # the packaged equal-pair atlas, continued outside its box by its closed form's ratio (series_references):
+    # a bond below the box's Rb/Rp first along its ray (lam, g) -> s (lam, g) to the box's edge, then every ratio
+    # to the box's nearest point
     from bondcontact.surrogate.evaluator import load_atlas
 
     a = load_atlas(None, load)
-    lc, gc = np.clip(lam, *a.bounds["bond_radius_ratio"]), np.clip(gap, *a.bounds["gap_ratio"])
+    s = np.maximum(a.bounds["bond_radius_ratio"][0] / lam, 1.0)
+    lc, gc = np.clip(s * lam, *a.bounds["bond_radius_ratio"]), np.clip(s * gap, *a.bounds["gap_ratio"])
     return a(lc, mr, gc, nu) * a.reference(lam, mr, gap, nu, nu) / a.reference(lc, mr, gc, nu, nu)
 
 
@@ -87,9 +90,11 @@ def test_series_reference_is_the_two_halves_in_series(load):
     # each half of an equal pair is twice its stiffness: the pair of radii Ri, Rj with one bond is the harmonic
     # mean of the equal pairs of Ri and of Rj, the latter at its own ratios lam/r, g/r and scaled by r^p
     p = {"normal": 1, "torsion": 3, "bending": 3, "shear": 1}[load]
-    lam, mr, gap, nu = np.array([0.05, 0.3, 0.96, 1.0]), np.array([0.02, 1.0, 0.03, 50.0]), \
-        np.array([0.002, 0.05, 0.035, 0.3]), np.array([0.12, 0.25, 0.2, 0.38])
-    r = np.array([3.9, 1.5, 1.04, 2.0])  # the first has lam/r and g/r outside the equal atlas's box
+    lam, mr, gap, nu = np.array([0.05, 0.3, 0.96, 1.0, 0.5]), np.array([0.02, 1.0, 0.03, 50.0, 3.0]), \
+        np.array([0.002, 0.05, 0.035, 0.3, 0.0015]), np.array([0.12, 0.25, 0.2, 0.38, 0.3])
+    # the first has lam/r and g/r outside the equal atlas's box (along its ray g/r stays below it), the last g/r
+    # alone
+    r = np.array([3.9, 1.5, 1.04, 2.0, 2.5])
     ki, kj = kappa(load, lam, mr, gap, nu), r**p * kappa(load, lam / r, mr, gap / r, nu)
     got = series_references((load,), lam, mr, gap, nu, r)[load]
     np.testing.assert_allclose(got, 2 / (1 / ki + 1 / kj) / ki, rtol=1e-12)
@@ -107,9 +112,11 @@ def test_series_reference_is_the_two_halves_in_series(load):
 def test_series_reference_carries_most_of_the_packaged_fe_factor(load):
     # the reason for the reference: at the packaged atlas's FE nodes the factor relative to the series varies
     # far less than the factor alone (where a stiff bond nearly reaches the smaller sphere's equator the FE factor
-    # falls to 0.35-0.64 at Rj/Ri 2, and the series with it). Measured on the packaged nodes: max |ln F| 1.04 /
-    # 0.66 / 0.69 / 0.44, max |ln F/F_ref| 0.031 / 0.023 / 0.092 / 0.052 (normal / torsion / bending / shear);
-    # the series of the closed forms instead of the atlases gave 0.044 / 0.22 / 0.25 / 0.22, and F_ref = 1 fails
+    # falls to 0.35-0.64 at Rj/Ri 2, and the series with it). Measured on the packaged nodes (the 11 x 9 x 8 x 3
+    # x 5 atlas, the series continued along the bond's ray): max |ln F| 1.04 / 0.75 / 0.70 / 0.44, max |ln F/F_ref|
+    # 0.023 / 0.023 / 0.092 / 0.066 (normal / torsion / bending / shear; normal 0.026 continued at a fixed gap);
+    # on an older grid the series of the closed forms instead of the atlases gave 0.044 / 0.22 / 0.25 / 0.22, and
+    # F_ref = 1 fails
     from bondcontact.surrogate.unequal import PACKAGED_UNEQUAL_ATLAS
 
     ds = xr.open_dataset(PACKAGED_UNEQUAL_ATLAS)

@@ -16,8 +16,9 @@ of :math:`R_j` (whose own ratios are :math:`\lambda/r` and :math:`g/r`),
 .. math::  F_{ref} = \frac{2q}{1+q}, \qquad q = r^p\,\frac{\kappa(\lambda/r, \beta, g/r, \bar\nu)}
            {\kappa(\lambda, \beta, g, \bar\nu)},
 
-with :math:`\kappa` the packaged equal-pair atlas of the load (outside its box, the value at the box's edge
-times the closed form's ratio) and :math:`p` the load's power of the radius in its normalisation (1 normal and
+with :math:`\kappa` the packaged equal-pair atlas of the load (outside its box, the value at the box's edge,
+reached along the bond's ray :math:`(\lambda, g) \to s(\lambda, g)` where :math:`\lambda` is below it, times
+the closed form's ratio: :func:`_equal_pairs`) and :math:`p` the load's power of the radius in its normalisation (1 normal and
 shear, 3 torsion and bending).  The nodes' FE ratio :math:`k(r)/k(1)` (both from the same run) is interpolated
 as :math:`\ln(F/F_{ref})` by a tensor spline over :math:`(\xi(\lambda), \ln\beta, \ln g, \nu, \ln r)`, the
 evaluator's coordinates plus :math:`\ln r`.  The reference carries what a spline in :math:`\ln r` could not:
@@ -82,8 +83,16 @@ _CLIPPED = ("bond_radius_ratio", "modulus_ratio", "gap_ratio")
 
 def _equal_pairs(loads, lam, mr, gap, nu, nub) -> dict:
     """{load: the packaged equal-pair atlas of the load at (lam, mr, gap, nu, nub)}, the loads on one grid
-    stacked (:func:`~.stacked.evaluate_many`); outside the atlas's box the value at the box's nearest point
-    times the ratio of the load's closed form (the atlas's reference) at the point and there."""
+    stacked (:func:`~.stacked.evaluate_many`); outside the atlas's box the value at a point of the box times the
+    ratio of the load's closed form (the atlas's reference) at the point and there.
+
+    That point: a bond smaller than the box's smallest Rb/Rp is moved along its ray, (lam, g) -> s (lam, g) with
+    s = lam_min / lam, to the box's edge (a bond much smaller than the sphere sees nearly a half-space, whose
+    k/(E R^p) goes as s^p at a fixed Lc/Rb; the closed form's ratio carries that and the sphere's curvature), then
+    every ratio still outside to the box's nearest point.  (Until 2026-12-18 every ratio went to the nearest
+    point, lam alone to lam_min at a fixed g: the larger sphere's F_ref was then 1.4-3.8 % off its FE halves at
+    Rb/Rj 0.009, and the error swung with the gap; along the ray within 0.1 %; docs/atlas.md, "The series
+    reference continued along the bond's ray".)"""
     from .stacked import evaluate_many
 
     atlases = {load: load_atlas(None, load) for load in loads}
@@ -92,7 +101,8 @@ def _equal_pairs(loads, lam, mr, gap, nu, nub) -> dict:
         boxes.setdefault(tuple(atlas.bounds[n] for n in _CLIPPED), []).append(load)
     values, result = (lam, mr, gap), {}
     for box, group in boxes.items():
-        inside = tuple(np.clip(v, *b) for v, b in zip(values, box))
+        s = np.maximum(box[0][0] / np.asarray(lam, dtype=float), 1.0)  # 1 but for a bond below the box
+        inside = tuple(np.clip(v, *b) for v, b in zip((lam * s, mr, gap * s), box))
         k = evaluate_many({load: atlases[load] for load in group}, (*inside, nu, nub))
         moved = np.flatnonzero(np.ravel(np.any([c != v for c, v in zip(inside, values)], axis=0)))
         at = [np.ravel(v)[moved] for v in (*values, nu, nub)]

@@ -21,6 +21,8 @@
 # docs/atlas.md). Built at 3b7d3ff: 4,170 CPU-s of solves; on seed 18 the factor within 0.16 / 0.14 / 0.86 / 0.42 /
 # 0.76 % (bending at Rb/Rj 0.009, below the equal-pair atlases; the coupling at a point with nu_b != nu_p, which this
 # atlas does not hold: -0.08 % there with equal ratios).
+# Refitted with the series reference continued along the bond's ray below Rb/Rp 0.02 (docs/atlas.md, "The series
+# reference continued along the bond's ray"): on seed 18 0.16 / 0.16 / 0.40 / 0.13 / 0.76 %.
 atlas:
   build: true
   rtol: 1.0e-3

@@ -228,6 +228,23 @@ def test_small_stiff_neck_is_the_bonded_punch_neck(gap, nu):
     assert float(cf.kn(lam, beta, gap, nu, nu, params=PARAMS)) == pytest.approx(neck, rel=2e-4)
 
 
+def test_a_bond_of_another_poisson_ratio_drags_the_spheres_face():
+    # Terms.face_drag: 1 + (B_p - 1)/e_p beta (nu_b - nu_p)/(1 + beta), B_p Mossakovskii's bonded_punch_ratio, e_p =
+    # (1 - 2 nu_p)(1 + nu_p)/2; None (no factor) for nu_b = nu_p, so the fit's equal pairs do not see it
+    assert cf.Terms(0.3, 0.1, 0.01, 0.25).face_drag is None
+    beta = np.array([1e-9, 0.1, 1.0, 100.0])
+    t = cf.Terms(0.3, beta, 0.01, 0.25, 0.4)
+    gain = (float(cf.bonded_punch_ratio(0.25)) - 1.0) / (0.5 * 0.5 * 1.25)
+    np.testing.assert_allclose(t.face_drag, 1.0 + gain * 0.15 * beta / (1.0 + beta), rtol=1e-14)
+    assert t.face_drag[0] == pytest.approx(1.0, abs=1e-9)  # a rigid bond: the bonded punch, whatever nu_b
+    # it divides the truncated sphere's compliance: kn grows with nu_b at fixed nu_p, and a block mixing equal and
+    # unequal pairs gives each pair its own value
+    k = cf.kn(0.3, 0.1, 0.01, 0.25, np.array([0.1, 0.25, 0.4]), params=PARAMS)
+    assert k[0] < k[1] < k[2]
+    mixed = cf.kn(np.array([0.3, 0.3]), 0.1, 0.01, 0.25, np.array([0.25, 0.4]), params=PARAMS)
+    assert mixed[0] == float(cf.kn(0.3, 0.1, 0.01, 0.25, params=PARAMS)) and mixed[1] == pytest.approx(k[2], rel=1e-15)
+
+
 @pytest.mark.parametrize("lam", [0.3, 0.8])
 def test_uniform_load_weight_is_one_at_equal_moduli_and_fades_either_way(lam):
     # u = 1/cosh(ln beta / w): its terms (psi's exponent, the Poisson fade) take their full value at Ep = Eb and

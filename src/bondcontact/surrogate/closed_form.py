@@ -270,6 +270,15 @@ def kn_block(p, t: Terms) -> np.ndarray:
     else:  # no fade
         fade = np.ones_like(lam)
     Cs = (1.0 - nu * nu * fade) / (2.0 * a_eff) * psi * phi
+    # a bond of another Poisson ratio than the spheres' drags the sphere's face outwards (nu_b > nu_p) or less
+    # (Terms.face_drag, no constant: 1 for nu_b = nu_p, and as beta -> 0).  The residual with nu_b != nu_p (the
+    # atlas's four unequal pairs against their equal neighbours) asked for it: the FE's ln kn grows with nu_b at fixed
+    # nu_p by about 0.33 beta per unit nu_b at beta <= 0.1, whatever the gap, for Rb/Rp < 0.7, the form's not at all;
+    # and for soft bonds, where the spheres carry 80-95 % of the compliance, 2-3.5 % more than the form's from nu_b
+    # 0.25 to 0.4 (nu_p 0.25).  The first-order Mossakovskii size takes about a third of the stiff side's and half
+    # the soft side's; the fit cannot size it (0 on its equal pairs), so it is not fitted
+    if (drag := t.face_drag) is not None:
+        Cs /= drag
     k = np.flatnonzero(t.sphere_contrast != 0)
     if k.size:
         contrast = power_from_log(np.log(t.sphere_contrast.take(k)), p[19])

@@ -14,7 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .confinement import confined_ratio, shaped
+from .confinement import bonded_punch_ratio, confined_ratio, shaped
 
 __all__ = ["Terms", "edge", "power_from_log", "shape_factor"]
 
@@ -115,6 +115,37 @@ class Terms:
     @cached_property
     def sphere_contrast(self):  # the spheres' in excess of the bond's, over their own: 1 - nu_b beta/nu_p
         return np.maximum(1.0 - self.nub * self.beta / self.nu, 0.0)
+
+    @cached_property
+    def face_drag(self):
+        r"""The factor dividing the truncated sphere's compliance for a bond of Poisson ratio other than the
+        spheres': :math:`1 + rac{B_p - 1}{e_p}\,rac{eta(
+u_b - 
+u_p)}{1 + eta}`, 1 where
+        :math:`
+u_b = 
+u_p`.  Under a load through a disc a half-space's face contracts radially by :math:`e_p =
+        (1-2
+u_p)(1+
+u_p)/2` per unit stress; a bonded rigid disc holds it at 0 and divides the frictionless
+        punch's compliance by Mossakovskii's :math:`B_p` (:func:`bonded_punch_ratio`).  The bond expands by
+        :math:`
+u_beta`; its excess over a bond of the spheres' own ratio, :math:`(
+u_b-
+u_p)eta`, shared
+        between face and bond by their moduli (:math:`1/(1+eta)` of it imposed on the face), drags the face
+        outwards; to first order that moves the compliance as holding :math:`e_p` does, in proportion (Betti: the
+        normal displacement a radial traction causes is the radial one a normal load causes).  No fitted constant:
+        0 on the fit's equal pairs; :math:`	o 1` as :math:`eta 	o 0` (the bonded rigid punch stays exact)."""
+        if self.same_poisson:
+            return None
+        nu = self.nu
+        e_p = 0.5 * (1.0 - 2.0 * nu) * (1.0 + nu)
+        out = bonded_punch_ratio(nu) - 1.0
+        out /= np.maximum(e_p, 1e-12)  # -> 0 as nu_p -> 1/2 (B_p - 1 is O(e_p^2))
+        out *= (self.nub - nu) * self.beta / (1.0 + self.beta)
+        out += 1.0
+        return out
 
     @cached_property
     def m_nu(self):

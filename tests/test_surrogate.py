@@ -15,8 +15,8 @@ from bondcontact.surrogate import closed_form as cf
 from bondcontact.surrogate.evaluator import Atlas, OutsideDomain
 
 #: constants with every fitted term switched on (the committed ones are read where a test needs them)
-PARAMS = np.array([0.54, -0.04, 0.89, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.74, 1.27, 0.21, 0.4, 2.4, 0.6,
-                   0.12, -0.07, 2.0])
+PARAMS = np.array([0.54, -0.04, 1.2, 1.45, 14.9, 3.06, 0.087, 0.055, 0.68, 19.1, 0.40, 0.74, 1.27, 0.21, 0.4, 2.4, 0.6,
+                   0.12, -0.07, 2.0, 2.3])
 
 
 # --- the closed form --------------------------------------------------------------------------------------
@@ -243,6 +243,20 @@ def test_a_bond_of_another_poisson_ratio_drags_the_spheres_face():
     assert k[0] < k[1] < k[2]
     mixed = cf.kn(np.array([0.3, 0.3]), 0.1, 0.01, 0.25, np.array([0.25, 0.4]), params=PARAMS)
     assert mixed[0] == float(cf.kn(0.3, 0.1, 0.01, 0.25, params=PARAMS)) and mixed[1] == pytest.approx(k[2], rel=1e-15)
+
+
+@pytest.mark.parametrize("nu", [0.1, 0.4])
+def test_a_thin_stiff_disc_holds_the_face_less_than_a_rigid_punch(nu):
+    # the bonded punch's gain times rho/(1 + rho), rho = plate_rigidity (g + w)/(beta lambda): the disc's membrane
+    # stiffness over the face's.  A thinner disc holds the face less (less stiff); as rho -> infinity (plate_rigidity
+    # large) the form is the one without the factor
+    lam, beta = 0.05, 0.1
+    thin, thick = (float(cf.kn(lam, beta, g, nu, params=PARAMS)) for g in (0.001, 0.3))
+    rigid = PARAMS.copy()
+    rigid[20] = 1e12
+    assert thin < float(cf.kn(lam, beta, 0.001, nu, params=rigid))
+    assert float(cf.kn(lam, beta, 0.3, nu, params=rigid)) / thick - 1 < (
+        float(cf.kn(lam, beta, 0.001, nu, params=rigid)) / thin - 1)
 
 
 @pytest.mark.parametrize("lam", [0.3, 0.8])

@@ -59,7 +59,9 @@ over :math:`\lambda` 0.35--0.98, the rigid and soft sides about 0: a single :mat
 part beside :math:`q_u u` was fitted to 1.6e-41 and dropped).
 Under a stiff bond :math:`\Phi` tends to Mossakovskii's bonded rigid punch,
 :math:`1/` :func:`bonded_punch_ratio`, with no fitted factor (the FE necks at :math:`\lambda = 0.02`,
-:math:`E_p/E_b = 0.01` sit within 1.3 % of it, at 0.1 within 1.2 % but for the thinnest gap, 3.6 %), and the
+:math:`E_p/E_b = 0.01` sit within 1.3 % of it, at 0.1 within 1.2 % but for the thinnest gap, 3.6 %), its gain
+weighted by the disc's membrane stiffness against the face's, :math:`\rho/(1+\rho)`, :math:`\rho \propto (g +
+w)/(\beta\lambda)` (a thin disc holds the face's contraction less than a rigid one), and the
 truncated sphere, a layer of height about :math:`s_a` bonded to the disc on one face and free to slide on the
 equator, is confined as one: :math:`f_s` is
 :func:`confinement` at :math:`S = \lambda/(4 s_a)` (its thin-layer limit as :math:`\lambda \to 1`) times the
@@ -68,6 +70,10 @@ rigid bond at :math:`\lambda = 0.92` the FE's stiffness grows by 27 % from :math
 :math:`f_s` gave 11 %.  Linear in the contrast (:math:`n = 1`) it confined the sphere under :math:`E_p/E_b = 0.316`
 too much: 6 % too stiff at :math:`\lambda = 0.98`, :math:`\nu = 0.4`; the fit puts :math:`n` near 5, a disc
 restrains the sphere only once it is much the stiffer.)
+
+A bond of another Poisson ratio than the spheres' drags the face outwards (:math:`\nu_b > \nu_p`) or less:
+:math:`C_s` is divided by :attr:`Terms.face_drag` (no constant; 1 for :math:`\nu_b = \nu_p` and as
+:math:`\beta \to 0`).
 
 **Contrasts.**  A bond confined by the spheres, or a sphere by a stiff bond, is held by the difference of their
 lateral strains under the same stress.  The lens's contrast is its own lateral strain, :math:`\nu_b\beta`, less
@@ -95,12 +101,12 @@ and 2.0 % less stiff at 0.1 (the constants before).  The truncated sphere's cont
 - :math:`\lambda \to 0` at fixed :math:`g`, :math:`\beta \to 0`: Mossakovskii's bonded rigid punch on each
   half-space in series with the bond column (:math:`u`, :math:`f_s` and the rim act only at finite :math:`\lambda`).
 
-The fitted terms (:data:`PARAMETER_NAMES`, 20 constants) are :math:`\psi` (with its uniform-load and soft-bond
-exponents), :math:`\Phi`, the Poisson fade under a uniform load (with :math:`u`'s width; its constant part, fitted
-to 1.6e-41, was dropped), the confinement's shape, gradient and spheres' compliance factors, the truncated sphere's
-confinement power, the blend of the loaded radius between a stiff and a soft bond with the caps' spreading and the
-rim of a stiff bond reaching the equator, its reach growing with the sphere's :math:`M/G` (:func:`kn_block`,
-commented term by term);
+The fitted terms (:data:`PARAMETER_NAMES`, 21 constants) are :math:`\psi` (with its uniform-load and soft-bond
+exponents), :math:`\Phi` (with the disc's membrane rigidity), the Poisson fade under a uniform load (with
+:math:`u`'s width; its constant part, fitted to 1.6e-41, was dropped), the confinement's shape, gradient and
+spheres' compliance factors, the truncated sphere's confinement power, the blend of the loaded radius between a
+stiff and a soft bond with the caps' spreading and the rim of a stiff bond reaching the equator, its reach growing
+with the sphere's :math:`M/G` (:func:`kn_block`, commented term by term);
 their constants come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
 with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the atlas evaluator's reference
@@ -140,7 +146,7 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
                    "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "rim_poisson",
                    "conf_shape", "conf_gradient", "rim_reach_poisson", "uniform_width", "uniform_fade",
-                   "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power")
+                   "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power", "plate_rigidity")
 
 
 def _phi12(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -227,11 +233,24 @@ def kn_block(p, t: Terms) -> np.ndarray:
     psi *= 1.0 + p[1] * lam * one_lam
     # Phi: the punch under a stiff bond -> 1 at beta = 1 -> under a soft one.  Stiff side: Mossakovskii's bonded
     # rigid punch exactly as beta -> 0 (the FE's neck at lambda = 0.02, Ep/Eb = 0.01 matches it within 1.3 %),
-    # reached as (1 - beta)^p2; soft side: a gain fading in over ln(beta)
+    # reached as (1 - beta)^p2, p2 >= 1 (_LO: a power below 1 is a cusp at Ep = Eb, an infinite slope in ln(Ep/Eb)
+    # that the evaluator's spline cannot follow); soft side: a gain fading in over ln(beta).  The bonded punch's
+    # gain is the disc holding the face's radial contraction, by its in-plane (membrane) stiffness E_b t against the
+    # face's E_p lambda (both faces contract alike, so the bond's shear does not hold them): the gain times rho/(1 +
+    # rho), rho = p20 (g + w)/(beta lambda), g + w about the lens's mean thickness; -> 1 as beta -> 0 or lambda -> 0
+    # at fixed g, so the bonded-punch limits stay exact.  Without it a thin disc ten times stiffer than the spheres
+    # was held as a rigid one: +4.0 % at Rb/Rp 0.045-0.065, Ep/Eb 0.1, Lc/Rp 0.001, nu 0.1, the fit nodes' worst
+    # (+1.4 % at nu 0.25 and +0.3 % at 0.4, as Mossakovskii's gain falls, 7.5 / 4.0 / 0.9 %), less with the gap
     phi = np.ones_like(beta)
     k = t.stiff_at
     if k.size:
-        phi[k] += power_from_log(np.log(1.0 - beta.take(k)), p[2]) * (1.0 / bonded_punch_ratio(nu.take(k)) - 1.0)
+        bk = beta.take(k)
+        rho = gap.take(k) + t.w.take(k)
+        rho *= p[20]
+        rho /= bk * lam.take(k)
+        gain = power_from_log(np.log(1.0 - bk), p[2])
+        gain *= rho / (1.0 + rho)
+        phi[k] += gain * (1.0 / bonded_punch_ratio(nu.take(k)) - 1.0)
     k = np.flatnonzero(t.soft != 0)
     if k.size:
         # tanh(y) = (1 - e^-2y)/(1 + e^-2y), y > 0: one exp (np.tanh costs ~15 ns a point here, exp ~5.5)
@@ -353,10 +372,13 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 #: Rb/Rp = 1e-4).  It was 0.05 while the atlas had no node between Rb/Rp 0.92 and 1, where a narrower rim was a cliff
 #: between the nodes (FE at Rb/Rp 0.96-0.998, Ep/Eb 0.01 and 0.1: -35 % at width 1e-4); with those nodes the fit puts
 #: it inside the bounds (tests/test_surrogate.py holds the rise before the equator to the FE's)
+#: stiff_power is bounded below by 1 (see kn_block's Phi): with the plate's rigidity the fit put it at 0.40, a cusp at
+#: Ep = Eb that took the evaluator's check points from 0.19 to 0.84 % (worst Rb/Rp 0.056, Ep/Eb 0.69); at 1 the fit
+#: half is as good (3.973 / 0.667 -> 3.976 / 0.665 % max / median)
 _START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 1.0, 1.0, 0.5, 0.0, 1.0,
-                   1.0, 0.0, 0.0, 1.0])
-_LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, -3.0, 0.05,
-                -0.4, -0.4, -0.4, 0.2])
+                   1.0, 0.0, 0.0, 1.0, 1.0])
+_LO = np.array([0.05, -2.0, 1.0, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, -3.0, 0.05,
+                -0.4, -0.4, -0.4, 0.2, 1e-3])
 #: The atlas evaluator (surrogate.evaluator) interpolates ln(k_FE/reference) by cubic splines through the nodes; its
 #: reference is this form refitted with the rim's width at least this (``evaluator_reference`` in CONSTANTS_FILE,
 #: the rule atlas_fit) where the closed form's is narrower.  A reference is only something to interpolate against, not
@@ -370,7 +392,7 @@ _LO = np.array([0.05, -2.0, 0.1, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0,
 REFERENCE_RIM_WIDTH_FLOOR = 0.05
 _RIM_WIDTH = PARAMETER_NAMES.index("rim_width")
 _HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 10.0, 10.0, 5.0, 5.0, 20.0,
-                10.0, 3.0, 3.0, 10.0])
+                10.0, 3.0, 3.0, 10.0, 1e3])
 
 
 def relative_errors(params, points: dict, k_fe) -> np.ndarray:

@@ -257,9 +257,24 @@ def kn_block(p, t: Terms) -> np.ndarray:
         e = log_beta.take(k) / (-0.5 * p[4])  # -2y, y = ln(beta)/p4 as before
         np.exp(e, out=e)
         phi[k] += (1.0 - e) / (1.0 + e) * (p[3] - 1.0)
-    # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns)
+    # the caps under a soft bond: a load concentrated near the axis spreads in them (shorter columns), and once they
+    # are deep against the loaded radius a (below) it spreads as in a half-space, whose compliance carries the
+    # (1 - nu_p^2) a column's lacks (the truncated sphere's Poisson fade the other way round): times 1 - nu^2 chi
+    # soft w/(w + a), 1 for a stiff bond or a small one.  Without it the thin lens reaching the equator under a very
+    # soft bond was too soft the more the higher nu, the fit nodes' worst: -3.98 % at Rb/Rp 0.993, Ep/Eb 100, Lc/Rp
+    # 0.001, nu 0.4 (-2.3 % at nu 0.1), where the caps carry the central columns' compliance; -3.2 % with it
     chi = beta / (beta + p[9])
-    eta = 1.0 - (1.0 - p[10]) * chi * t.soft
+    lam2 = t.lam2
+    eta = loaded_radius_ratio(lam2 / gap)
+    eta *= lam  # the loaded radius a under a soft lens
+    a_layer2 = eta * eta
+    eta += t.w
+    np.divide(t.w, eta, out=eta)
+    eta *= nu * nu
+    eta *= chi
+    eta *= t.soft
+    eta = 1.0 - eta
+    eta *= 1.0 - (1.0 - p[10]) * chi * t.soft
     # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
     # pressure (S M_b/(E_p beta) against 1, which is what leaves a much stiffer bond unconfined); the contrast is the
     # bond's lateral strain in excess of the sphere's face's (Terms.bond_contrast: a half-space's face stretches where
@@ -272,10 +287,7 @@ def kn_block(p, t: Terms) -> np.ndarray:
     # over the disc, 2 (lam^2/ln(1 + lam^2/g) - g), before, is ruled by the pressure's far tail (1.47 times this
     # radius at lam^2/g = 300) and left the fit's largest broad bias, +4 to +5 % at Rb/Rp 0.27-0.57, Ep/Eb 31.6-100,
     # Lc/Rp 0.001, nu 0.1 on the fit nodes; with this radius the gap's widening by the spheres' deflection that it
-    # had (g' = g + c (1 - nu^2)(f/beta) sqrt(g')) was fitted to c = 0, and was dropped
-    lam2 = t.lam2
-    a_layer2 = loaded_radius_ratio(lam2 / gap) ** 2
-    a_layer2 *= lam2
+    # had (g' = g + c (1 - nu^2)(f/beta) sqrt(g')) was fitted to c = 0, and was dropped (a_layer2 above)
     a_eff = np.sqrt((1.0 - chi) * lam2 + chi * a_layer2)
     # the punch's (1 - nu^2) of a half-space fades towards the 1 of a cylinder in uniaxial stress as the disc covers
     # the section, the sooner the more uniform the load; under a stiff bond the truncated sphere, a layer of height

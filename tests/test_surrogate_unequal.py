@@ -108,24 +108,6 @@ def test_series_reference_is_the_two_halves_in_series(load):
     assert np.all(many["coupling"] == 1.0)
 
 
-def test_coupling_reference_is_one_at_equal_ratios_and_the_shears_split_otherwise():
-    # the coupling, a shear force times a lever, takes the split of nu_b from nu_p as the shear's series reference
-    # does: F_ref,s(nu_p, nu_b) / F_ref,s(mean, mean); 1 wherever the two ratios are equal (every atlas node)
-    lam, mr, gap = np.array([0.05, 0.3, 0.96, 0.5]), np.array([0.02, 1.0, 0.03, 50.0]), \
-        np.array([0.002, 0.05, 0.035, 0.3])
-    nu, nub, r = np.array([0.2, 0.25, 0.3, 0.25]), np.array([0.3, 0.25, 0.2, 0.4]), np.array([3.9, 1.5, 1.04, 2.0])
-    got = series_references(("coupling",), lam, mr, gap, nu, r, nub)["coupling"]
-    mean = 0.5 * (nu + nub)
-    shear = series_references(("shear",), lam, mr, gap, nu, r, nub)["shear"]
-    want = shear / series_references(("shear",), lam, mr, gap, mean, r)["shear"]
-    np.testing.assert_allclose(got, want, rtol=1e-13)
-    assert got[1] == 1.0 and np.all(got[[0, 2, 3]] != 1.0)
-    # with the shear asked for too, its values are reused: the same numbers
-    both = series_references(("shear", "coupling"), lam, mr, gap, nu, r, nub)
-    np.testing.assert_allclose(both["coupling"], got, rtol=1e-13)
-    np.testing.assert_allclose(both["shear"], shear, rtol=1e-13)
-
-
 @pytest.mark.parametrize("load", ["normal", "torsion", "bending", "shear"])
 def test_series_reference_carries_most_of_the_packaged_fe_factor(load):
     # the reason for the reference: at the packaged atlas's FE nodes the factor relative to the series varies

@@ -327,10 +327,8 @@ def unequal_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, load
     pin = {k: v[ok] for k, v in p.items()}
     factor = f(*(a[ok] for a in args))
     out = {"factor": {**cf.error_summary(factor / (kr[ok] / k1[ok]) - 1.0, pin), "refused": int((~ok).sum()),
-                      "reference": ("none" if f.reference != "series" else
-                                    "the two halves in series (surrogate.unequal.series_references)"
-                                    if load != "coupling" else "1 at equal Poisson ratios; otherwise the shear's "
-                                    "series reference at the two over that at their mean")}}
+                      "reference": ("the two halves in series (surrogate.unequal.series_references)"
+                                    if f.reference == "series" and load != "coupling" else "none")}}
     try:
         ev = load_atlas(None, load)
     except OutsideDomain:

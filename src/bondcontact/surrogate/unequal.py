@@ -28,11 +28,7 @@ steeply there (to 0.35 at :math:`\lambda = 1`, :math:`r = 2`); relative to the s
 within 0.97-1.02 (normal) and 0.96-1.10 (the lateral loads), against 0.35-1.47 and 0.50-1.86 alone.  On the
 check points of two seeds that played no part in choosing it (40 each) the factor's largest error fell from
 1.5-6.3 % to 0.14-0.88 % (docs/atlas.md, "The unequal-radius factor relative to two halves in series").  The
-coupling (a moment about sphere i's centre, not a series quantity) has no series of its own: its reference is 1
-at equal Poisson ratios (every node of the atlas), and with :math:`\nu_b \ne \nu_p` the shear's series reference
-at the two ratios over the same at their mean (:func:`_coupling_split`: the coupling is the shear force times a
-lever, and the spline, taken at the mean, cannot carry the split; on the check points of seeds 15-18 the
-coupling's largest error at such pairs went 0.47 / 0.17 / 0.21 / 0.76 % to 0.18 / 0.34 / 0.10 / 0.33 %).
+coupling (a moment about sphere i's centre, not a series quantity) has no reference (:math:`F_{ref} = 1`).
 :math:`F(1) = 1` exactly.
 Its error is measured on check points drawn in :math:`(1, r_{max})`, each with its twin at :math:`r = 1`
 (:func:`bondcontact.studies.atlas.check_points`), by ``atlas_fit``.  A pair with :math:`\nu_b \ne \nu_p` takes
@@ -75,7 +71,7 @@ __all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor", "series_refe
 PACKAGED_UNEQUAL_ATLAS = Path(__file__).with_name("data") / "stiffness_atlas_unequal.nc"
 
 
-#: the power p of the radius in each load's normalisation k/(E R^p); the coupling has no series of its own
+#: the power p of the radius in each load's normalisation k/(E R^p); the coupling has no reference
 POWER = {"normal": 1, "torsion": 3, "bending": 3, "shear": 1}
 #: the factor's references: the pair's two halves in series (the default), or none (F interpolated alone)
 REFERENCES = ("series", None)
@@ -126,40 +122,22 @@ def series_references(loads, lam, mr, gap, nu, r, nub=None, own: dict | None = N
     r"""{load: :math:`F_{ref} = 2q/(1+q)`}, :math:`q = r^p\,\kappa(\lambda/r, \beta, g/r)/\kappa(\lambda, \beta, g)`,
     the factor of the pair's two halves in series, each half an equal pair's (the module's docstring), with
     :math:`\kappa` the packaged equal-pair atlas at the Poisson ratios (``nu``, ``nub``; ``nub`` default ``nu``);
-    for the coupling, 1 at equal ratios and the shear's split otherwise (:func:`_coupling_split`).  ``own``: {load: :math:`\kappa(\lambda, \beta, g)`} where already known (the equal pair's
+    1 for the coupling.  ``own``: {load: :math:`\kappa(\lambda, \beta, g)`} where already known (the equal pair's
     value :func:`bondcontact.stiffness` multiplies)."""
     nub = nu if nub is None else nub
     lam, mr, gap, nu, nub, r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, mr, gap, nu, nub, r)))
     out = {load: np.ones(lam.shape) for load in loads if load not in POWER}
     series = [load for load in loads if load in POWER]
-    if series:
-        own = dict(own or {})
-        missing = [load for load in series if load not in own]
-        if missing:
-            own.update(_equal_pairs(missing, lam, mr, gap, nu, nub))
-        other = _equal_pairs(series, lam / r, mr, gap / r, nu, nub)
-        for load in series:
-            q = r ** POWER[load] * other[load] / own[load]
-            out[load] = 2.0 * q / (1.0 + q)
-    if "coupling" in out:
-        out["coupling"] = _coupling_split(lam, mr, gap, nu, nub, r, out.get("shear"))
-    return out
-
-
-def _coupling_split(lam, mr, gap, nu, nub, r, shear=None) -> np.ndarray:
-    r"""The coupling's reference: 1 where :math:`\nu_b = \nu_p`, else the shear's series reference at the pair's
-    two Poisson ratios over the same at their mean, :math:`F_{ref,s}(\nu_p, \nu_b) / F_{ref,s}(\bar\nu, \bar\nu)`
-    (``shear``: the first where already known).  The coupling is the shear force times its lever about sphere i's
-    centre, so how the split of the two ratios moves its factor is, to first order, how it moves the shear's; the
-    factor's spline, on equal-ratio nodes and taken at the mean, cannot carry it (module docstring)."""
-    out = np.ones(lam.shape)
-    k = np.flatnonzero(np.ravel(nub != nu))
-    if k.size:
-        lam, mr, gap, nu, nub, r = (np.ravel(v)[k] for v in (lam, mr, gap, nu, nub, r))
-        mean = 0.5 * (nu + nub)
-        at_pair = (np.ravel(shear)[k] if shear is not None
-                   else series_references(("shear",), lam, mr, gap, nu, r, nub)["shear"])
-        out.reshape(-1)[k] = at_pair / series_references(("shear",), lam, mr, gap, mean, r)["shear"]
+    if not series:
+        return out
+    own = dict(own or {})
+    missing = [load for load in series if load not in own]
+    if missing:
+        own.update(_equal_pairs(missing, lam, mr, gap, nu, nub))
+    other = _equal_pairs(series, lam / r, mr, gap / r, nu, nub)
+    for load in series:
+        q = r ** POWER[load] * other[load] / own[load]
+        out[load] = 2.0 * q / (1.0 + q)
     return out
 
 

@@ -32,7 +32,10 @@ coupling (a moment about sphere i's centre, not a series quantity) has no refere
 :math:`F(1) = 1` exactly.
 Its error is measured on check points drawn in :math:`(1, r_{max})`, each with its twin at :math:`r = 1`
 (:func:`bondcontact.studies.atlas.check_points`), by ``atlas_fit``.  A pair with :math:`\nu_b \ne \nu_p` takes
-the spline at the mean Poisson ratio and the reference at its two (the check points hold such pairs).
+the spline at the mean Poisson ratio, the reference at its two, and the change the split makes to
+:math:`\ln(F/F_{ref})` from an atlas holding such pairs at several radius ratios (:mod:`.unequal_pairs`: the atlas's
+own where it has them, as the default grid does, else the packaged default-grid atlas, :func:`split_pairs_for`;
+the check points hold such pairs).
 
 For the coupling, the moment about sphere i's centre, swapping the spheres is not a symmetry: the moments
 about the two centres sum to :math:`-d\,k_s` (:mod:`bondcontact.fem.fourier_pair`), which
@@ -64,11 +67,16 @@ from .evaluator import (
     transform,
 )
 
-__all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "load_factor", "series_references", "REFERENCES"]
+__all__ = ["RadiusFactor", "PACKAGED_UNEQUAL_ATLAS", "PACKAGED_SPLIT_PAIRS", "load_factor", "series_references",
+           "split_pairs_for", "REFERENCES"]
 
 #: the coarse atlas of Rj/Ri = 1, 1.414, 2, 2.828, 4 shipped with the package
 #: (``make atlas ATLAS_CONFIG=config/atlas-unequal.yaml``)
 PACKAGED_UNEQUAL_ATLAS = Path(__file__).with_name("data") / "stiffness_atlas_unequal.nc"
+#: the default grid's atlas (``make atlas``: Rj/Ri 1, 2, 4 and its four pairs with nu_b != nu_p), shipped for the
+#: change of the packaged factor with nu_b != nu_p, which the packaged unequal atlas does not hold
+#: (:class:`~.unequal_pairs.SplitCorrection`)
+PACKAGED_SPLIT_PAIRS = Path(__file__).with_name("data") / "stiffness_atlas_default.nc"
 
 
 #: the power p of the radius in each load's normalisation k/(E R^p); the coupling has no reference
@@ -148,7 +156,10 @@ class RadiusFactor:
     Called as ``(lam, mr, gap, nu, r)``, or ``(lam, mr, gap, nu_p, r, nu_b)``: the spline at the mean Poisson
     ratio, the reference at the pair's own two."""
 
-    def __init__(self, dataset, load: str = "normal", reference: str | None = "series"):
+    def __init__(self, dataset, load: str = "normal", reference: str | None = "series", pairs="auto"):
+        """``pairs``: an atlas holding pairs with :math:`\nu_b \ne \nu_p` at several radius ratios, from which
+        their change of the factor is taken (:class:`~.unequal_pairs.SplitCorrection`); ``"auto"``:
+        :func:`split_pairs_for`; None: no change (the spline at the mean and the reference at the two alone)."""
         if reference not in REFERENCES:
             raise ValueError(f"reference = {reference!r}: one of {REFERENCES}")
         ds, source = open_dataset(dataset)
@@ -191,6 +202,19 @@ class RadiusFactor:
         # NaN where the model gives no estimate of its own (the coupling, read from the shear solve)
         errors = np.where(np.isfinite(k), errors, np.nan)
         self.max_node_error = float(np.nanmax(errors)) if np.isfinite(errors).any() else math.nan
+        self._pairs_source = split_pairs_for(ds) if isinstance(pairs, str) and pairs == "auto" else pairs
+        self._split = False if self._pairs_source is not None else None  # built on first use
+
+    def split_correction(self):
+        """The :class:`~.unequal_pairs.SplitCorrection` of the pairs with :math:`\nu_b \ne \nu_p` (None where
+        their atlas cannot determine it), built on first use: a call on equal ratios alone never pays for it."""
+        if self._split is False:
+            from .unequal_pairs import SplitCorrection
+
+            split = SplitCorrection(self._pairs_source, SYMBOL[self.load],
+                                    lambda lam, mr, gap, nu, r, nub: self._reference((lam, mr, gap, nu, r, nub)))
+            self._split = split if split.splines is not None else None
+        return self._split
 
     def check_domain(self, **values) -> None:
         """Raise :class:`OutsideDomain` for the first value outside its axis's [min, max]."""
@@ -267,8 +291,15 @@ class RadiusFactor:
         return series_references((self.load,), a[0], a[1], a[2], a[3], a[4], nub)[self.load]
 
     def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None, shared=None) -> np.ndarray:
-        """The factor from the spline Z's values ``y`` at the clipped points ``x``: exp(ln r Z) F_ref."""
-        return np.exp(x[:, 4] * y).reshape(a[0].shape) * self._reference(a, shared)
+        """The factor from the spline Z's values ``y`` at the clipped points ``x``: exp(ln r Z) F_ref, times the
+        split's change (:attr:`split`) where :math:`\nu_b \ne \nu_p`."""
+        z = x[:, 4] * y
+        if len(a) > 5:
+            d = np.ravel(a[5] - a[3])
+            k = np.flatnonzero(d != 0)  # only the pairs with nu_b != nu_p pay for it
+            if k.size and (split := self.split_correction()) is not None:
+                z[k] += split(x[k][:, [0, 1, 2, 4]], d[k], np.ravel(0.5 * (a[3] + a[5]))[k])
+        return np.exp(z).reshape(a[0].shape) * self._reference(a, shared)
 
     @property
     def _nodes(self):
@@ -286,9 +317,18 @@ class RadiusFactor:
 _CACHE: dict[tuple, RadiusFactor] = {}
 
 
+def split_pairs_for(ds):
+    """The atlas the factor of the atlas dataset ``ds`` takes its change with nu_b != nu_p from: ``ds`` itself where
+    it holds such pairs at several radius ratios, else the packaged default-grid atlas (:data:`PACKAGED_SPLIT_PAIRS`;
+    None if absent), as the factor's reference takes the packaged equal-pair atlases."""
+    if bool(np.any(ds.poisson.values != ds.poisson_bond.values)) and ds.sizes.get("radius_ratio", 1) > 1:
+        return ds
+    return PACKAGED_SPLIT_PAIRS if PACKAGED_SPLIT_PAIRS.exists() else None
+
+
 def load_factor(path: str | Path | None = None, load: str = "normal", reference: str | None = "series") -> RadiusFactor:
-    """The :class:`RadiusFactor` of ``load`` in ``path`` (default: the packaged unequal-radius atlas), cached per
-    process."""
+    """The :class:`RadiusFactor` of ``load`` in ``path`` (default: the packaged unequal-radius atlas), with its
+    change for nu_b != nu_p from :func:`split_pairs_for`, cached per process."""
     path = Path(path) if path is not None else PACKAGED_UNEQUAL_ATLAS
     key = (str(path.resolve()), load, reference)
     if key not in _CACHE:

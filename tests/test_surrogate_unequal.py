@@ -254,3 +254,67 @@ def test_an_equal_pair_in_a_vector_never_meets_the_factors_holes(tmp_path):
     assert both[0] == pytest.approx(call(R, 0.3, 10.0, 0.01), rel=1e-13)
     with pytest.raises(OutsideDomain, match="no converged FE value"):
         call(2.5 * R, 0.3, 10.0, 0.01)  # the unequal pair in that cell is refused
+
+
+PAIRS = [(0.2, 0.3), (0.3, 0.2), (0.25, 0.4), (0.25, 0.1)]  # the default grid's four with nu_b != nu_p
+NU5 = np.array([0.1, 0.2, 0.25, 0.3, 0.4])
+
+
+def split_terms(lam, mr, gap):
+    # the split's three terms A, B, C (SplitCorrection), linear in the transformed coordinates: a cubic tensor spline
+    # reproduces them exactly
+    xi, lmr, lg, _ = transform(lam, mr, gap, 0.25)
+    return 0.04 + 0.01 * xi - 0.003 * lmr, -0.2 + 0.02 * lg, 0.5 + 0.05 * lmr
+
+
+def split_log_factor(lam, mr, gap, nu, r, nub, load):
+    # ln F of a pair: the equal pair's at the mean (linear in nu, which the spline along nu reproduces) plus
+    # ln r (A d + B d^2 + C d (mean - 1/4)), d = nu_b - nu_p
+    d, m = nub - nu, 0.5 * (nu + nub)
+    a, b, c = split_terms(lam, mr, gap)
+    return log_factor(lam, mr, gap, m, r, load) + np.log(r) * (a * d + b * d**2 + c * d * (m - 0.25))
+
+
+def split_atlas():
+    nus = [(nu, nu) for nu in NU5] + PAIRS
+    g = np.meshgrid(RR, LAM, MR, GAP, np.arange(len(nus)), indexing="ij")
+    nu, nub = (np.array([p[i] for p in nus])[g[4]] for i in (0, 1))
+    dims = ("radius_ratio", "bond_radius_ratio", "modulus_ratio", "gap_ratio", "poisson_pair")
+    data = {}
+    for load, s in SYMBOLS.items():
+        data[s] = (dims, base(g[1], g[2], g[3], nu, load) * np.exp(split_log_factor(g[1], g[2], g[3], nu, g[0], nub,
+                                                                                      load)))
+        data[f"{s}_estimated_rel_error"] = (dims, np.full(g[0].shape, 1e-4))
+    return xr.Dataset(data, coords={"radius_ratio": RR, "bond_radius_ratio": LAM, "modulus_ratio": MR, "gap_ratio": GAP,
+                                    "poisson_pair": np.arange(len(nus)),
+                                    "poisson": ("poisson_pair", [p[0] for p in nus]),
+                                    "poisson_bond": ("poisson_pair", [p[1] for p in nus])},
+                      attrs={"rtol": 1e-3, "loads_computed": ", ".join(SYMBOLS)})
+
+
+@pytest.mark.parametrize("load", ["normal", "coupling"])
+def test_split_correction_reproduces_the_change_with_nu_b_unequal_nu_p(load):
+    # an atlas whose pairs with nu_b != nu_p follow split_log_factor: the factor takes their change from them
+    # (three terms per node, against the equal pairs interpolated along nu to each pair's mean), exactly where the
+    # change lies in the splines' space; the spline at the mean alone misses it (by up to 0.5 % here)
+    ds = split_atlas()
+    lam, mr, gap, _, r = random_points(200, seed=5)
+    rng = np.random.default_rng(6)
+    nu, nub = rng.uniform(0.15, 0.35, 200), rng.uniform(0.15, 0.35, 200)
+    want = np.exp(split_log_factor(lam, mr, gap, nu, r, nub, load))
+    f = RadiusFactor(ds, load, reference=None)
+    assert f.split_correction() is not None
+    np.testing.assert_allclose(f(lam, mr, gap, nu, r, nub), want, rtol=1e-10)
+    alone = RadiusFactor(ds, load, reference=None, pairs=None)(lam, mr, gap, nu, r, nub)
+    assert np.max(np.abs(alone / want - 1)) > 1e-3
+    # equal pairs never take it: the same values with or without the pairs
+    np.testing.assert_array_equal(f(lam, mr, gap, nu, r, nu), RadiusFactor(ds, load, reference=None, pairs=None)(
+        lam, mr, gap, nu, r, nu))
+
+
+def test_an_atlas_without_split_pairs_takes_them_from_the_packaged_default_grid():
+    from bondcontact.surrogate.unequal import PACKAGED_SPLIT_PAIRS, split_pairs_for
+
+    assert split_pairs_for(unequal_atlas()) == PACKAGED_SPLIT_PAIRS and PACKAGED_SPLIT_PAIRS.exists()
+    ds = split_atlas()
+    assert split_pairs_for(ds) is ds

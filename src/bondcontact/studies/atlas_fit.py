@@ -11,6 +11,7 @@ exact by construction).
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -294,6 +295,16 @@ def surrogate_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, pa
     return out
 
 
+def _split_source(factor) -> str:
+    """Where the factor takes its change with nu_b != nu_p from (:class:`~..surrogate.unequal_pairs.SplitCorrection`),
+    by file name."""
+    split = factor.split_correction()
+    if split is None:
+        return "none: the spline at the mean Poisson ratio and the reference at the two"
+    where = Path(split.source).name if split.source != "in-memory dataset" else "the atlas itself"
+    return f"the pairs with nu_b != nu_p of {where} (surrogate.unequal_pairs.SplitCorrection)"
+
+
 def unequal_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, load: str) -> dict | None:
     """The unequal-radius factor's error for ``load`` (None unless the atlas holds several Rj/Ri and the check
     points their twins; :func:`bondcontact.studies.atlas.check_points`).
@@ -328,7 +339,8 @@ def unequal_errors(atlas_path, atlas: xr.Dataset, check: xr.Dataset | None, load
     factor = f(*(a[ok] for a in args))
     out = {"factor": {**cf.error_summary(factor / (kr[ok] / k1[ok]) - 1.0, pin), "refused": int((~ok).sum()),
                       "reference": ("the two halves in series (surrogate.unequal.series_references)"
-                                    if f.reference == "series" and load != "coupling" else "none")}}
+                                    if f.reference == "series" and load != "coupling" else "none"),
+                      "nu_b_ne_nu_p": _split_source(f)}}
     try:
         ev = load_atlas(None, load)
     except OutsideDomain:

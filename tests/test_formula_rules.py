@@ -36,7 +36,9 @@ def test_substituted_flexure_rule_is_its_definition():
     # plus the plain rule above the split and the bond below g/2; the code folds 4 b eps^2 = a into the
     # denominator, round-off only (measured 8.9e-16; 1e-13 as the rearranged rules of tests/test_formula_blocks.py)
     rng = np.random.default_rng(17)
-    lam, gap, Eb = (log_uniform(rng, lo, hi, 4000) for lo, hi in ((0.02, 1.0), (0.001, 0.3), (0.01, 0.5)))
+    # Eb down to 1e-4 (Ep/Eb 1e4, beyond the atlas's 100): there the peak narrows below a tenth of the split and
+    # the 48-point rule is used
+    lam, gap, Eb = (log_uniform(rng, lo, hi, 4000) for lo, hi in ((0.02, 1.0), (0.001, 0.3), (1e-4, 0.5)))
     w = lam**2 / (1.0 + np.sqrt(1.0 - lam**2))
     a, b, half = Eb * lam**4, 1.0 - Eb, 0.5 * gap
     eps = 0.5 * np.sqrt(a / b)
@@ -44,15 +46,21 @@ def test_substituted_flexure_rule_is_its_definition():
     assert keep.sum() > 1000 and (w[keep] > fx._SPLIT).any() and (w[keep] <= fx._SPLIT).any()
     lam, gap, Eb, w, a, b, half, eps = (v[keep] for v in (lam, gap, Eb, w, a, b, half, eps))
     split = np.minimum(w, fx._SPLIT)
-    top = np.arctan(split / eps)
-    t = np.tan(fx._GL_X[:, None] * top)
-    x = eps * t
-    q = x * (2.0 - x)
-    sub = top * eps * np.sum(fx._GL_W[:, None] * (1.0 + t * t) * (x + half) ** 2 / (a + b * q * q), axis=0)
-    h = w - split
-    x = split + fx._GL_X[:, None] * h
-    q = x * (2.0 - x)
-    sub += h * np.sum(fx._GL_W[:, None] * (half + x) ** 2 / (a + b * q * q), axis=0)
+    # the rule: 24 points where the peak is at least a tenth of the split wide, 48 below (flexure._RULES)
+    near = eps >= fx._PEAK_WIDE * split
+    assert near.any() and (~near).any()
+    sub = np.empty(lam.size)
+    for sel, rule in ((near, fx._RULE_PEAKED), (~near, fx._RULE_STIFF)):
+        X, W = rule.x[:, None], rule.w[:, None]
+        top = np.arctan(split[sel] / eps[sel])
+        t = np.tan(X * top)
+        x = eps[sel] * t
+        q = x * (2.0 - x)
+        sub[sel] = top * eps[sel] * np.sum(W * (1.0 + t * t) * (x + half[sel]) ** 2 / (a[sel] + b[sel] * q * q), axis=0)
+        h = w[sel] - split[sel]
+        x = split[sel] + X * h
+        q = x * (2.0 - x)
+        sub[sel] += h * np.sum(W * (half[sel] + x) ** 2 / (a[sel] + b[sel] * q * q), axis=0)
     I0 = np.pi / 4.0
     expected = 2.0 * sub / I0 + 2.0 * half**3 / (3.0 * I0 * a)
     np.testing.assert_allclose(fx.flexure_flat(lam, w, gap, Eb), expected, rtol=1e-13, atol=0)
@@ -95,3 +103,25 @@ def test_lens_nodes_by_symmetry_are_the_exps():
                                   mirrored=False)
     np.testing.assert_allclose(R[k], R_exp, rtol=1e-13, atol=0)
     np.testing.assert_allclose(f_mean[k], f_exp, rtol=1e-13, atol=0)
+
+
+def test_fewer_gauss_points_where_the_integrand_allows_keep_the_48_point_values():
+    # flexure._RULES: 16, 24 or 32 points where the caps' integrand is smooth enough, 48 elsewhere; designed to stay
+    # within 1e-9 of the 48-point rule everywhere in the atlas's box (measured 8.4e-10 on 4e5 pairs), so 2e-9 on
+    # other draws here, with Rb/Rp = 1 and Eb = 1 and 4 (the classes' edges) among them
+    rng = np.random.default_rng(29)
+    lam, gap = (log_uniform(rng, lo, hi, 60000) for lo, hi in ((0.02, 1.0), (0.001, 0.3)))
+    Eb = 1.0 / log_uniform(rng, 0.01, 100.0, 60000)
+    lam[:500], Eb[500:1000], Eb[1000:1500] = 1.0, 1.0, fx._STIFF_MILD
+    w = lam**2 / (1.0 + np.sqrt(1.0 - lam**2))
+    a, b, half = Eb * lam**4, 1.0 - Eb, 0.5 * gap
+    eps = np.where(b > 0, 0.5 * np.sqrt(a / np.where(b > 0, b, 1.0)), np.inf)
+    peaked = eps < np.minimum(w, fx._SPLIT)
+    caps = np.empty(lam.size)
+    caps[~peaked] = fx._gauss_x(None, w[~peaked], a[~peaked], b[~peaked], half[~peaked], fx._RULE_STIFF)
+    caps[peaked] = fx._substituted(w[peaked], half[peaked], a[peaked], b[peaked], eps[peaked], fx._RULE_STIFF)
+    I0 = np.pi / 4.0
+    all48 = 2.0 * caps / I0 + 2.0 * half**3 / (3.0 * I0 * a)
+    got = fx.flexure_flat(lam, w, gap, Eb)
+    assert np.max(np.abs(got / all48 - 1.0)) < 2e-9
+    assert np.any(got != all48)  # the fewer points are used

@@ -1,12 +1,14 @@
 r"""The flexure of the shear load's core held at both ends (:func:`flexure_compliance`), split from
-:mod:`bondcontact.surrogate.closed_form_lateral` (which re-exports it): the caps' part by 48-point Gauss-Legendre in
-:math:`x`, or, for a soft bond, in :math:`\varphi` with :math:`x = \epsilon\tan\varphi`, the tangent at the nodes by
+:mod:`bondcontact.surrogate.closed_form_lateral` (which re-exports it): the caps' part by Gauss-Legendre in
+:math:`x` (16 to 48 points by the integrand, :data:`_RULES`), or, for a soft bond, in :math:`\varphi` with
+:math:`x = \epsilon\tan\varphi`, the tangent at the nodes by
 :func:`_tan_double` (round-off of ``np.tan``'s, at about half its cost).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -18,16 +20,47 @@ __all__ = ["flexure_compliance", "flexure_flat"]
 #: where :func:`flexure_compliance` passes from the substituted to the plain Gauss rule (x = 0.02: the caps'
 #: radius r_*^2 = x (2 - x) is 2x to 1 %, so the substitution x = eps tan(phi) fits the peak there)
 _SPLIT = 0.02
-#: Gauss-Legendre nodes and weights on [0, 1] for :func:`flexure_compliance`
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
-_GL_X, _GL_W = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
-#: the weights times 1, xi, xi^2 (rows, for :func:`_gauss_x`), the nodes as a column, and the quartic Bernstein basis
-#: C(4, k) xi^k (1 - xi)^(4 - k) at the nodes (columns k = 0..4: :func:`_gauss_x`'s denominator, one matrix product)
-_GL_WX = np.stack([_GL_W, _GL_W * _GL_X, _GL_W * _GL_X**2])
-_GL_XC = _GL_X[:, None]
-_GL_XC_HALF = 0.5 * _GL_XC
-_GL_BERNSTEIN = np.stack([math.comb(4, k) * _GL_X**k * (1.0 - _GL_X) ** (4 - k) for k in range(5)], axis=1)
-_GL_BERNSTEIN_T = np.ascontiguousarray(_GL_BERNSTEIN.T)
+
+
+class _Rule(NamedTuple):
+    """An n-point Gauss-Legendre rule on [0, 1]: nodes ``x``, weights ``w``; the weights times 1, xi, xi^2 (rows, for
+    :func:`_gauss_x`), half the nodes as a column (the substituted rule's phi/2), and the quartic Bernstein basis
+    C(4, k) xi^k (1 - xi)^(4 - k) at the nodes, transposed (rows k = 0..4: :func:`_gauss_x`'s denominator, one
+    matrix product)."""
+
+    x: np.ndarray
+    w: np.ndarray
+    wx: np.ndarray
+    xc_half: np.ndarray
+    bernstein_t: np.ndarray
+
+
+def _rule(n: int) -> _Rule:
+    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = 0.5 * (x + 1.0), 0.5 * w
+    bernstein = np.stack([math.comb(4, k) * x**k * (1.0 - x) ** (4 - k) for k in range(5)], axis=1)
+    return _Rule(x, w, np.stack([w, w * x, w * x**2]), 0.5 * x[:, None], np.ascontiguousarray(bernstein.T))
+
+
+#: the rules of :func:`flexure_flat`, by the caps' integrand: the fewest points whose error against a 160-point rule,
+#: measured on 3e5 pairs drawn log-uniform in the atlas's box (Rb/Rp 0.02-1 with 6000 at 0.99-1, Ep/Eb 0.01-100,
+#: Lc/Rp 0.001-0.3), is below 1e-9, so that the values are the 48-point rule's to that. A stiff bond (Eb > 1) puts
+#: a pole of 1/(a + b q^2) beyond the caps' top at q^2 = lam^4 Eb/(Eb - 1): up to Eb = 4 (q^2 >= 4/3 lam^4) 16
+#: points hold 5.8e-11; beyond, the pole closes in (48 points 1.5e-6 at Eb = 100, as before: :data:`_STIFF_MILD`).
+#: A soft bond whose peak the substitution does not take, 32 points (3.4e-10); one it takes, 24 in phi and
+#: above the split (9.5e-10).
+_RULES = {n: _rule(n) for n in (16, 24, 32, 48)}
+_RULE_STIFF, _RULE_STIFF_MILD, _RULE_SOFT, _RULE_PEAKED = _RULES[48], _RULES[16], _RULES[32], _RULES[24]
+#: the stiff bonds (Eb = Eb/Ep here) up to which :data:`_RULE_STIFF_MILD` is used
+_STIFF_MILD = 4.0
+#: the peak's width eps over the caps' reach w (plain rule) or the substitution's split (substituted rule) from
+#: which the soft and the substituted rules are used; narrower (Ep/Eb beyond the atlas's 100), the 48-point rule, as
+#: before (on 4e5 pairs with Ep/Eb to 1e4, Lc/Rp to 1e-5, Rb/Rp to 1e-3: 32 points 9.6e-7 and 24 points 9.4e-3
+#: below these widths, 48 points 1.4e-9 and 9.4e-6). In the atlas's box every value is the 48-point rule's within
+#: 8.4e-10; in that wider box, where the closed forms are not fitted and the API refuses them, within 4.5e-7
+_SOFT_WIDE, _PEAK_WIDE = 0.05, 0.1
+#: the 48-point rule's nodes and weights (the stiff bonds'; the tests' definition of the rearranged rules)
+_GL_X, _GL_W = _RULE_STIFF.x, _RULE_STIFF.w
 
 
 def flexure_compliance(lam, gap, Eb) -> np.ndarray:
@@ -38,8 +71,8 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
     uniform beam, :math:`L^3/(12EI)`).  At height :math:`\zeta` the section (radius :math:`\lambda`) is bond
     outside the caps' radius :math:`r_*`, :math:`r_*^2 = x(2-x)`, :math:`x = \zeta - g/2` (the sphere's surface):
     :math:`EI = \tfrac\pi4 (E_b\lambda^4 + (1 - E_b) r_*^4)`; below :math:`g/2` it is bond alone.  The caps'
-    part by 48-point Gauss-Legendre, in :math:`x` (a polynomial over a quartic: exact for the homogeneous
-    cylinder) or, for a soft bond, in :math:`\varphi` with :math:`x = \epsilon\tan\varphi` up to :data:`_SPLIT`,
+    part by Gauss-Legendre (16 to 48 points by the integrand: :data:`_RULES`), in :math:`x` (a polynomial over a
+    quartic: exact for the homogeneous cylinder) or, for a soft bond, in :math:`\varphi` with :math:`x = \epsilon\tan\varphi` up to :data:`_SPLIT`,
     :math:`\epsilon = \lambda^2\sqrt{E_b/(1-E_b)}/2`, which resolves the bond-dominated peak at the caps' tips
     (against adaptive quadrature: 7e-6 at worst over the atlas's box).
     """
@@ -52,8 +85,8 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
 _SUB = 1024
 
 
-def _gauss_x(lo, h, a, b, half):
-    r"""48-point Gauss-Legendre of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`, :math:`q = x(2-x)`, on
+def _gauss_x(lo, h, a, b, half, rule: _Rule = _RULE_STIFF):
+    r"""Gauss-Legendre (``rule``, default 48 points) of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`, :math:`q = x(2-x)`, on
     [lo, lo + h] (``lo`` None for 0), the nodes of a sub-block of pairs at once.
 
     With :math:`x = l + \xi h` (:math:`\xi` the nodes on [0, 1], :math:`H = g/2 + l`) the numerator is
@@ -77,14 +110,14 @@ def _gauss_x(lo, h, a, b, half):
         coef[:, k] += a
     out = np.empty(h.size)
     m = min(_SUB, h.size)
-    den, sums = np.empty((m, _GL_X.size)), np.empty((3, m))
+    den, sums = np.empty((m, rule.x.size)), np.empty((3, m))
     H = half if lo is None else half + lo
     for s in range(0, h.size, _SUB):
         e = min(s + _SUB, h.size)
         ds, ss = den[:e - s], sums[:, :e - s]
-        np.matmul(coef[s:e], _GL_BERNSTEIN_T, out=ds)
+        np.matmul(coef[s:e], rule.bernstein_t, out=ds)
         np.divide(1.0, ds, out=ds)  # the same quotients as np.reciprocal's, at half its cost
-        np.matmul(_GL_WX, ds.T, out=ss)
+        np.matmul(rule.wx, ds.T, out=ss)
         hh, Hh = h[s:e], H[s:e]
         # H^2 S0 + 2 H h S1 + h^2 S2, times h
         ss[0] *= Hh * Hh
@@ -141,50 +174,63 @@ def flexure_flat(lam, w, gap, Eb):
     peaked = np.flatnonzero(eps < np.minimum(w.take(soft), _SPLIT))
     pk = soft.take(peaked)
     caps = np.empty(lam.shape)
-    if pk.size < lam.size:
-        if pk.size:
-            rest = np.ones(lam.shape, dtype=bool)
-            rest[pk] = False
-            rest = np.flatnonzero(rest)
-            caps[rest] = _gauss_x(None, w.take(rest), a.take(rest), b.take(rest), half.take(rest))
-        else:
-            caps = _gauss_x(None, w, a, b, half)
+    if pk.size < lam.size:  # the plain rule in x, its points by the integrand (_RULES)
+        rest = np.ones(lam.shape, dtype=bool)
+        rest[pk] = False
+        # a soft bond's peak, of width eps at the caps' tip, is wide enough for the soft rule where eps >= w/20
+        wide = np.ones(lam.shape, dtype=bool)
+        wide[soft] = eps >= _SOFT_WIDE * w.take(soft)
+        hard = (Eb > _STIFF_MILD) | ((b > 0) & ~wide)
+        for mask, rule in ((rest & hard, _RULE_STIFF), (rest & ~hard & (b < 0), _RULE_STIFF_MILD),
+                           (rest & ~hard & (b >= 0), _RULE_SOFT)):
+            k = np.flatnonzero(mask)
+            if k.size:
+                caps[k] = _gauss_x(None, w.take(k), a.take(k), b.take(k), half.take(k), rule)
     if pk.size:  # a soft bond: x = eps tan(phi) on [0, x_split], where the peak is; Gauss in x above it
-        w_, half_, a_, b_ = (v.take(pk) for v in (w, half, a, b))
         e_ = eps.take(peaked)
-        split = np.minimum(w_, _SPLIT)
-        top = np.arctan(split / e_)
-        # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as
-        # 4 b eps^2 = a, a + b q^2 = a (1 + (t - (eps/2) t^2)^2): the integrand over eps^3/a
-        # the integrand over 4, in tau = t/2 (the halves, quarters and 4 below are exact: the same values, in one pass
-        # fewer): (1 + t^2)/4 = tau^2 + 1/4, (t - c t^2)/2 = tau - e tau^2 (c = eps/2), (t + r)/2 = tau + r/2
-        r_half = 0.5 * (half_ / e_)
-        sub = np.empty(top.shape)
-        buf = np.empty((4, _GL_X.size, min(_SUB, top.size)))
-        for s in range(0, top.size, _SUB):
-            e = min(s + _SUB, top.size)
-            t, t2, num, scratch = buf[:, :, :e - s]
-            np.multiply(_GL_XC_HALF, top[s:e], out=t)  # phi/2 (exactly half of phi = xi top)
-            _tan_double(t, t2, num, scratch)  # tau = tan(phi)/2
-            np.multiply(t, t, out=t2)
-            np.add(t2, 0.25, out=num)  # (1/cos^2)/4 = (1 + tan^2)/4
-            t2 *= e_[s:e]
-            np.subtract(t, t2, out=t2)
-            t2 *= t2
-            t2 += 0.25
-            t += r_half[s:e]
-            t *= t
-            num *= t
-            num /= t2
-            np.matmul(_GL_W, num, out=sub[s:e])
-        sub *= top
-        sub *= 4.0 * (e_ * e_ * e_ / a_)
-        up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
-        if up.size:
-            split_up = split.take(up)
-            sub[up] += _gauss_x(split_up, w_.take(up) - split_up, a_.take(up), b_.take(up), half_.take(up))
-        caps[pk] = sub
+        near = e_ >= _PEAK_WIDE * np.minimum(w.take(pk), _SPLIT)  # the peak wide enough for the 24-point rule
+        for sel, rule in ((np.flatnonzero(near), _RULE_PEAKED), (np.flatnonzero(~near), _RULE_STIFF)):
+            if sel.size:
+                k = pk.take(sel)
+                caps[k] = _substituted(w.take(k), half.take(k), a.take(k), b.take(k), e_.take(sel), rule)
     caps *= 2.0
     caps /= I0
     caps += bond
     return caps
+
+
+def _substituted(w_, half_, a_, b_, e_, rule: _Rule) -> np.ndarray:
+    """The caps' part of soft bonds whose peak the substitution x = eps tan(phi) takes (:func:`flexure_flat`):
+    ``rule`` in phi on [0, x_split], the plain rule in x above it."""
+    split = np.minimum(w_, _SPLIT)
+    top = np.arctan(split / e_)
+    # with t = tan(phi), dx = eps (1 + t^2) dphi, (x + g/2)^2 = eps^2 (t + r)^2 (r = g/(2 eps)) and, as
+    # 4 b eps^2 = a, a + b q^2 = a (1 + (t - (eps/2) t^2)^2): the integrand over eps^3/a
+    # the integrand over 4, in tau = t/2 (the halves, quarters and 4 below are exact: the same values, in one pass
+    # fewer): (1 + t^2)/4 = tau^2 + 1/4, (t - c t^2)/2 = tau - e tau^2 (c = eps/2), (t + r)/2 = tau + r/2
+    r_half = 0.5 * (half_ / e_)
+    sub = np.empty(top.shape)
+    buf = np.empty((4, rule.x.size, min(_SUB, top.size)))
+    for s in range(0, top.size, _SUB):
+        e = min(s + _SUB, top.size)
+        t, t2, num, scratch = buf[:, :, :e - s]
+        np.multiply(rule.xc_half, top[s:e], out=t)  # phi/2 (exactly half of phi = xi top)
+        _tan_double(t, t2, num, scratch)  # tau = tan(phi)/2
+        np.multiply(t, t, out=t2)
+        np.add(t2, 0.25, out=num)  # (1/cos^2)/4 = (1 + tan^2)/4
+        t2 *= e_[s:e]
+        np.subtract(t, t2, out=t2)
+        t2 *= t2
+        t2 += 0.25
+        t += r_half[s:e]
+        t *= t
+        num *= t
+        num /= t2
+        np.matmul(rule.w, num, out=sub[s:e])
+    sub *= top
+    sub *= 4.0 * (e_ * e_ * e_ / a_)
+    up = np.flatnonzero(w_ > split)  # Gauss in x above x_split where the caps reach beyond it (w > 0.02)
+    if up.size:
+        split_up = split.take(up)
+        sub[up] += _gauss_x(split_up, w_.take(up) - split_up, a_.take(up), b_.take(up), half_.take(up), rule)
+    return sub

@@ -119,24 +119,15 @@ class Terms:
     @cached_property
     def face_drag(self):
         r"""The factor dividing the truncated sphere's compliance for a bond of Poisson ratio other than the
-        spheres': :math:`1 + rac{B_p - 1}{e_p}\,rac{eta(
-u_b - 
-u_p)}{1 + eta}`, 1 where
-        :math:`
-u_b = 
-u_p`.  Under a load through a disc a half-space's face contracts radially by :math:`e_p =
-        (1-2
-u_p)(1+
-u_p)/2` per unit stress; a bonded rigid disc holds it at 0 and divides the frictionless
+        spheres': :math:`1 + \frac{B_p - 1}{e_p}\,\frac{\beta(\nu_b - \nu_p)}{1 + \beta}`, 1 where
+        :math:`\nu_b = \nu_p`.  Under a load through a disc a half-space's face contracts radially by :math:`e_p =
+        (1-2\nu_p)(1+\nu_p)/2` per unit stress; a bonded rigid disc holds it at 0 and divides the frictionless
         punch's compliance by Mossakovskii's :math:`B_p` (:func:`bonded_punch_ratio`).  The bond expands by
-        :math:`
-u_beta`; its excess over a bond of the spheres' own ratio, :math:`(
-u_b-
-u_p)eta`, shared
-        between face and bond by their moduli (:math:`1/(1+eta)` of it imposed on the face), drags the face
+        :math:`\nu_b\beta`; its excess over a bond of the spheres' own ratio, :math:`(\nu_b - \nu_p)\beta`, shared
+        between face and bond by their moduli (:math:`1/(1+\beta)` of it imposed on the face), drags the face
         outwards; to first order that moves the compliance as holding :math:`e_p` does, in proportion (Betti: the
         normal displacement a radial traction causes is the radial one a normal load causes).  No fitted constant:
-        0 on the fit's equal pairs; :math:`	o 1` as :math:`eta 	o 0` (the bonded rigid punch stays exact)."""
+        0 on the fit's equal pairs; :math:`\to 1` as :math:`\beta \to 0` (the bonded rigid punch stays exact)."""
         if self.same_poisson:
             return None
         nu = self.nu

@@ -27,3 +27,24 @@ def test_text_files_have_no_control_characters():
             if CONTROL.search(line) or (path.suffix != ".md" and "\t" in line and path.name != "Makefile"):
                 bad.append(f"{path.relative_to(ROOT)}:{n}")
     assert not bad, "control characters (or tabs) in: " + ", ".join(bad[:20])
+
+
+# a backslash that is not itself escaped, before a TeX word
+TEX = re.compile(r"(?<!\\)(?:\\\\)*\\(nu|ne|beta|frac|tfrac|to|tau|theta|alpha|lambda|rho|sigma|epsilon|varphi|phi|xi|kappa|psi|"
+                 r"chi|eta|zeta|omega|delta|Delta|gamma|partial|sqrt|cdot|bar|hat|approx|le|ge|infty)(?![a-zA-Z])")
+
+
+def test_tex_in_python_strings_is_raw():
+    # TeX in a plain string is read as escapes: "\nu" a newline and "u", "\beta" a backspace and "eta"
+    import io
+    import tokenize
+
+    bad = []
+    for path in (p for p in text_files() if p.suffix == ".py"):
+        for tok in tokenize.generate_tokens(io.StringIO(path.read_text(encoding="utf-8")).readline):
+            if tok.type != tokenize.STRING:
+                continue
+            prefix = tok.string[:tok.string.index(tok.string.lstrip("rRbBuUfF")[0])].lower()
+            if "r" not in prefix and TEX.search(tok.string):
+                bad.append(f"{path.relative_to(ROOT)}:{tok.start[0]}")
+    assert not bad, "TeX in a string that is not raw: " + ", ".join(bad[:20])

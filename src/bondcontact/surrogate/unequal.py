@@ -157,7 +157,7 @@ class RadiusFactor:
     ratio, the reference at the pair's own two."""
 
     def __init__(self, dataset, load: str = "normal", reference: str | None = "series", pairs="auto"):
-        """``pairs``: an atlas holding pairs with :math:`\nu_b \ne \nu_p` at several radius ratios, from which
+        r"""``pairs``: an atlas holding pairs with :math:`\nu_b \ne \nu_p` at several radius ratios, from which
         their change of the factor is taken (:class:`~.unequal_pairs.SplitCorrection`); ``"auto"``:
         :func:`split_pairs_for`; None: no change (the spline at the mean and the reference at the two alone)."""
         if reference not in REFERENCES:
@@ -206,7 +206,7 @@ class RadiusFactor:
         self._split = False if self._pairs_source is not None else None  # built on first use
 
     def split_correction(self):
-        """The :class:`~.unequal_pairs.SplitCorrection` of the pairs with :math:`\nu_b \ne \nu_p` (None where
+        r"""The :class:`~.unequal_pairs.SplitCorrection` of the pairs with :math:`\nu_b \ne \nu_p` (None where
         their atlas cannot determine it), built on first use: a call on equal ratios alone never pays for it."""
         if self._split is False:
             from .unequal_pairs import SplitCorrection
@@ -291,8 +291,8 @@ class RadiusFactor:
         return series_references((self.load,), a[0], a[1], a[2], a[3], a[4], nub)[self.load]
 
     def _finish(self, y: np.ndarray, x: np.ndarray, a, pair_values=None, shared=None) -> np.ndarray:
-        """The factor from the spline Z's values ``y`` at the clipped points ``x``: exp(ln r Z) F_ref, times the
-        split's change (:attr:`split`) where :math:`\nu_b \ne \nu_p`."""
+        r"""The factor from the spline Z's values ``y`` at the clipped points ``x``: exp(ln r Z) F_ref, times the
+        split's change (:meth:`split_correction`) where :math:`\nu_b \ne \nu_p`."""
         z = x[:, 4] * y
         if len(a) > 5:
             d = np.ravel(a[5] - a[3])

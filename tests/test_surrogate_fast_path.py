@@ -58,9 +58,9 @@ def test_the_lateral_loads_and_the_factors_arestacked():
     assert len(stacked(lateral, "main").t[axis]) == len(lateral[0]._main_spline.t[axis]) + 2
     assert stacked(factors, "main").c.shape[-1] == 5
     assert stacked((load_atlas(None, "normal"),), "pairs").c.shape[-1] == 3  # one atlas's three pair corrections
-    # the normal atlas has its own grid (its nodes: 9 Ep/Eb and 7 gaps against the lateral's 13 and 10), so
-    # evaluate_many does not group it with the lateral loads (both now cubic in nu, their splines alone would stack)
-    assert not _same_grid(load_atlas(None, "normal"), lateral[0])
+    # the normal atlas is on the lateral's nodes (13 Ep/Eb and 10 gaps since config/atlas-normal.yaml took them) and,
+    # like torsion's, its spline breaks at Ep = Eb: evaluate_many groups the three
+    assert _same_grid(load_atlas(None, "normal"), lateral[0])
     assert all(_same_grid(lateral[0], other) for other in lateral[1:])
 
 

@@ -84,6 +84,22 @@ AXES = (
 NPAIRTERMS = 3
 
 
+def pair_terms(d: np.ndarray, design: np.ndarray) -> np.ndarray:
+    r"""The :data:`NPAIRTERMS` terms at each node, ``(..., NPAIRTERMS)``, fitted by least squares to the changes ``d``
+    (``(..., pair)``) of the pairs with :math:`\nu_b \ne \nu_p` whose rows of ``design`` (``(pair, NPAIRTERMS)``)
+    are the terms' values; each node on the pairs it has a finite value for, NaN where those do not determine the
+    terms (to be filled by :func:`fill_holes`)."""
+    coef = np.full((*d.shape[:-1], NPAIRTERMS), np.nan)
+    ok = np.isfinite(d)
+    for pattern in {tuple(row) for row in ok.reshape(-1, d.shape[-1])}:
+        use = np.array(pattern)
+        if np.linalg.matrix_rank(design[use]) < NPAIRTERMS:
+            continue
+        where = (ok == use).all(axis=-1)
+        coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
+    return coef
+
+
 class OutsideDomain(ParameterError):
     """A query outside the atlas's domain (or in a cell whose FE values are missing)."""
 
@@ -321,15 +337,7 @@ class Atlas:
             y = np.log(k / self.reference(grids[0], grids[1], grids[2], nu, nub))
             x = self._points(grids[0], grids[1], grids[2], np.full(grids[0].shape, 0.5 * (nu + nub)))
             d.append(y - self._spline.spline(x).reshape(y.shape))
-        d = np.stack(d, axis=-1)  # (..., pair)
-        coef = np.full((*d.shape[:-1], NPAIRTERMS), np.nan)
-        ok = np.isfinite(d)
-        for pattern in {tuple(row) for row in ok.reshape(-1, len(unequal))}:
-            use = np.array(pattern)
-            if np.linalg.matrix_rank(design[use]) < NPAIRTERMS:
-                continue
-            where = (ok == use).all(axis=-1)
-            coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
+        coef = pair_terms(np.stack(d, axis=-1), design)  # d: (..., pair)
         return tuple(tensor_spline(nodes[:3], fill_holes(coef[..., j]), breaks=self._breaks)[0]
                      for j in range(NPAIRTERMS))
 

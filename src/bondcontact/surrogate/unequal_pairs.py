@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .evaluator import NPAIRTERMS, clipped_points, fill_holes, open_dataset, tensor_spline, transform
+from .evaluator import NPAIRTERMS, clipped_points, fill_holes, open_dataset, pair_terms, tensor_spline, transform
 
 __all__ = ["SplitCorrection"]
 
@@ -63,14 +63,7 @@ class SplitCorrection:
             nus = nu[order]
             base = make_interp_spline(nus, fill_holes(y_equal), k=min(3, len(nus) - 1), axis=-1)
             d = np.stack([y_of(q) - base(m) for q, m in zip(split, mean)], axis=-1)[:, :, :, 1:]
-        coef = np.full((*d.shape[:-1], NPAIRTERMS), np.nan)
-        ok = np.isfinite(d)
-        for pattern in {tuple(row) for row in ok.reshape(-1, len(split))}:
-            use = np.array(pattern)
-            if np.linalg.matrix_rank(design[use]) < NPAIRTERMS:
-                continue
-            where = (ok == use).all(axis=-1)
-            coef[where] = d[where][:, use] @ np.linalg.pinv(design[use]).T
+        coef = pair_terms(d, design)
         rho = np.log(coords[3][1:])
         self.nodes = (*transform(coords[0], coords[1], coords[2], np.zeros(1))[:3], np.log(coords[3]))
         self.bounds = {"radius_ratio": (float(coords[3][0]), float(coords[3][-1]))}

@@ -72,9 +72,10 @@ def flexure_compliance(lam, gap, Eb) -> np.ndarray:
     outside the caps' radius :math:`r_*`, :math:`r_*^2 = x(2-x)`, :math:`x = \zeta - g/2` (the sphere's surface):
     :math:`EI = \tfrac\pi4 (E_b\lambda^4 + (1 - E_b) r_*^4)`; below :math:`g/2` it is bond alone.  The caps'
     part by Gauss-Legendre (16 to 48 points by the integrand: :data:`_RULES`), in :math:`x` (a polynomial over a
-    quartic: exact for the homogeneous cylinder) or, for a soft bond, in :math:`\varphi` with :math:`x = \epsilon\tan\varphi` up to :data:`_SPLIT`,
-    :math:`\epsilon = \lambda^2\sqrt{E_b/(1-E_b)}/2`, which resolves the bond-dominated peak at the caps' tips
-    (against adaptive quadrature: 7e-6 at worst over the atlas's box).
+    quartic: exact for the homogeneous cylinder) or, for a soft bond, in :math:`\varphi` with
+    :math:`x = \epsilon\tan\varphi` up to :data:`_SPLIT`, :math:`\epsilon = \lambda^2\sqrt{E_b/(1-E_b)}/2`,
+    which resolves the bond-dominated peak at the caps' tips (against adaptive quadrature: 7e-6 at worst over the
+    atlas's box).
     """
     lam, gap, Eb = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lam, gap, Eb)))
     _, _, w = edge(np.ravel(lam))
@@ -86,8 +87,8 @@ _SUB = 1024
 
 
 def _gauss_x(lo, h, a, b, half, rule: _Rule = _RULE_STIFF):
-    r"""Gauss-Legendre (``rule``, default 48 points) of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`, :math:`q = x(2-x)`, on
-    [lo, lo + h] (``lo`` None for 0), the nodes of a sub-block of pairs at once.
+    r"""Gauss-Legendre (``rule``, default 48 points) of the caps' part :math:`\int (g/2 + x)^2/(a + b\,q^2)\,dx`,
+    :math:`q = x(2-x)`, on [lo, lo + h] (``lo`` None for 0), the nodes of a sub-block of pairs at once.
 
     With :math:`x = l + \xi h` (:math:`\xi` the nodes on [0, 1], :math:`H = g/2 + l`) the numerator is
     :math:`H^2 + 2Hh\,\xi + h^2\xi^2`, so only :math:`1/(a + b q^2)` is evaluated node by node and the rule is

@@ -19,8 +19,8 @@ of :math:`R_j` (whose own ratios are :math:`\lambda/r` and :math:`g/r`),
 with :math:`\kappa` the packaged equal-pair atlas of the load (outside its box, the value at the box's edge,
 reached along the bond's ray :math:`(\lambda, g) \to s(\lambda, g)` where :math:`\lambda` is below it, times
 the closed form's ratio: :func:`_equal_pairs`) and :math:`p` the load's power of the radius in its normalisation
-(1 normal and shear, 3 torsion and bending).  The nodes' FE ratio :math:`k(r)/k(1)` (both from the same run) is interpolated
-as :math:`\ln(F/F_{ref})` by a tensor spline over :math:`(\xi(\lambda), \ln\beta, \ln g, \nu, \ln r)`, the
+(1 normal and shear, 3 torsion and bending).  The nodes' FE ratio :math:`k(r)/k(1)` (both from the same run) is
+interpolated as :math:`\ln(F/F_{ref})` by a tensor spline over :math:`(\xi(\lambda), \ln\beta, \ln g, \nu, \ln r)`, the
 evaluator's coordinates plus :math:`\ln r`.  The reference carries what a spline in :math:`\ln r` could not:
 where a stiff bond reaches nearly to the smaller sphere's equator, the larger sphere's own ratio
 :math:`\lambda/r` leaves the steep layer next to 1 within a few per cent of :math:`r = 1`, and :math:`F` falls

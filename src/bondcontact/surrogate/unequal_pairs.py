@@ -66,7 +66,6 @@ class SplitCorrection:
         coef = pair_terms(d, design)
         rho = np.log(coords[3][1:])
         self.nodes = (*transform(coords[0], coords[1], coords[2], np.zeros(1))[:3], np.log(coords[3]))
-        self.bounds = {"radius_ratio": (float(coords[3][0]), float(coords[3][-1]))}
         self.splines = tuple(tensor_spline((*self.nodes[:3], rho), fill_holes(coef[..., j]) / rho)[0]
                              for j in range(NPAIRTERMS))
 

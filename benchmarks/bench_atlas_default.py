@@ -3,8 +3,9 @@
 Issue 14's goal is the default grid (config/config.yaml's ``atlas:``, 144,585 solves) in <= 30 min on 2 cores,
 i.e. <= 3,600 CPU-s. `make atlas` built the whole grid once, at 870f8fe (3,611 CPU-s of solves, 3,923 for the
 command; docs/atlas.md, "The default grid built whole"); this estimates it from a sample instead, so that two code
-revisions can be set side by side in one run. The packaged unequal atlas shares a geometry's levels among 15 cases, the default grid among 81 (nine Ep/Eb x nine Poisson pairs), so its cost per case overstates the
-default grid's. This solves whole default-grid geometries instead: for each sampled gap and bond radius, one
+revisions can be set side by side in one run. The packaged unequal atlas shares a geometry's levels among 15 cases,
+the default grid among 81 (nine Ep/Eb x nine Poisson pairs), so its cost per case overstates the default grid's.
+This solves whole default-grid geometries instead: for each sampled gap and bond radius, one
 :func:`bondcontact.studies.atlas.solve_job` with every modulus, Poisson pair and load of the default grid, and
 records the CPU-s of each geometry (all its 81 cases and five loads). The estimate: per gap, the mean over the
 sampled radii, interpolated in log(gap) to the grid's seven gaps, times its 17 radii; the spread of the sampled

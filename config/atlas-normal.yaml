@@ -15,7 +15,9 @@ atlas:
   radius_ratios: [1]
   modulus_ratios: [0.01, 0.0178, 0.0316, 0.1, 0.316, 0.562, 1.0, 1.78, 3.16, 10.0, 31.6, 56.2, 100.0]
   gap_ratios: [0.001, 0.00188, 0.00355, 0.00669, 0.0126, 0.0238, 0.0448, 0.0845, 0.159, 0.3]
-  # 100, not the default grid's 60: the largest error the evaluator reports is the largest on these points
-  check_points: 100
+  # 400, not the default grid's 60: the largest error the evaluator reports is the largest on these points, and on
+  # 100 it was 0.12 % below Rb/Rp 0.98 where 240 other FE pairs (the unequal check points' twins) reached 0.36 %
+  # (mostly pairs with nu_b != nu_p); the normal solves are cheap (120 points took 14 CPU-s)
+  check_points: 400
   # and 40 with Rb/Rp in 0.98-1, as the lateral atlas has (config/atlas-lateral.yaml)
   check_points_near_equator: {from_bond_radius_ratio: 0.98, points: 40}

@@ -161,26 +161,18 @@ PRE_ASYMPTOTIC_SIZES = MeshSizes(corner_exponent=0.5, floor_power=2.0)
 
 def test_pre_asymptotic_levels_do_not_pass_for_converged():
     case = BondedPair(0.6, 1e-3)
-    first = [solve_level(case, s, 2, "free", PRE_ASYMPTOTIC_SIZES).value for s in (2.0, 1.0, 0.5)]
+    result = solve(case, rtol=RTOL, sizes=PRE_ASYMPTOTIC_SIZES)
+    forces = [lv["value"] for lv in result.levels]
     # the first three levels claim convergence (their observed order, 3.4 on OpenCASCADE's meshes and 3.0 on the
     # built-in kernel's, is not yet the asymptotic one) ...
-    _, _, first_estimate = richardson(first, 0.5)
+    _, _, first_estimate = richardson(forces[:3], 0.5)
     assert first_estimate < RTOL
-    assert abs(first[2] / STIFF_BOND_REFERENCE_N - 1) > RTOL  # ... but that force is 1.6e-3 (2.0e-3) off
+    assert abs(forces[2] / STIFF_BOND_REFERENCE_N - 1) > RTOL  # ... but that force is 1.6e-3 (2.0e-3) off
     # ... and are not accepted, because the last refinement still moved the force by more than rtol
-    assert abs(first[2] / first[1] - 1) > RTOL
-    # The ladder steps half a step back (fem.refinement.steps_back: at the observed order the shifted ladder's
-    # change is predicted below rtol), dropping the 0.5 level; the shifted ladder's own change (0.707 -> 0.354,
-    # 2.8e-3 on the built-in kernel's meshes) is above rtol too -- the order was pre-asymptotic -- so it is not
-    # accepted either and refines on by 0.5 from its finest.
-    result = solve(case, rtol=RTOL, sizes=PRE_ASYMPTOTIC_SIZES)
-    scales = [lv["mesh_scale"] for lv in result.levels]
-    forces = [lv["value"] for lv in result.levels]
-    assert scales[:4] == pytest.approx([2.0, 1.0, 0.5 * math.sqrt(2.0), 0.25 * math.sqrt(2.0)], rel=1e-12)
-    assert abs(forces[3] / forces[2] - 1) > RTOL and len(forces) >= 5
-    # the accepted force is within its estimate of the reference, up to the reference's own uncertainty (without
-    # the step back, on the built-in kernel's ladder the estimate, 1.490e-4, lay inside the true error's range,
-    # 1.45e-4 to 1.63e-4, at 0.125; the shifted ladder ends at 0.088: 4.9e-5 against an estimate of 1.5e-4)
+    assert abs(forces[2] / forces[1] - 1) > RTOL and len(forces) >= 4
+    # the accepted force is within its estimate of the reference, up to the reference's own uncertainty (on the
+    # built-in kernel's ladder the estimate, 1.490e-4, lies inside the true error's range, 1.45e-4 to 1.63e-4: it is
+    # not conservative by the safety factor's margin there)
     true_error = abs(result.normal_force_N / STIFF_BOND_REFERENCE_N - 1)
     assert result.converged and result.estimated_rel_error <= RTOL
     assert true_error <= result.estimated_rel_error + STIFF_BOND_REFERENCE_REL

@@ -14,7 +14,7 @@ import pytest
 
 from bondcontact.case import BondedPair, ParameterError
 from bondcontact.fem.refinement import (GCI_SAFETY_FACTOR, SAFETY_FACTOR, Budget, Estimate, conclude, estimate,
-                                        predicted_dofs, refine, refine_many, richardson, steps_back)
+                                        predicted_dofs, refine, refine_many, richardson)
 from bondcontact.fem.result import ConvergenceError, Level
 
 
@@ -188,106 +188,6 @@ def test_refine_accepts_when_both_hold_after_min_levels():
     assert len(refine(ladder, 1.0, 0.5, RTOL).levels) == 3
     ladder = FakeLadder(lambda s: 1 + 1e-4 * s**2)
     assert len(refine(ladder, 1.0, 0.5, RTOL, min_levels=4).levels) == 4  # accepted at 3, but 4 asked for
-
-
-class ScaledLadder(FakeLadder):
-    """A :class:`FakeLadder` whose dofs follow the mesh scale, ``n0 / s^2`` (a 2D mesh), not the count of levels."""
-
-    def __call__(self, s: float) -> Level:
-        lv = super().__call__(s)
-        return Level(mesh_scale=s, element_order=2, ndofs=round(self.n0 / s**2), value=lv.value,
-                     check_value=lv.check_value)
-
-
-def test_a_ladder_failing_the_change_alone_steps_half_a_step_back():
-    # f = 1 + 0.05 s^4 on s = 1, 0.5, 0.25: the error 3 (0.05 / 256) = 5.9e-4 <= rtol, the change
-    # 0.05 (1/16 - 1/256) = 2.9e-3 > rtol, and the change of the ladder shifted by half a step, its last one times
-    # 0.5^(4/2), 7.3e-4 <= rtol: the 0.25 level is dropped and s = 0.5 sqrt(0.5) = 0.354 and 0.177 solved (a
-    # last step of 0.5 again, change 0.05 (0.354^4 - 0.177^4) = 7.3e-4), accepted on (0.5, 0.354, 0.177) with the
-    # exact order 4 and limit 1, so its error is 3 x 0.05 x 0.177^4 (exact distance 4.9e-5).  Without
-    # step_back the fourth level, 0.125 (4 x the dofs of 0.25; the shifted finest has 2 x), is solved instead.
-    f = lambda s: 1 + 0.05 * s**4
-    assert steps_back([Level(mesh_scale=s, element_order=2, ndofs=1, value=f(s)) for s in (1.0, 0.5, 0.25)],
-                      estimate([1.0, 0.5, 0.25], [f(s) for s in (1.0, 0.5, 0.25)]), 0.5, RTOL)
-    ladder = ScaledLadder(f)
-    ref = refine(ladder, 1.0, 0.5, RTOL, step_back=True)
-    h = math.sqrt(0.5)
-    assert ladder.scales == pytest.approx([1.0, 0.5, 0.25, 0.5 * h, 0.25 * h], rel=1e-12)
-    assert [lv.mesh_scale for lv in ref.levels] == pytest.approx([1.0, 0.5, 0.5 * h, 0.25 * h], rel=1e-12)
-    assert ref.converged and ref.estimate.order == pytest.approx(4.0, rel=1e-8)
-    assert ref.estimate.rel_error == pytest.approx(SAFETY_FACTOR * 0.05 * (0.25 * h) ** 4, rel=1e-6)
-    assert ref.estimate.change == pytest.approx(0.05 * ((0.5 * h) ** 4 - (0.25 * h) ** 4) / f(0.5 * h), rel=1e-9)
-    plain = ScaledLadder(f)
-    assert refine(plain, 1.0, 0.5, RTOL).converged and plain.scales == [1.0, 0.5, 0.25, 0.125]
-
-
-@pytest.mark.parametrize("C, why", [(0.2, "the estimate fails too"), (0.005, "accepted at once"),
-                                    (0.08, "the shifted change is predicted above rtol")])
-def test_no_step_back_where_the_estimate_fails_or_the_shift_would_not_pass(C, why):
-    # C = 0.2: error 3 (0.2/256) = 2.3e-3 > rtol; C = 0.005: error 5.9e-5, change 2.9e-4, accepted on the third
-    # level; C = 0.08: the shifted change 0.08 x 0.0146 = 1.17e-3 > rtol.  Each refines by 0.5 as without it.
-    ladder = ScaledLadder(lambda s: 1 + C * s**4)
-    ref = refine(ladder, 1.0, 0.5, RTOL, step_back=True)
-    plain = ScaledLadder(lambda s: 1 + C * s**4)
-    assert refine(plain, 1.0, 0.5, RTOL) == ref and ref.converged
-    assert ladder.scales == plain.scales == [0.5**k for k in range(len(ladder.scales))], why
-
-
-def test_a_ladder_steps_back_once_and_a_failing_shift_refines_on_from_its_finest():
-    # f = 1 + c s^8 (the order pre-asymptotic levels can suggest) on 1, 0.5, 0.25: the error <= 3.7e-4 <= rtol
-    # for c <= 8, the change 3.9e-3 c and the shifted change predicted 0.5^4 of it: c = 1 and 4 step back (2.4e-4,
-    # 9.6e-4; their shifted changes are those, accepted), c = 8 does not (1.9e-3 > rtol: 0.125 next).
-    for c, shifted in ((1.0, True), (4.0, True), (8.0, False)):
-        ladder = ScaledLadder(lambda s, c=c: 1 + c * s**8)
-        assert refine(ladder, 1.0, 0.5, RTOL, step_back=True).converged
-        assert (ladder.scales[3] > ladder.scales[2]) == shifted, c
-        assert len(ladder.scales) == (5 if shifted else 4)
-    # g = 1 + s^8 + 8e-3 s: on 1, 0.5, 0.25 the order looks 7.4 (error 1.1e-4, change 5.9e-3, predicted shifted
-    # change 4.5e-4), but the shift's own change is 1.7e-3 > rtol (the slow term): it is not accepted, and the
-    # ladder refines by 0.5 from its finest (0.088, 0.044, 0.022: orders 1.2, 1.0, the last error 5.3e-4 and change
-    # 1.8e-4 accepted), stepping back no more.
-    ladder = ScaledLadder(lambda s: 1 + s**8 + 8e-3 * s)
-    ref = refine(ladder, 1.0, 0.5, RTOL, step_back=True)
-    h = math.sqrt(0.5)
-    assert ladder.scales == pytest.approx([1.0, 0.5, 0.25] + [0.5 * h / 2**k for k in range(5)], rel=1e-12)
-    assert ref.converged and len(ref.levels) == 7
-    assert sum(1 for a, b in zip(ladder.scales, ladder.scales[1:]) if b > a) == 1  # one step back
-
-
-def test_refine_many_steps_back_per_key_as_refine_does_alone():
-    # key "a" steps back (the first test's ladder), key "b" fails the estimate and refines by 0.5: each gets
-    # refine's ladder alone; the levels are built coarsest first, each once for the keys that need it.
-    fs = {"a": lambda s: 1 + 0.05 * s**4, "b": lambda s: 1 + 0.2 * s**4}
-    built = []
-
-    def level_at_many(s, keys):
-        built.append((round(s, 6), sorted(keys)))
-        return {k: Level(mesh_scale=s, element_order=2, ndofs=100, value=fs[k](s), check_value=fs[k](s)) for k in keys}
-
-    refs = refine_many(level_at_many, ["a", "b"], 1.0, 0.5, RTOL, step_back=True)
-    for k, f in fs.items():
-        alone = refine(ScaledLadder(f), 1.0, 0.5, RTOL, step_back=True)
-        assert [lv.mesh_scale for lv in refs[k].levels] == [lv.mesh_scale for lv in alone.levels]
-        assert refs[k].estimate == alone.estimate and refs[k].converged
-    h = round(0.5 * math.sqrt(0.5), 6)
-    assert built == [(1.0, ["a", "b"]), (0.5, ["a", "b"]), (0.25, ["a", "b"]), (h, ["a"]), (round(h / 2, 6), ["a"]),
-                     (0.125, ["b"])]
-
-
-def test_a_step_back_stopped_by_the_budget_reports_the_ladder_it_had():
-    # dofs 100 / s^2: 100, 400, 1600 at 1, 0.5, 0.25 (predicted 1600 <= 2000), the shift's first level 800 at
-    # 0.354, its finest 0.177 predicted from the growth per factor of scale, 800 (800 / 400)^2 = 3200 > 2000: the
-    # refinement ends unconverged on the ladder it had before the step back (1, 0.5, 0.25), as without step_back
-    # (whose 0.125 is predicted at 6400), and names the budget.
-    ladder = ScaledLadder(lambda s: 1 + 0.05 * s**4)
-    ref = refine(ladder, 1.0, 0.5, RTOL, Budget(max_dofs=2000), step_back=True)
-    assert ladder.scales == pytest.approx([1.0, 0.5, 0.25, 0.5 * math.sqrt(0.5)], rel=1e-12)
-    assert [lv.mesh_scale for lv in ref.levels] == [1.0, 0.5, 0.25]
-    assert not ref.converged and ref.limit.startswith("max_dofs=2000")
-    plain = refine(ScaledLadder(lambda s: 1 + 0.05 * s**4), 1.0, 0.5, RTOL, Budget(max_dofs=2000))
-    assert (ref.levels, ref.estimate) == (plain.levels, plain.estimate)  # (the limit names its own next level)
-    assert predicted_dofs(ref.levels[:2] + [ladder(0.5 * math.sqrt(0.5))], 0.5, 0.25 * math.sqrt(0.5)) == \
-        pytest.approx(3200.0, rel=1e-9)
 
 
 class ImbalancedLadder(FakeLadder):

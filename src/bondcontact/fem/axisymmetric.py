@@ -404,7 +404,7 @@ def solve(
     start = MAX_MESH_SCALE if mesh_scale is None else float(mesh_scale)
     level_at = solve_level if level is None else level
     ref = refine(lambda s: level_at(case, s, element_order, loaded_section, sizes), start, ratio, rtol,
-                 Budget(max_levels, max_dofs), step_back=True)
+                 Budget(max_levels, max_dofs))
     return conclude(ref, model=model, case=case, label=case.label(), loaded_section=loaded_section,
                     started=started, allow_unconverged=allow_unconverged)
 
@@ -494,7 +494,6 @@ def solve_cases(cases, rtol: float = 1e-3, loaded_section: str = "free", element
         active = sweep_order(level.reduced, cases, active)
         return {k: solve_on(level, n > 0, cases[k], s, element_order)[0] for n, k in enumerate(active)}
 
-    refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs),
-                       step_back=True)
+    refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))
     return conclude_many(refs, cases, errors, lambda c: c.label(), model=model,
                          loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged)

@@ -442,7 +442,7 @@ def solve(
         lv, last["out"] = level_of(case, load, s, element_order, loaded_section, sizes, return_fields=True)
         return lv
 
-    ref = refine(level_at, start, ratio, rtol, Budget(max_levels, max_dofs), step_back=True)
+    ref = refine(level_at, start, ratio, rtol, Budget(max_levels, max_dofs))
     result = conclude(ref, model=model, case=case, label=f"{case.label()}, load={load}",
                       loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,
                       load=load)

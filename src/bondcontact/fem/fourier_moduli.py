@@ -218,7 +218,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
                                        "same finest mesh"}, time.perf_counter() - t0)
 
     refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs),
-                       finish=finish, step_back=True)
+                       finish=finish)
     current.clear()
     out = conclude_many(refs, cases, errors, lambda c: f"{c.label()}, load={load}", model="axisymmetric",
                         loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,

@@ -413,8 +413,7 @@ def solve_cases(cases, load: str, rtol: float = 1e-3, loaded_section: str = "fre
                                  "reused": n > 0, **reduced_info(level.reduced)})
         return out
 
-    refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs),
-                       step_back=True)
+    refs = refine_many(level_at_many, range(len(cases)), start, ratio, rtol, Budget(max_levels, max_dofs))
     return conclude_many(refs, cases, errors, lambda c: f"{c.label()}, load={load}", model="axisymmetric_pair",
                          loaded_section=loaded_section, started=started, allow_unconverged=allow_unconverged,
                          load=load)

@@ -27,21 +27,6 @@ predicted (:func:`predicted_dofs`) to exceed the :class:`Budget`'s dofs, or
 after its levels; :func:`conclude` then raises
 :class:`~bondcontact.fem.result.ConvergenceError` naming the case, the error
 reached and the limit hit, unless the caller allows an unconverged answer.
-
-With ``step_back`` (the 2D models: every axisymmetric and Fourier ladder), a
-ladder whose finest level meets the estimate but not the change -- asymptotic
-levels whose last refinement still moved the value by more than rtol -- is
-shifted by half a step instead of refined once more (:func:`steps_back`):
-its finest level is dropped and the two levels ``sqrt(ratio)`` coarser than
-the usual next ones are solved, where the observed order predicts the shifted
-ladder's change to be at most rtol.  The shifted ladder ends on a step of
-``ratio`` again and is accepted by the same rule, on its own three levels (so
-the change criterion is as strict, and the estimate takes the unequal ratios
-as any); where its change is not met after all, it refines by ``ratio`` from
-its finest.  Its finest level has about half the dofs the usual next level
-would have (``ratio`` 0.5 in 2D).  In the atlas's bending sweep of Rb/Ri 0.27,
-Lc/Ri 0.0173, Rj/Ri 4, each of the 36 of 81 cases that took a fourth level had
-met the estimate on the third (3-6e-4) and missed the change (1.1-1.9e-3).
 """
 
 from __future__ import annotations
@@ -54,7 +39,7 @@ from dataclasses import dataclass, replace
 from .result import LOADS, STIFFNESS_UNITS, ConvergenceError, FEResult, Level, check_choice, stiffness_scale
 
 __all__ = ["SAFETY_FACTOR", "GCI_SAFETY_FACTOR", "Estimate", "estimate", "richardson", "Budget", "Refinement",
-           "refine", "refine_many", "steps_back", "conclude", "conclude_many", "predicted_dofs"]
+           "refine", "refine_many", "conclude", "conclude_many", "predicted_dofs"]
 
 #: Factor on the Richardson distance (Roache's conservative value). On a panel of cases (lambda 0.05-1,
 #: Ep/Eb 0.2-5) the true error of the finest of three levels was at most 2.7 times the raw distance
@@ -167,12 +152,10 @@ class Refinement:
     rtol: float
 
 
-def predicted_dofs(levels: Sequence[Level], ratio: float, next_scale: float | None = None) -> float:
+def predicted_dofs(levels: Sequence[Level], ratio: float) -> float:
     """The dofs the next level of a ladder refined by ``ratio`` is expected to have (nan before the first).
 
-    From two levels on, the growth between the last two continues (``n[-1]**2 / n[-2]``; where the next level's
-    ``next_scale`` is given and the steps differ, as after a half step back, that growth per factor of mesh
-    scale: ``n[-1] (n[-1] / n[-2])**(ln(s[-1] / next_scale) / ln(s[-2] / s[-1]))``).  After one level,
+    From two levels on, the growth between the last two continues (``n[-1]**2 / n[-2]``).  After one level,
     the least a mesh refined by ``ratio`` grows, ``1/ratio`` (its boundaries alone get that many more
     elements): a second level predicted past the budget exceeds it.  (Not ``ratio**-2`` or ``**-3``: coarse
     meshes are held by the geometry and grow less; the 3D model at Rb/Rp = 0.6 grew 2.11x from mesh scale
@@ -182,109 +165,39 @@ def predicted_dofs(levels: Sequence[Level], ratio: float, next_scale: float | No
         return math.nan
     if len(levels) == 1:
         return levels[0].ndofs / ratio
-    n1, n2 = levels[-2].ndofs, levels[-1].ndofs
-    if next_scale is None:
-        return n2**2 / n1
-    s1, s2 = float(levels[-2].mesh_scale), float(levels[-1].mesh_scale)
-    steps = math.log(s2 / float(next_scale)) / math.log(s1 / s2)
-    return n2 * (n2 / n1) ** steps if not math.isclose(steps, 1.0, rel_tol=1e-9) else n2**2 / n1
+    return levels[-1].ndofs ** 2 / levels[-2].ndofs
 
 
 def _over_budget(levels: Sequence[Level], ratio: float, budget: Budget, s: float) -> str:
     """The limit message if the next level (of scale ``s``) is predicted past ``budget.max_dofs``, else ""."""
-    predicted = predicted_dofs(levels, ratio, s)
+    predicted = predicted_dofs(levels, ratio)
     if predicted > budget.max_dofs:
         return (f"max_dofs={budget.max_dofs} (the next level, mesh_scale {s:g}, would have about "
                 f"{predicted:.2g} dofs)")
     return ""
 
 
-def steps_back(levels: Sequence[Level], est: Estimate, ratio: float, rtol: float, min_levels: int = 3) -> bool:
-    r"""Whether a ladder steps half a step back instead of refining by ``ratio`` (:func:`refine`'s ``step_back``).
-
-    Where the finest level meets the estimate but not the change (``est.rel_error <= rtol < est.change``: the
-    levels are asymptotic, only the last refinement moved the value by more than rtol), the next level of the
-    ladder would be ``ratio`` finer, ``ratio^-2`` times the dofs.  The ladder shifted by half a step,
-    :math:`s_1\sqrt r, s_1 r` (its last two levels, the finest :math:`\sqrt r` coarser than that next one),
-    ends on a step of the same ratio, so its change criterion is as strict, and its change is the last one times
-    :math:`r^{p/2}` at the observed order ``p``.  So it steps back when that predicted change is at most rtol, on
-    a last step of ``ratio`` (once per ladder: the caller keeps that).  Only what is solved changes: the shifted
-    ladder's levels must be accepted by the same rule (and are not where it fails; then it refines by ``ratio``
-    from its finest)."""
-    if len(levels) < min_levels or not est.rel_error <= rtol < est.change:
-        return False
-    if not (math.isfinite(est.order) and est.order > 0.0):
-        return False
-    s1, s2 = float(levels[-2].mesh_scale), float(levels[-1].mesh_scale)
-    if not math.isclose(s2, s1 * ratio, rel_tol=1e-9):
-        return False
-    return est.change * ratio ** (0.5 * est.order) <= rtol
-
-
-class _Ladder:
-    """One ladder's state in :func:`refine` and :func:`refine_many`: its levels, estimate and next scale."""
-
-    def __init__(self, start: float, budget: Budget):
-        self.levels: list[Level] = []
-        self.est = Estimate(math.nan)
-        self.next = float(start)
-        self.limit = f"max_levels={budget.max_levels}"
-        self.stepped = False  # a ladder steps back at most once
-        self.landing = False  # the newest level is the first of a step back's two: never accepted
-        self._dropped: Level | None = None  # the level stepped back from, until the shifted ladder's finest
-        self._base = 0  # how many levels the ladder had when it stepped back
-
-    def add(self, level: Level, ratio: float, rtol: float, min_levels: int, safety: float, step_back: bool) -> bool:
-        """Add the level just solved (at :attr:`next`); True if it is accepted, else :attr:`next` is set."""
-        if not self.landing:
-            self._dropped = None  # the shifted ladder's finest: the step back is complete
-        self.levels.append(level)
-        self.est = self._estimate(safety)
-        if not self.landing and len(self.levels) >= min_levels and self.est.accepts(rtol):
-            return True
-        self.landing = False
-        if step_back and not self.stepped and steps_back(self.levels, self.est, ratio, rtol, min_levels):
-            self._dropped = self.levels.pop()  # the shifted ladder: the level before, then two sqrt(ratio) coarser
-            self._base = len(self.levels)
-            self.est = self._estimate(safety)
-            self.next = float(self.levels[-1].mesh_scale) * math.sqrt(ratio)
-            self.stepped = self.landing = True
-        else:
-            self.next = float(level.mesh_scale) * ratio
-        return False
-
-    def _estimate(self, safety: float) -> Estimate:
-        lv = self.levels
-        return with_imbalance(with_reduced(estimate([x.mesh_scale for x in lv], [x.value for x in lv], safety), lv),
-                              lv)
-
-    def refinement(self, rtol: float, min_levels: int, accepted: bool, safety: float = SAFETY_FACTOR) -> Refinement:
-        if self._dropped is not None:  # stopped by the budget before the shifted ladder's finest: the one it had
-            self.levels = self.levels[:self._base] + [self._dropped]
-            self._dropped = None
-            self.est = self._estimate(safety)
-        converged = accepted and len(self.levels) >= min_levels and self.est.accepts(rtol)
-        return Refinement(self.levels, self.est, converged, "" if converged else self.limit, rtol)
-
-
 def refine(level_at: Callable[[float], Level], start: float, ratio: float, rtol: float,
-           budget: Budget = Budget(), min_levels: int = 3, safety: float = SAFETY_FACTOR,
-           step_back: bool = False) -> Refinement:
-    """Solve ``level_at(start * ratio**k)`` for k = 0, 1, ... until a level is accepted or the budget is spent.
-
-    ``step_back``: a ladder whose finest level fails the change criterion alone shifts by half a step where that
-    is predicted to suffice (:func:`steps_back`; the mesh scales ``s_1 sqrt(ratio)``, ``s_1 ratio`` instead of
-    ``s_2 ratio``, fewer dofs).  The level it steps back from is dropped from the ladder."""
+           budget: Budget = Budget(), min_levels: int = 3, safety: float = SAFETY_FACTOR) -> Refinement:
+    """Solve ``level_at(start * ratio**k)`` for k = 0, 1, ... until a level is accepted or the budget is spent."""
     if not 0.0 < ratio < 1.0:
         raise ValueError(f"the refinement ratio must be in (0, 1), got {ratio!r}")
-    ladder = _Ladder(start, budget)
-    while len(ladder.levels) < budget.max_levels:
-        if over := _over_budget(ladder.levels, ratio, budget, ladder.next):
-            ladder.limit = over
+    levels: list[Level] = []
+    est = Estimate(math.nan)
+    s = float(start)
+    limit = f"max_levels={budget.max_levels}"
+    while len(levels) < budget.max_levels:
+        if over := _over_budget(levels, ratio, budget, s):
+            limit = over
             break
-        if ladder.add(level_at(ladder.next), ratio, rtol, min_levels, safety, step_back):
-            return ladder.refinement(rtol, min_levels, True, safety)
-    return ladder.refinement(rtol, min_levels, False, safety)
+        levels.append(level_at(s))
+        s *= ratio
+        est = with_imbalance(estimate([lv.mesh_scale for lv in levels], [lv.value for lv in levels], safety),
+                             levels)
+        if len(levels) >= min_levels and est.accepts(rtol):
+            break
+    converged = len(levels) >= min_levels and est.accepts(rtol)
+    return Refinement(levels, est, converged, "" if converged else limit, rtol)
 
 
 def with_reduced(est: Estimate, levels: Sequence[Level]) -> Estimate:
@@ -318,50 +231,56 @@ def with_imbalance(est: Estimate, levels: Sequence[Level]) -> Estimate:
 
 def refine_many(level_at_many: Callable[[float, list], dict], keys: Sequence, start: float, ratio: float,
                 rtol: float, budget: Budget = Budget(), min_levels: int = 3, safety: float = SAFETY_FACTOR,
-                finish: Callable[[object, Refinement], None] | None = None, step_back: bool = False) -> dict:
+                finish: Callable[[object, Refinement], None] | None = None) -> dict:
     """:func:`refine` for several problems that share their mesh levels (one geometry, several moduli).
 
     ``level_at_many(s, active)`` solves the level of scale ``s`` for every key of ``active`` (meshing and
     assembling it once) and returns ``{key: Level}``.  Each key keeps its own ladder, estimate and stopping
     rule, exactly :func:`refine`'s: a key stops when its level is accepted or its budget is spent, the others
     go on, and refinement continues until every key has stopped.  So each key gets the levels and values
-    :func:`refine` gives it alone (its criterion is never loosened, and a step back is its own:
-    :func:`steps_back`), while a level is built once for all the keys that need it next, the coarsest first.
-    ``finish(key, refinement)`` is called as each key stops, while the level it stopped on is still the last
-    one ``level_at_many`` built (for work on that level's solution, as the lateral matrix needs).  Returns
-    ``{key: Refinement}``.
+    :func:`refine` gives it alone (its criterion is never loosened), while a level is built once for all the
+    keys still refining.  ``finish(key, refinement)`` is called as each key stops, while the level it stopped
+    on is still the last one ``level_at_many`` built (for work on that level's solution, as the lateral
+    matrix needs).  Returns ``{key: Refinement}``.
     """
     if not 0.0 < ratio < 1.0:
         raise ValueError(f"the refinement ratio must be in (0, 1), got {ratio!r}")
-    ladders = {k: _Ladder(start, budget) for k in keys}
+    levels: dict = {k: [] for k in keys}
+    est: dict = {k: Estimate(math.nan) for k in keys}
+    limit: dict = {k: f"max_levels={budget.max_levels}" for k in keys}
     out: dict = {}
 
-    def stop(k, accepted: bool):
-        out[k] = ladders[k].refinement(rtol, min_levels, accepted, safety)
+    def stop(k):
+        converged = len(levels[k]) >= min_levels and est[k].accepts(rtol)
+        out[k] = Refinement(levels[k], est[k], converged, "" if converged else limit[k], rtol)
         if finish is not None:
             finish(k, out[k])
 
     active = list(keys)
+    s = float(start)
     while active:
         going = []
         for k in active:
-            ladder = ladders[k]
-            if len(ladder.levels) >= budget.max_levels:
-                stop(k, False)
-            elif over := _over_budget(ladder.levels, ratio, budget, ladder.next):
-                ladder.limit = over
-                stop(k, False)
+            lv = levels[k]
+            if len(lv) >= budget.max_levels:
+                stop(k)
+            elif over := _over_budget(lv, ratio, budget, s):
+                limit[k] = over
+                stop(k)
             else:
                 going.append(k)
         if not going:
             break
-        s = max(ladders[k].next for k in going)  # the coarsest level any key needs next
-        group = [k for k in going if ladders[k].next == s]
-        solved = level_at_many(s, group)
-        active = [k for k in going if ladders[k].next != s]
-        for k in group:
-            if ladders[k].add(solved[k], ratio, rtol, min_levels, safety, step_back):
-                stop(k, True)
+        solved = level_at_many(s, going)
+        s *= ratio
+        active = []
+        for k in going:
+            levels[k].append(solved[k])
+            est[k] = with_imbalance(with_reduced(estimate([lv.mesh_scale for lv in levels[k]],
+                                                          [lv.value for lv in levels[k]], safety), levels[k]),
+                                    levels[k])
+            if len(levels[k]) >= min_levels and est[k].accepts(rtol):
+                stop(k)
             else:
                 active.append(k)
     return {k: out[k] for k in keys}

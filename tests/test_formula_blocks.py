@@ -40,15 +40,17 @@ ODD = {"normal": list(cf._START), "torsion": [0.7, 0.3, 2.0, 0.1, 0.7], "bending
 #: disc's membrane rigidity rho/(1 + rho); 21 constants, ODD is _START with plate_rigidity 1; the caps under a soft
 #: bond a half-space's (1 - nu^2) as deep as they are against the loaded radius: the h21-kn formula gave 0.0218808,
 #: 0.307929, 5.28531, 0.127258, 1.51768, 0.0326415, the face drag alone 0.0218919, 0.307929, 5.28296, 0.128002,
-#: 1.51768, 0.0326415, with the disc's rigidity 0.0216653, 0.307929, 5.28205, 0.128002, 1.51768, 0.0326415),
+#: 1.51768, 0.0326415, with the disc's rigidity 0.0216653, 0.307929, 5.28205, 0.128002, 1.51768, 0.0326415) and on
+#: branch h23-kn (the load spreading in the caps as a cone, a/(a + kappa w), cap_spread in cap_factor's slot and with
+#: its start 0.8; the h22-kn formula gave 0.0216653, 0.307944, 5.28205, 0.128326, 1.51768, 0.0326418),
 #: ``kn`` pair by pair with scalar inputs, the per-pair path (the closed-form-kn formula gave 0.0218813, 0.313119,
 #: 4.17439, 0.136849, 1.51768, 0.0326841; the one before it 0.0218771, 0.308508, 2.92483, 0.139863, 1.51768,
 #: 0.0328265); torsion's and bending's with psi in the truncated sphere's height s_a instead of 1 - lambda
 #: (``closed_form_lateral.PSI_VARIABLE``): the values before that change are BEFORE_ONE_MINUS_LAMBDA, from which
 #: test_psi_in_the_height_changes_only_the_spheres derives these
 BEFORE = {
-    "normal": [0.021665338322519493, 0.3079444259915784, 5.282050506431299, 0.12832613077621877, 1.517677610429852,
-               0.0326418496586629],
+    "normal": [0.021665338322519493, 0.30784388307221167, 5.282050506431299, 0.13320750698275188, 1.517677610429852,
+               0.03261914671354609],
     "torsion": [9.570676190783803e-06, 0.014303411062976126, 1.3815148928433472, 0.003738216254459974,
                 0.2918610789288176, 7.323280390428036e-05],
     "bending": [5.424497258892426e-06, 0.015109774357074121, 4.043045586989465, 0.006761946372142051,

@@ -144,7 +144,7 @@ CONSTANTS_FILE = Path(__file__).with_name("data") / "kn_surrogates.json"
 
 #: names of the fitted constants, in the order of the parameter vector
 PARAMETER_NAMES = ("psi_exponent", "psi_linear", "stiff_power", "phi_soft", "phi_width", "conf_spheres",
-                   "rim_gain", "rim_width", "rim_power", "spread", "cap_factor", "rim_poisson",
+                   "rim_gain", "rim_width", "rim_power", "spread", "cap_spread", "rim_poisson",
                    "conf_shape", "conf_gradient", "rim_reach_poisson", "uniform_width", "uniform_fade",
                    "uniform_psi_exponent", "psi_exponent_soft", "sphere_conf_power", "plate_rigidity")
 
@@ -268,13 +268,24 @@ def kn_block(p, t: Terms) -> np.ndarray:
     eta = loaded_radius_ratio(lam2 / gap)
     eta *= lam  # the loaded radius a under a soft lens
     a_layer2 = eta * eta
+    spread = p[10] * t.w  # the caps' spreading (below), kappa w, before eta becomes w/(w + a)
+    spread /= eta + spread
     eta += t.w
     np.divide(t.w, eta, out=eta)
     eta *= nu * nu
     eta *= chi
     eta *= t.soft
     eta = 1.0 - eta
-    eta *= 1.0 - (1.0 - p[10]) * chi * t.soft
+    # the load spreads in the caps as a cone: a cap of depth w loaded over the radius a, its section widening as pi (a
+    # + kappa z)^2, has the compliance int_0^w dz/(pi (a + kappa z)^2) = w/(pi a (a + kappa w)), a/(a + kappa w) of
+    # the column's of section pi a^2 (kappa: cap_spread, the cone's slope, 1 at the classical 45 deg): times 1 - chi
+    # soft kappa w/(a + kappa w).  A constant factor before (cap_factor, fitted 0.36) shortened a shallow cap's columns
+    # as much as a deep one's: the thin lens under a very soft bond (Ep/Eb 100, Lc/Rp 0.001, every nu pair) was +1.5 %
+    # too stiff at Rb/Rp 0.35-0.45 and 3-4 % too compliant at 0.98-0.9985 (-3.97 % at 0.98, nu_p 0.25, nu_b 0.1, the
+    # unseen maximum), where a ~ 0.3 and w ~ 0.8; with the cone (kappa fitted 0.88, a 41-deg spread) -2.7 % at most
+    # there (0.82-0.92), and the unseen maximum 3.97 -> 3.53 %, median 0.62 -> 0.55 %, for no constant more
+    spread *= chi * t.soft
+    eta *= 1.0 - spread
     # f(r): the lens's local confinement (module docstring), reduced by the spheres' own compliance to the layer's
     # pressure (S M_b/(E_p beta) against 1, which is what leaves a much stiffer bond unconfined); the contrast is the
     # bond's lateral strain in excess of the sphere's face's (Terms.bond_contrast: a half-space's face stretches where
@@ -386,10 +397,11 @@ def kn(lam, beta, gap, nu, nub=None, params=None) -> np.ndarray:
 #: it inside the bounds (tests/test_surrogate.py holds the rise before the equator to the FE's)
 #: stiff_power is bounded below by 1 (see kn_block's Phi): with the plate's rigidity the fit put it at 0.40, a cusp at
 #: Ep = Eb that took the evaluator's check points from 0.19 to 0.84 % (worst Rb/Rp 0.056, Ep/Eb 0.69); at 1 the fit
-#: half is as good (3.973 / 0.667 -> 3.976 / 0.665 % max / median)
+#: half is as good (3.973 / 0.667 -> 3.976 / 0.665 % max / median).  cap_spread starts at cap_factor's 0.8: from 1 the
+#: fit on data moved by 1e-9 (tests/test_closed_form_fit.py) fell into a basin with psi_exponent on its bound (0.0157)
 _START = np.array([0.55, 0.0, 2.0, 1.08, 2.0, 1.0, 0.5, 0.1, 2.0, 10.0, 0.8, 1.0, 1.0, 0.5, 0.0, 1.0,
                    1.0, 0.0, 0.0, 1.0, 1.0])
-_LO = np.array([0.05, -2.0, 1.0, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0, 0.1, 0.0, -3.0, 0.05,
+_LO = np.array([0.05, -2.0, 1.0, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.01, -5.0, 0.1, 0.0, -3.0, 0.05,
                 -0.4, -0.4, -0.4, 0.2, 1e-3])
 #: The atlas evaluator (surrogate.evaluator) interpolates ln(k_FE/reference) by cubic splines through the nodes; its
 #: reference is this form refitted with the rim's width at least this (``evaluator_reference`` in CONSTANTS_FILE,
@@ -403,7 +415,7 @@ _LO = np.array([0.05, -2.0, 1.0, 0.8, 1.0, 0.0, 0.0, 1e-3, 0.3, 0.01, 0.1, -5.0,
 #: this one (0.44 before branch h21-kn); on the 100 uniform ones 0.19 either way (docs/atlas.md)
 REFERENCE_RIM_WIDTH_FLOOR = 0.05
 _RIM_WIDTH = PARAMETER_NAMES.index("rim_width")
-_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 1.5, 10.0, 10.0, 5.0, 5.0, 20.0,
+_HI = np.array([3.0, 2.0, 20.0, 1.5, 20.0, 100.0, 100.0, 1.0, 5.0, 1e4, 100.0, 10.0, 10.0, 5.0, 5.0, 20.0,
                 10.0, 3.0, 3.0, 10.0, 1e3])
 
 

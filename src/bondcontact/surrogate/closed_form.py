@@ -105,8 +105,8 @@ The fitted terms (:data:`PARAMETER_NAMES`, 21 constants) are :math:`\psi` (with 
 exponents), :math:`\Phi` (with the disc's membrane rigidity), the Poisson fade under a uniform load (with
 :math:`u`'s width; its constant part, fitted to 1.6e-41, was dropped), the confinement's shape, gradient and
 spheres' compliance factors, the truncated sphere's confinement power, the blend of the loaded radius between a
-stiff and a soft bond with the caps' spreading and the rim of a stiff bond reaching the equator, its reach growing
-with the sphere's :math:`M/G` (:func:`kn_block`, commented term by term);
+stiff and a soft bond with the caps' spreading (a cone, ``cap_spread``) and the rim of a stiff bond reaching the
+equator, its reach growing with the sphere's :math:`M/G` (:func:`kn_block`, commented term by term);
 their constants come from the rule ``atlas_fit`` (:func:`fit`) and live in ``data/kn_surrogates.json`` with the fit's
 provenance and its errors on atlas points it never saw.  :func:`skeleton` is the same decomposition
 with no fitted constant (:math:`\psi = 1 - \lambda`, :math:`\Phi = f = 1`), the atlas evaluator's reference
